@@ -1,0 +1,73 @@
+use glam::{DVec2, DVec3};
+
+/// An oriented plane `{x : normal . x = offset}` with a unit normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plane {
+    /// Unit normal.
+    pub normal: DVec3,
+    /// Signed distance of the plane from the origin along `normal`.
+    pub offset: f64,
+}
+
+impl Plane {
+    /// The plane through `point` with the given (not necessarily unit, non-zero) normal.
+    pub fn from_point_normal(point: DVec3, normal: DVec3) -> Self {
+        let normal = normal.normalize();
+        Plane { normal, offset: normal.dot(point) }
+    }
+
+    /// Signed distance of `p` from the plane (positive on the side the normal points to).
+    #[inline]
+    pub fn signed_distance(&self, p: DVec3) -> f64 {
+        self.normal.dot(p) - self.offset
+    }
+
+    /// The same plane with the opposite orientation.
+    pub fn flipped(&self) -> Self {
+        Plane { normal: -self.normal, offset: -self.offset }
+    }
+}
+
+/// An orthonormal 2D frame on a plane: `p = origin + x u + y v`, with `u x v = normal`.
+///
+/// Counter-clockwise in frame coordinates is counter-clockwise seen from the side
+/// the plane's normal points to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// Origin of the frame, on the plane.
+    pub origin: DVec3,
+    /// First axis (unit).
+    pub u: DVec3,
+    /// Second axis (unit), `normal x u`.
+    pub v: DVec3,
+    /// Unit normal, `u x v`.
+    pub normal: DVec3,
+}
+
+impl Frame {
+    /// A frame at `origin` on the plane with unit normal `normal`, the first axis
+    /// chosen along `hint` projected on the plane when possible.
+    pub fn new(origin: DVec3, normal: DVec3, hint: DVec3) -> Self {
+        let normal = normal.normalize();
+        let mut u = hint - normal * normal.dot(hint);
+        if u.length_squared() < 1e-20 * hint.length_squared().max(1e-300) {
+            u = normal.any_orthonormal_vector();
+        }
+        let u = u.normalize();
+        let v = normal.cross(u);
+        Frame { origin, u, v, normal }
+    }
+
+    /// Coordinates of `p` (projected orthogonally on the plane).
+    #[inline]
+    pub fn to_local(&self, p: DVec3) -> DVec2 {
+        let d = p - self.origin;
+        DVec2::new(d.dot(self.u), d.dot(self.v))
+    }
+
+    /// The 3D point of local coordinates `q`.
+    #[inline]
+    pub fn to_world(&self, q: DVec2) -> DVec3 {
+        self.origin + self.u * q.x + self.v * q.y
+    }
+}

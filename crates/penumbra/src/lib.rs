@@ -1,0 +1,36 @@
+//! # penumbra
+//!
+//! Exact soft shadows from polygonal area lights, after Drettakis & Fiume,
+//! *Structured Penumbra Irradiance Computation* (IEEE TVCG 1996).
+//!
+//! The modules follow the pipeline of `CONCEPTS.md` section 1, in the order the
+//! data flows:
+//!
+//! * [`scene`]: polygons and one convex light; JSON, OBJ and built-in scenes.
+//! * [`topology`]: welded vertices and edges, adjacency, objects.
+//! * [`accel`]: the BVH used by every visibility query.
+//! * [`backprojection`]: the labelled visible part of the light from a point (Sec. II-B).
+//! * [`irradiance`]: Lambert's formula over a backprojection, and its gradient (Sec. II-C).
+//! * [`montecarlo`]: an independent stratified estimate, the oracle of the tests.
+//! * [`render`]: ray-cast images.
+//!
+//! ```
+//! use penumbra::{scene::builtin, irradiance};
+//! let scene = builtin::load("simple-desk", 0).unwrap();
+//! let centre = scene.light().centroid;
+//! // Straight below the light, on the floor (y = 0).
+//! let p = glam::DVec3::new(centre.x, 0.0, centre.z);
+//! let e = irradiance::at_point(&scene, &irradiance::Query::on_scene(&scene, p).unwrap());
+//! assert!(e.irradiance >= 0.0);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod accel;
+pub mod backprojection;
+pub mod geometry;
+pub mod irradiance;
+pub mod montecarlo;
+pub mod render;
+pub mod scene;
+pub mod topology;

@@ -1,0 +1,286 @@
+//! The scene: planar simple polygons (occluders and receivers alike) lit by one
+//! convex polygonal light (CONCEPTS.md section 2).
+//!
+//! A [`SceneDescription`] is what a file or a built-in generator produces: plain
+//! data, not yet checked. [`Scene::build`] validates it (every problem is a
+//! [`SceneError`] naming the polygon and what is wrong), welds its topology and
+//! builds the acceleration structure used by visibility queries.
+//!
+//! ```
+//! use penumbra::scene::{Scene, SceneDescription, Polygon, Light};
+//! use glam::DVec3;
+//! let desc = SceneDescription {
+//!     name: "one quad".into(),
+//!     polygons: vec![Polygon::new(vec![
+//!         DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, -1.0, 0.0),
+//!         DVec3::new(1.0, 1.0, 0.0), DVec3::new(-1.0, 1.0, 0.0),
+//!     ])],
+//!     light: Light::new(vec![
+//!         DVec3::new(-0.5, -0.5, 1.0), DVec3::new(-0.5, 0.5, 1.0),
+//!         DVec3::new(0.5, 0.5, 1.0), DVec3::new(0.5, -0.5, 1.0),
+//!     ], 1.0),
+//!     views: vec![],
+//! };
+//! let scene = Scene::build(desc, "example").unwrap();
+//! assert_eq!(scene.polygons().len(), 1);
+//! assert_eq!(scene.topology().edge_count(), 4);
+//! ```
+
+pub mod builtin;
+mod error;
+pub mod json;
+pub mod obj;
+mod validate;
+
+pub use error::SceneError;
+
+use glam::{DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::accel::{Aabb, Bvh};
+use crate::geometry::{Frame, Plane, Tolerance};
+use crate::topology::Topology;
+
+/// Linear RGB reflectance (or colour), each channel in `[0, 1]`.
+pub type Rgb = [f64; 3];
+
+/// One input polygon: planar, simple (convex or not), at least three vertices.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Polygon {
+    /// Vertices in order; the normal follows the right-hand rule (receivers are two-sided).
+    pub vertices: Vec<DVec3>,
+    /// Optional name, used in messages and outputs.
+    pub name: Option<String>,
+    /// Diffuse reflectance (linear RGB).
+    pub reflectance: Rgb,
+    /// Object id; `None` means "the connected component of welded polygons".
+    pub object: Option<u32>,
+}
+
+impl Polygon {
+    /// A grey (reflectance 0.7) polygon with no name and an automatic object id.
+    pub fn new(vertices: Vec<DVec3>) -> Self {
+        Polygon { vertices, name: None, reflectance: [0.7; 3], object: None }
+    }
+
+    /// The same polygon with a name.
+    pub fn named(mut self, name: impl Into<String>) -> Self {
+        self.name = Some(name.into());
+        self
+    }
+
+    /// The same polygon with a reflectance.
+    pub fn with_reflectance(mut self, reflectance: Rgb) -> Self {
+        self.reflectance = reflectance;
+        self
+    }
+}
+
+/// The light ("source"): one planar convex polygon, one-sided Lambertian with
+/// constant radiance, emitting on the side from which its vertices are counter-clockwise.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Light {
+    /// Vertices, counter-clockwise seen from the lit side.
+    pub vertices: Vec<DVec3>,
+    /// Radiance `L` (W m^-2 sr^-1, or any consistent unit).
+    pub radiance: f64,
+}
+
+impl Light {
+    /// A light from its vertices and radiance.
+    pub fn new(vertices: Vec<DVec3>, radiance: f64) -> Self {
+        Light { vertices, radiance }
+    }
+}
+
+/// A named pinhole camera for images of a scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct View {
+    /// Name used on the command line (`--view NAME`).
+    pub name: String,
+    /// Eye position.
+    pub eye: DVec3,
+    /// Point looked at.
+    pub target: DVec3,
+    /// Up direction.
+    #[serde(default = "default_up")]
+    pub up: DVec3,
+    /// Vertical field of view in degrees.
+    #[serde(default = "default_fov")]
+    pub fov_y_deg: f64,
+}
+
+fn default_up() -> DVec3 {
+    DVec3::Y
+}
+
+fn default_fov() -> f64 {
+    45.0
+}
+
+/// Unvalidated scene data, as read from a file or generated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneDescription {
+    /// Scene name.
+    pub name: String,
+    /// All polygons; each is an occluder and a receiver.
+    pub polygons: Vec<Polygon>,
+    /// The light.
+    pub light: Light,
+    /// Named camera views (may be empty: a default view is derived).
+    pub views: Vec<View>,
+}
+
+/// Geometry derived once per polygon: its plane, a 2D frame and the vertices in it.
+#[derive(Clone, Debug)]
+pub struct PolygonGeometry {
+    /// Plane with the polygon's right-hand-rule normal.
+    pub plane: Plane,
+    /// Frame on the plane (counter-clockwise in it = the vertex order's orientation).
+    pub frame: Frame,
+    /// Vertices in frame coordinates.
+    pub local: Vec<DVec2>,
+    /// Area.
+    pub area: f64,
+    /// Bounding box.
+    pub bounds: Aabb,
+}
+
+/// The validated light with its plane and frame.
+#[derive(Clone, Debug)]
+pub struct LightGeometry {
+    /// Vertices (collinear vertices removed), counter-clockwise seen from the lit side.
+    pub vertices: Vec<DVec3>,
+    /// Radiance.
+    pub radiance: f64,
+    /// Plane whose normal points to the lit side.
+    pub plane: Plane,
+    /// Frame with `normal` = the emission direction: vertices are counter-clockwise in it.
+    pub frame: Frame,
+    /// Area.
+    pub area: f64,
+    /// Centroid (of the area).
+    pub centroid: DVec3,
+}
+
+/// A validated scene, ready for visibility and irradiance queries.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    name: String,
+    polygons: Vec<Polygon>,
+    geometry: Vec<PolygonGeometry>,
+    light: LightGeometry,
+    topology: Topology,
+    bvh: Bvh,
+    tolerance: Tolerance,
+    views: Vec<View>,
+}
+
+impl Scene {
+    /// Validate a description and build the scene. `origin` (a file name or a
+    /// built-in scene name) prefixes every error message.
+    pub fn build(desc: SceneDescription, origin: &str) -> Result<Scene, SceneError> {
+        let tolerance = Tolerance::for_diameter(validate::diameter(&desc));
+        let light = validate::light(&desc.light, &tolerance, origin)?;
+        let mut polygons = desc.polygons;
+        for (index, polygon) in polygons.iter_mut().enumerate() {
+            validate::polygon(polygon, index, &tolerance, origin)?;
+        }
+        if polygons.is_empty() {
+            return Err(SceneError::invalid(origin, "the scene has no polygons"));
+        }
+        let topology = Topology::weld(&mut polygons, &tolerance);
+        let geometry: Vec<PolygonGeometry> = polygons.iter().map(polygon_geometry).collect();
+        let bvh = Bvh::build(&geometry.iter().map(|g| g.bounds).collect::<Vec<_>>());
+        let mut views = desc.views;
+        if views.is_empty() {
+            views.push(default_view(&geometry, &light));
+        }
+        Ok(Scene { name: desc.name, polygons, geometry, light, topology, bvh, tolerance, views })
+    }
+
+    /// Scene name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The polygons (vertices welded: shared vertices are bitwise equal).
+    pub fn polygons(&self) -> &[Polygon] {
+        &self.polygons
+    }
+    /// Derived geometry of polygon `i`.
+    pub fn geometry(&self, i: usize) -> &PolygonGeometry {
+        &self.geometry[i]
+    }
+    /// Derived geometry of every polygon, in polygon order.
+    pub fn geometries(&self) -> &[PolygonGeometry] {
+        &self.geometry
+    }
+    /// The light.
+    pub fn light(&self) -> &LightGeometry {
+        &self.light
+    }
+    /// Welded vertices, edges and adjacency.
+    pub fn topology(&self) -> &Topology {
+        &self.topology
+    }
+    /// Bounding volume hierarchy over the polygons.
+    pub fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+    /// The tolerance policy of this scene.
+    pub fn tolerance(&self) -> &Tolerance {
+        &self.tolerance
+    }
+    /// Camera views (at least one).
+    pub fn views(&self) -> &[View] {
+        &self.views
+    }
+
+    /// A view by name, or an error listing the available ones.
+    pub fn view(&self, name: &str) -> Result<&View, SceneError> {
+        self.views.iter().find(|v| v.name == name).ok_or_else(|| {
+            let names: Vec<&str> = self.views.iter().map(|v| v.name.as_str()).collect();
+            SceneError::invalid(
+                &self.name,
+                format!("no view named '{name}'; this scene has: {}", names.join(", ")),
+            )
+        })
+    }
+
+    /// A readable name of polygon `i` for messages: `polygon 12 ("desk top")`.
+    pub fn polygon_label(&self, i: usize) -> String {
+        match &self.polygons[i].name {
+            Some(n) => format!("polygon {i} (\"{n}\")"),
+            None => format!("polygon {i}"),
+        }
+    }
+}
+
+fn polygon_geometry(polygon: &Polygon) -> PolygonGeometry {
+    let vs = &polygon.vertices;
+    let newell = crate::geometry::newell_normal(vs);
+    let centroid = crate::geometry::vertex_centroid(vs);
+    let plane = Plane::from_point_normal(centroid, newell);
+    let frame = Frame::new(centroid, plane.normal, vs[1] - vs[0]);
+    let local = vs.iter().map(|&p| frame.to_local(p)).collect();
+    PolygonGeometry { plane, frame, local, area: 0.5 * newell.length(), bounds: Aabb::from_points(vs) }
+}
+
+/// A view from the light's side of the scene looking at the scene's centre.
+fn default_view(geometry: &[PolygonGeometry], light: &LightGeometry) -> View {
+    let mut bounds = Aabb::EMPTY;
+    for g in geometry {
+        bounds = bounds.union(&g.bounds);
+    }
+    let centre = bounds.centre();
+    let radius = 0.5 * bounds.diagonal().length();
+    let mut dir = (light.centroid - centre).normalize_or(DVec3::Y);
+    dir = (dir + DVec3::new(0.3, 0.0, 0.4)).normalize();
+    View {
+        name: "default".into(),
+        eye: centre + dir * radius * 2.2,
+        target: centre,
+        up: if dir.y.abs() > 0.95 { DVec3::Z } else { DVec3::Y },
+        fov_y_deg: 45.0,
+    }
+}

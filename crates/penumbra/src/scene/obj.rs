@@ -1,0 +1,1 @@
+//! Wavefront OBJ input (placeholder, being written).

@@ -1,0 +1,145 @@
+//! Checks that turn a [`SceneDescription`] into data every later stage may trust.
+
+use glam::{DVec2, DVec3};
+
+use super::{LightGeometry, Polygon, SceneDescription, SceneError};
+use crate::geometry::{newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance};
+
+/// Diagonal of the bounding box of every finite coordinate of the scene.
+pub(super) fn diameter(desc: &SceneDescription) -> f64 {
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    let all = desc.polygons.iter().flat_map(|p| p.vertices.iter()).chain(desc.light.vertices.iter());
+    for v in all.filter(|v| v.is_finite()) {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    if lo.x > hi.x {
+        1.0
+    } else {
+        (hi - lo).length()
+    }
+}
+
+fn describe(index: usize, polygon: &Polygon) -> String {
+    match &polygon.name {
+        Some(n) => format!("polygon {index} (\"{n}\")"),
+        None => format!("polygon {index}"),
+    }
+}
+
+/// Remove consecutive duplicate vertices (within the weld tolerance), cyclically.
+fn dedup_cyclic(vertices: &mut Vec<DVec3>, weld: f64) {
+    vertices.dedup_by(|a, b| a.distance(*b) <= weld);
+    while vertices.len() > 1 && vertices[0].distance(*vertices.last().unwrap()) <= weld {
+        vertices.pop();
+    }
+}
+
+/// Shape checks common to polygons and the light: finite, >= 3 distinct
+/// vertices, non-zero area, planar, simple. Returns the unit normal.
+fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, String> {
+    if let Some(k) = vertices.iter().position(|v| !v.is_finite()) {
+        return Err(format!("vertex {k} has a NaN or infinite coordinate"));
+    }
+    dedup_cyclic(vertices, tol.weld);
+    if vertices.len() < 3 {
+        return Err(format!("has {} distinct vertices; at least 3 are needed", vertices.len()));
+    }
+    let newell = newell_normal(vertices);
+    let extent = vertices.iter().map(|v| v.distance(vertices[0])).fold(0.0, f64::max);
+    let area = 0.5 * newell.length();
+    if !(area > tol.weld * extent) {
+        return Err("has zero area (its vertices are collinear)".into());
+    }
+    let plane = Plane::from_point_normal(vertex_centroid(vertices), newell);
+    let (worst, dist) = vertices
+        .iter()
+        .enumerate()
+        .map(|(k, v)| (k, plane.signed_distance(*v).abs()))
+        .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+    if dist > tol.planarity {
+        return Err(format!(
+            "is not planar: vertex {worst} is {dist:.3e} from the polygon's plane (tolerance {:.1e}); split it into planar pieces",
+            tol.planarity
+        ));
+    }
+    let frame = Frame::new(vertices[0], plane.normal, vertices[1] - vertices[0]);
+    let local: Vec<DVec2> = vertices.iter().map(|&p| frame.to_local(p)).collect();
+    if let Some((i, j)) = polygon2d::first_self_intersection(&local) {
+        return Err(format!("is self-intersecting: edges {i} and {j} cross or overlap"));
+    }
+    Ok(plane.normal)
+}
+
+/// Validate polygon `index` in place (duplicate consecutive vertices are removed).
+pub(super) fn polygon(
+    polygon: &mut Polygon,
+    index: usize,
+    tol: &Tolerance,
+    origin: &str,
+) -> Result<(), SceneError> {
+    let err = |problem: String| SceneError::Polygon {
+        origin: origin.to_string(),
+        polygon: describe(index, polygon),
+        problem,
+    };
+    let mut vertices = polygon.vertices.clone();
+    check_shape(&mut vertices, tol).map_err(err)?;
+    if let Some(c) = polygon.reflectance.iter().find(|c| !(0.0..=1.0).contains(*c)) {
+        return Err(err(format!("reflectance {c} is outside [0, 1]")));
+    }
+    polygon.vertices = vertices;
+    Ok(())
+}
+
+/// Validate the light: a shape as above, convex, with positive finite radiance.
+pub(super) fn light(light: &super::Light, tol: &Tolerance, origin: &str) -> Result<LightGeometry, SceneError> {
+    let err = |problem: String| SceneError::light(origin, problem);
+    if light.vertices.is_empty() {
+        return Err(err("the scene has no light; give one (JSON \"light\", an OBJ material with Ke, or --light)".into()));
+    }
+    if !(light.radiance.is_finite() && light.radiance > 0.0) {
+        return Err(err(format!("radiance must be positive and finite, got {}", light.radiance)));
+    }
+    let mut vertices = light.vertices.clone();
+    let normal = check_shape(&mut vertices, tol).map_err(err)?;
+    let frame = Frame::new(vertex_centroid(&vertices), normal, vertices[1] - vertices[0]);
+    let mut local: Vec<DVec2> = vertices.iter().map(|&p| frame.to_local(p)).collect();
+    if !polygon2d::is_convex(&local) {
+        return Err(err("is not convex; split it into convex lights or use its convex hull".into()));
+    }
+    // Collinear vertices add nothing but zero-angle labels: drop them.
+    let mut k = 0;
+    while k < vertices.len() && vertices.len() > 3 {
+        let n = vertices.len();
+        if polygon2d::orient(local[(k + n - 1) % n], local[k], local[(k + 1) % n]) == 0.0 {
+            vertices.remove(k);
+            local.remove(k);
+        } else {
+            k += 1;
+        }
+    }
+    let area = polygon2d::signed_area(&local);
+    let centroid_local = area_centroid(&local);
+    Ok(LightGeometry {
+        plane: Plane::from_point_normal(frame.origin, normal),
+        centroid: frame.to_world(centroid_local),
+        frame,
+        area,
+        radiance: light.radiance,
+        vertices,
+    })
+}
+
+fn area_centroid(points: &[DVec2]) -> DVec2 {
+    let n = points.len();
+    let (mut c, mut a) = (DVec2::ZERO, 0.0);
+    for i in 0..n {
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        let w = p.perp_dot(q);
+        a += w;
+        c += (p + q) * w;
+    }
+    c / (3.0 * a)
+}
