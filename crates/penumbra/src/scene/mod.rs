@@ -30,6 +30,7 @@ pub mod builtin;
 mod error;
 pub mod json;
 pub mod obj;
+mod ray;
 mod validate;
 
 pub use error::SceneError;

@@ -1,0 +1,218 @@
+//! Occluders clipped to the pyramid between a receiver point and the effective
+//! source, then projected through the point onto the source plane.
+
+use glam::{DVec2, DVec3};
+
+use super::{EffectiveSource, Query};
+use crate::scene::Scene;
+use crate::topology::{EdgeId, PolygonId, VertexId};
+
+/// The line an edge of a projected occluder lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(super) enum Carrier {
+    /// Edge `j` of the effective source.
+    Source(u32),
+    /// The projection of scene edge `e`.
+    Edge(EdgeId),
+    /// The trace of polygon `f` on the source plane (the polygon crosses it).
+    Trace(PolygonId),
+    /// A side of the (enlarged) pyramid: always outside the source.
+    Clip,
+}
+
+/// Identity of an endpoint of a projected occluder edge, so that the same
+/// geometric point reached from two polygons is one node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) enum EndKey {
+    /// Projection of scene vertex `v`.
+    Vertex(VertexId),
+    /// Scene edge `e` meets the source plane.
+    Pierce(EdgeId),
+    /// A point made by clipping against a pyramid side (outside the source).
+    Unique,
+}
+
+/// One occluder, clipped and projected: a closed polygon in the light's frame.
+#[derive(Clone, Debug)]
+pub(super) struct ProjectedOccluder {
+    /// Vertices in the light's frame.
+    pub points: Vec<DVec2>,
+    /// Carrier of edge `k` (from vertex `k` to `k + 1`).
+    pub carriers: Vec<Carrier>,
+    /// Identity of vertex `k`.
+    pub keys: Vec<EndKey>,
+    /// Bounding box (min, max).
+    pub lo: DVec2,
+    /// Bounding box max.
+    pub hi: DVec2,
+}
+
+#[derive(Clone, Copy)]
+struct ClipPlane {
+    normal: DVec3,
+    offset: f64,
+    carrier: Carrier,
+}
+
+impl ClipPlane {
+    #[inline]
+    fn distance(&self, x: DVec3) -> f64 {
+        self.normal.dot(x) - self.offset
+    }
+}
+
+#[derive(Clone, Copy)]
+struct ClipVertex {
+    pos: DVec3,
+    key: EndKey,
+    /// Carrier of the edge that starts at this vertex.
+    next: Carrier,
+}
+
+/// Enlargement of the effective source for the pyramid sides: the clip edges
+/// then project strictly outside the source and never become boundary.
+const PYRAMID_ENLARGEMENT: f64 = 1.25;
+
+/// The pyramid's bounding planes: enlarged sides through the point, and the
+/// source plane (occluders behind the light cannot hide it).
+fn pyramid(scene: &Scene, q: &Query, source: &EffectiveSource) -> Vec<ClipPlane> {
+    let light = scene.light();
+    let n = source.vertices.len();
+    let centre = source.vertices.iter().copied().sum::<DVec3>() / n as f64;
+    let enlarged: Vec<DVec3> = source.vertices.iter().map(|&w| centre + (w - centre) * PYRAMID_ENLARGEMENT).collect();
+    let mut planes = Vec::with_capacity(n + 1);
+    for j in 0..n {
+        let mut normal = (enlarged[j] - q.point).cross(enlarged[(j + 1) % n] - q.point).normalize_or_zero();
+        if normal.dot(centre - q.point) < 0.0 {
+            normal = -normal;
+        }
+        planes.push(ClipPlane { normal, offset: normal.dot(q.point), carrier: Carrier::Clip });
+    }
+    planes.push(ClipPlane { normal: light.plane.normal, offset: light.plane.offset, carrier: Carrier::Clip });
+    planes
+}
+
+/// Every polygon that may hide part of the source from the query point,
+/// clipped to the pyramid and projected onto the source plane.
+pub(super) fn occluders_in_pyramid(scene: &Scene, q: &Query, source: &EffectiveSource) -> Vec<ProjectedOccluder> {
+    let planes = pyramid(scene, q, source);
+    let slack = scene.tolerance().weld;
+    let in_receiver_plane = scene.tolerance().planarity;
+    let mut out = Vec::new();
+    scene.bvh().for_each_candidate(
+        |b| !planes.iter().any(|pl| b.below_plane(pl.normal, pl.offset, slack)),
+        |id| {
+            if Some(id) == q.receiver {
+                return;
+            }
+            let g = scene.geometry(id as usize);
+            if planes.iter().any(|pl| g.bounds.below_plane(pl.normal, pl.offset, slack)) {
+                return;
+            }
+            let verts = &scene.polygons()[id as usize].vertices;
+            if verts.iter().all(|&v| (v - q.point).dot(q.normal).abs() <= in_receiver_plane) {
+                return; // lies in the receiver's plane: only touches the horizon
+            }
+            if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
+                out.push(p);
+            }
+        },
+    );
+    out
+}
+
+fn clip_and_project(
+    scene: &Scene,
+    q: &Query,
+    source: &EffectiveSource,
+    id: PolygonId,
+    planes: &[ClipPlane],
+) -> Option<ProjectedOccluder> {
+    let topo = scene.topology();
+    let vids = topo.polygon_vertices(id);
+    let eids = topo.polygon_edges(id);
+    let mut poly: Vec<ClipVertex> = vids
+        .iter()
+        .zip(eids)
+        .map(|(&v, &e)| ClipVertex { pos: topo.vertex(v), key: EndKey::Vertex(v), next: Carrier::Edge(e) })
+        .collect();
+    let last = planes.len() - 1;
+    for (k, plane) in planes.iter().enumerate() {
+        let mut plane = *plane;
+        if k == last {
+            plane.carrier = Carrier::Trace(id);
+        }
+        poly = clip_by_plane(&poly, &plane, k == last);
+        if poly.len() < 3 {
+            return None;
+        }
+    }
+    let light = scene.light();
+    let h = source.height;
+    let mut points = Vec::with_capacity(poly.len());
+    let mut carriers = Vec::with_capacity(poly.len());
+    let mut keys = Vec::with_capacity(poly.len());
+    for cv in &poly {
+        let depth = h - light.plane.signed_distance(cv.pos);
+        if !(depth > h * 1e-12) {
+            continue; // the vertex is at the receiver point itself
+        }
+        let projected = q.point + (cv.pos - q.point) * (h / depth);
+        points.push(light.frame.to_local(projected));
+        carriers.push(cv.next);
+        keys.push(cv.key);
+    }
+    if points.len() < 3 {
+        return None;
+    }
+    let area = crate::geometry::polygon2d::signed_area(&points);
+    if !(area.abs() > 1e-14 * source.area) {
+        return None;
+    }
+    let lo = points.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = points.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    Some(ProjectedOccluder { points, carriers, keys, lo, hi })
+}
+
+/// Sutherland-Hodgman against one half-space `distance >= 0`, tracking the
+/// carrier of every output edge: pieces of input edges keep theirs, the new
+/// edge along the plane gets the plane's.
+fn clip_by_plane(poly: &[ClipVertex], plane: &ClipPlane, source_plane: bool) -> Vec<ClipVertex> {
+    let n = poly.len();
+    let dist: Vec<f64> = poly.iter().map(|v| plane.distance(v.pos)).collect();
+    if dist.iter().all(|&d| d >= 0.0) {
+        return poly.to_vec();
+    }
+    let mut out = Vec::with_capacity(n + 2);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        let (cur, nxt) = (&poly[i], &poly[j]);
+        let (dc, dn) = (dist[i], dist[j]);
+        let key = match (source_plane, cur.next) {
+            (true, Carrier::Edge(e)) => EndKey::Pierce(e),
+            _ => EndKey::Unique,
+        };
+        if dc >= 0.0 {
+            if dn >= 0.0 {
+                out.push(*cur);
+            } else {
+                out.push(*cur);
+                let pos = crossing(cur.pos, dc, nxt.pos, dn);
+                out.push(ClipVertex { pos, key, next: plane.carrier });
+            }
+        } else if dn >= 0.0 {
+            let pos = crossing(cur.pos, dc, nxt.pos, dn);
+            out.push(ClipVertex { pos, key, next: cur.next });
+        }
+    }
+    out
+}
+
+/// Where segment `ab` crosses the plane, computed from the lexicographically
+/// smaller endpoint so that an edge shared by two polygons is cut at bitwise
+/// the same point from both.
+#[inline]
+fn crossing(a: DVec3, da: f64, b: DVec3, db: f64) -> DVec3 {
+    let (a, da, b, db) = if (a.x, a.y, a.z) <= (b.x, b.y, b.z) { (a, da, b, db) } else { (b, db, a, da) };
+    a + (b - a) * (da / (da - db))
+}

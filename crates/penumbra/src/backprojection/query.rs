@@ -1,0 +1,128 @@
+use glam::DVec3;
+use thiserror::Error;
+
+use crate::geometry::polygon2d;
+use crate::scene::Scene;
+use crate::topology::PolygonId;
+
+/// A receiver point: where irradiance is wanted, the receiver's unit normal,
+/// and the polygon it lies on (excluded from the occluders), if any.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Query {
+    /// The point.
+    pub point: DVec3,
+    /// Unit normal of the receiving surface at the point.
+    pub normal: DVec3,
+    /// The polygon the point lies on.
+    pub receiver: Option<PolygonId>,
+}
+
+/// Why a query could not be formed.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum QueryError {
+    /// No polygon contains the point and no normal was given.
+    #[error("point ({x}, {y}, {z}) lies on no polygon of scene '{scene}'{hint}; give its normal with --normal nx,ny,nz")]
+    NotOnSurface {
+        /// x
+        x: f64,
+        /// y
+        y: f64,
+        /// z
+        z: f64,
+        /// Scene name.
+        scene: String,
+        /// Where the nearest polygon is.
+        hint: String,
+    },
+    /// A coordinate or the normal is not usable.
+    #[error("invalid query: {0}")]
+    Invalid(String),
+}
+
+impl Query {
+    /// A query with an explicit normal (normalised here); `receiver` is optional.
+    pub fn new(point: DVec3, normal: DVec3, receiver: Option<PolygonId>) -> Result<Query, QueryError> {
+        if !point.is_finite() {
+            return Err(QueryError::Invalid(format!("point {point} has a NaN or infinite coordinate")));
+        }
+        if !normal.is_finite() || normal.length_squared() == 0.0 {
+            return Err(QueryError::Invalid(format!("normal {normal} is zero, NaN or infinite")));
+        }
+        Ok(Query { point, normal: normal.normalize(), receiver })
+    }
+
+    /// A query at a point on a scene polygon, with that polygon's normal turned
+    /// towards the light's side (receivers are two-sided).
+    pub fn on_scene(scene: &Scene, point: DVec3) -> Result<Query, QueryError> {
+        if !point.is_finite() {
+            return Err(QueryError::Invalid(format!("point {point} has a NaN or infinite coordinate")));
+        }
+        match containing_polygon(scene, point) {
+            Some(id) => Ok(Self::on_polygon(scene, id, point)),
+            None => {
+                let hint = nearest_polygon(scene, point)
+                    .map(|(id, d)| format!(" (nearest: {} at distance {d:.3e})", scene.polygon_label(id as usize)))
+                    .unwrap_or_default();
+                Err(QueryError::NotOnSurface { x: point.x, y: point.y, z: point.z, scene: scene.name().into(), hint })
+            }
+        }
+    }
+
+    /// A query at a point of polygon `id`, normal turned towards the light's side.
+    pub fn on_polygon(scene: &Scene, id: PolygonId, point: DVec3) -> Query {
+        let n = scene.geometry(id as usize).plane.normal;
+        let towards_light = (scene.light().centroid - point).dot(n) >= 0.0;
+        Query { point, normal: if towards_light { n } else { -n }, receiver: Some(id) }
+    }
+}
+
+/// The polygon containing `p` within the scene's point-on-polygon tolerance,
+/// preferring the nearest plane, then the lowest id.
+pub fn containing_polygon(scene: &Scene, p: DVec3) -> Option<PolygonId> {
+    let tol = scene.tolerance().point_on_polygon;
+    let mut best: Option<(f64, PolygonId)> = None;
+    scene.bvh().for_each_candidate(
+        |b| (p.cmpge(b.min - tol) & p.cmple(b.max + tol)).all(),
+        |id| {
+            let g = scene.geometry(id as usize);
+            let d = g.plane.signed_distance(p).abs();
+            if d > tol || best.is_some_and(|(bd, bid)| (bd, bid) < (d, id)) {
+                return;
+            }
+            let local = g.frame.to_local(p);
+            if polygon2d::winding_number(&g.local, local) != 0 || distance_to_boundary(&g.local, local) <= tol {
+                best = Some((d, id));
+            }
+        },
+    );
+    best.map(|b| b.1)
+}
+
+fn distance_to_boundary(poly: &[glam::DVec2], p: glam::DVec2) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+            (a + ab * t).distance(p)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Brute-force nearest polygon (only for error messages).
+fn nearest_polygon(scene: &Scene, p: DVec3) -> Option<(PolygonId, f64)> {
+    (0..scene.polygons().len())
+        .map(|i| {
+            let g = scene.geometry(i);
+            let local = g.frame.to_local(p);
+            let in_plane = if polygon2d::winding_number(&g.local, local) != 0 {
+                0.0
+            } else {
+                distance_to_boundary(&g.local, local)
+            };
+            let d = g.plane.signed_distance(p);
+            (i as PolygonId, (d * d + in_plane * in_plane).sqrt())
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}

@@ -1,0 +1,235 @@
+//! Scalars that carry their own gradient: forward-mode automatic differentiation.
+//!
+//! Irradiance and its gradient come from one evaluation (CONCEPTS.md section 5):
+//! the kernels of [`crate::irradiance`] are generic over [`Real`], evaluated with
+//! `f64` for the value alone and with [`Dual3`] (value plus the three partial
+//! derivatives with respect to the receiver point) for the gradient. This is
+//! exact differentiation of the same formula, not a finite difference. We write
+//! this small type ourselves rather than take `num-dual` so that it stays a
+//! plain `Copy` struct over glam's `DVec3`, fully inlined on the hot path.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use glam::DVec3;
+
+/// A real number type the irradiance kernels can be evaluated with.
+pub trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Mul<f64, Output = Self>
+{
+    /// A constant (zero derivative).
+    fn constant(x: f64) -> Self;
+    /// The value, derivatives dropped.
+    fn value(self) -> f64;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// `atan2(self, x)`.
+    fn atan2(self, x: Self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline]
+    fn constant(x: f64) -> Self {
+        x
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        f64::atan2(self, x)
+    }
+}
+
+/// A value with its gradient with respect to a 3D point: `(v, dv/dx, dv/dy, dv/dz)`.
+///
+/// ```
+/// use penumbra::irradiance::real::{Dual3, Real};
+/// use glam::DVec3;
+/// let x = Dual3::variable(3.0, 0); // d/dx of x is (1, 0, 0)
+/// let y = x * x + 1.0;              // y = x^2 + 1
+/// assert_eq!(y.v, 10.0);
+/// assert_eq!(y.d, DVec3::new(6.0, 0.0, 0.0));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dual3 {
+    /// Value.
+    pub v: f64,
+    /// Gradient.
+    pub d: DVec3,
+}
+
+impl Dual3 {
+    /// Coordinate `axis` of the differentiation point, with value `v`.
+    pub fn variable(v: f64, axis: usize) -> Self {
+        let mut d = DVec3::ZERO;
+        d[axis] = 1.0;
+        Dual3 { v, d }
+    }
+}
+
+impl Add for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Dual3 { v: self.v + o.v, d: self.d + o.d }
+    }
+}
+impl Sub for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Dual3 { v: self.v - o.v, d: self.d - o.d }
+    }
+}
+impl Mul for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Dual3 { v: self.v * o.v, d: self.d * o.v + o.d * self.v }
+    }
+}
+impl Div for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.v;
+        Dual3 { v: self.v * inv, d: (self.d - o.d * (self.v * inv)) * inv }
+    }
+}
+impl Neg for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Dual3 { v: -self.v, d: -self.d }
+    }
+}
+impl Add<f64> for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: f64) -> Self {
+        Dual3 { v: self.v + o, d: self.d }
+    }
+}
+impl Mul<f64> for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: f64) -> Self {
+        Dual3 { v: self.v * o, d: self.d * o }
+    }
+}
+
+impl Real for Dual3 {
+    #[inline]
+    fn constant(x: f64) -> Self {
+        Dual3 { v: x, d: DVec3::ZERO }
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        let k = if s > 0.0 { 0.5 / s } else { 0.0 };
+        Dual3 { v: s, d: self.d * k }
+    }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+        let r2 = self.v * self.v + x.v * x.v;
+        let k = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
+        Dual3 { v: self.v.atan2(x.v), d: (self.d * x.v - x.d * self.v) * k }
+    }
+}
+
+/// A 3-vector over any [`Real`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct V3<T> {
+    /// x
+    pub x: T,
+    /// y
+    pub y: T,
+    /// z
+    pub z: T,
+}
+
+impl<T: Real> V3<T> {
+    /// A constant vector.
+    #[inline]
+    pub fn constant(v: DVec3) -> Self {
+        V3 { x: T::constant(v.x), y: T::constant(v.y), z: T::constant(v.z) }
+    }
+    /// Values, derivatives dropped.
+    #[inline]
+    pub fn value(&self) -> DVec3 {
+        DVec3::new(self.x.value(), self.y.value(), self.z.value())
+    }
+    /// Dot product.
+    #[inline]
+    pub fn dot(&self, o: &Self) -> T {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Dot product with a constant vector.
+    #[inline]
+    pub fn dot_c(&self, o: DVec3) -> T {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Cross product.
+    #[inline]
+    pub fn cross(&self, o: &Self) -> Self {
+        V3 { x: self.y * o.z - self.z * o.y, y: self.z * o.x - self.x * o.z, z: self.x * o.y - self.y * o.x }
+    }
+    /// Euclidean length.
+    #[inline]
+    pub fn length(&self) -> T {
+        self.dot(self).sqrt()
+    }
+    /// `self * s`.
+    #[inline]
+    pub fn scale(&self, s: T) -> Self {
+        V3 { x: self.x * s, y: self.y * s, z: self.z * s }
+    }
+    /// Unit vector (the zero vector stays zero).
+    #[inline]
+    pub fn normalize(&self) -> Self {
+        let l = self.length();
+        if l.value() > 0.0 {
+            let inv = T::constant(1.0) / l;
+            self.scale(inv)
+        } else {
+            *self
+        }
+    }
+}
+
+impl<T: Real> Add for V3<T> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        V3 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+}
+impl<T: Real> Sub for V3<T> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        V3 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+/// The receiver point as the differentiation variable.
+pub fn point_variable(p: DVec3) -> V3<Dual3> {
+    V3 { x: Dual3::variable(p.x, 0), y: Dual3::variable(p.y, 1), z: Dual3::variable(p.z, 2) }
+}
