@@ -20,15 +20,24 @@ pub struct Aabb {
 
 impl Aabb {
     /// The empty box (union identity).
-    pub const EMPTY: Aabb = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+    pub const EMPTY: Aabb = Aabb {
+        min: DVec3::splat(f64::INFINITY),
+        max: DVec3::splat(f64::NEG_INFINITY),
+    };
 
     /// Bounding box of points.
     pub fn from_points(points: &[DVec3]) -> Aabb {
-        points.iter().fold(Aabb::EMPTY, |b, &p| Aabb { min: b.min.min(p), max: b.max.max(p) })
+        points.iter().fold(Aabb::EMPTY, |b, &p| Aabb {
+            min: b.min.min(p),
+            max: b.max.max(p),
+        })
     }
     /// Smallest box containing both.
     pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
+        Aabb {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
     }
     /// Centre point.
     pub fn centre(&self) -> DVec3 {
@@ -91,7 +100,10 @@ const BINS: usize = 12;
 impl Bvh {
     /// Build over the given primitive boxes; primitive ids are their indices.
     pub fn build(boxes: &[Aabb]) -> Bvh {
-        let mut bvh = Bvh { nodes: Vec::with_capacity(2 * boxes.len()), order: (0..boxes.len() as u32).collect() };
+        let mut bvh = Bvh {
+            nodes: Vec::with_capacity(2 * boxes.len()),
+            order: (0..boxes.len() as u32).collect(),
+        };
         if !boxes.is_empty() {
             bvh.build_node(boxes, 0, boxes.len());
         }
@@ -99,13 +111,21 @@ impl Bvh {
     }
 
     fn build_node(&mut self, boxes: &[Aabb], start: usize, end: usize) -> usize {
-        let bounds = self.order[start..end].iter().fold(Aabb::EMPTY, |b, &i| b.union(&boxes[i as usize]));
+        let bounds = self.order[start..end]
+            .iter()
+            .fold(Aabb::EMPTY, |b, &i| b.union(&boxes[i as usize]));
         let me = self.nodes.len();
-        self.nodes.push(Node { bounds, start_or_right: start as u32, count: (end - start) as u32 });
+        self.nodes.push(Node {
+            bounds,
+            start_or_right: start as u32,
+            count: (end - start) as u32,
+        });
         if end - start <= LEAF_SIZE {
             return me;
         }
-        let Some(mid) = self.sah_split(boxes, start, end, &bounds) else { return me };
+        let Some(mid) = self.sah_split(boxes, start, end, &bounds) else {
+            return me;
+        };
         self.nodes[me].count = 0;
         self.build_node(boxes, start, mid);
         let right = self.build_node(boxes, mid, end);
@@ -115,13 +135,28 @@ impl Bvh {
 
     /// Partition `order[start..end]` by the best binned-SAH plane; `None` if no
     /// split beats a leaf.
-    fn sah_split(&mut self, boxes: &[Aabb], start: usize, end: usize, bounds: &Aabb) -> Option<usize> {
+    fn sah_split(
+        &mut self,
+        boxes: &[Aabb],
+        start: usize,
+        end: usize,
+        bounds: &Aabb,
+    ) -> Option<usize> {
         let cb = self.order[start..end].iter().fold(Aabb::EMPTY, |b, &i| {
             let c = boxes[i as usize].centre();
-            Aabb { min: b.min.min(c), max: b.max.max(c) }
+            Aabb {
+                min: b.min.min(c),
+                max: b.max.max(c),
+            }
         });
         let ext = cb.diagonal();
-        let axis = if ext.x >= ext.y && ext.x >= ext.z { 0 } else if ext.y >= ext.z { 1 } else { 2 };
+        let axis = if ext.x >= ext.y && ext.x >= ext.z {
+            0
+        } else if ext.y >= ext.z {
+            1
+        } else {
+            2
+        };
         if !(ext[axis] > 0.0) {
             let mid = (start + end) / 2;
             return (end - start > LEAF_SIZE * 4).then_some(mid);
@@ -173,7 +208,11 @@ impl Bvh {
     /// Visit every primitive in a leaf whose box passes `overlaps`; inner boxes
     /// failing `overlaps` prune their subtree.
     #[inline]
-    pub fn for_each_candidate(&self, mut overlaps: impl FnMut(&Aabb) -> bool, mut visit: impl FnMut(u32)) {
+    pub fn for_each_candidate(
+        &self,
+        mut overlaps: impl FnMut(&Aabb) -> bool,
+        mut visit: impl FnMut(u32),
+    ) {
         if self.nodes.is_empty() {
             return;
         }
@@ -257,13 +296,15 @@ impl Bvh {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn unit_box(x: f64) -> Aabb {
-        Aabb { min: DVec3::new(x, 0.0, 0.0), max: DVec3::new(x + 0.5, 1.0, 1.0) }
+        Aabb {
+            min: DVec3::new(x, 0.0, 0.0),
+            max: DVec3::new(x + 0.5, 1.0, 1.0),
+        }
     }
 
     #[test]
@@ -279,14 +320,18 @@ mod tests {
                 seen.push(p)
             }
         });
-        assert!(visited < 40, "the hierarchy prunes: {visited} primitives visited");
+        assert!(
+            visited < 40,
+            "the hierarchy prunes: {visited} primitives visited"
+        );
         seen.sort_unstable();
         assert_eq!(seen, (10..=20).collect::<Vec<u32>>());
         // Ray along +x at the box centres: first hit is the first box after x = 30.2.
         let o = DVec3::new(30.2, 0.5, 0.5);
         let hit = bvh.closest_hit(o, DVec3::X, 0.0, f64::INFINITY, |p, _| {
             let b = boxes[p as usize];
-            b.ray_entry(o, DVec3::X.recip(), 0.0, f64::INFINITY).filter(|&t| t > 0.0)
+            b.ray_entry(o, DVec3::X.recip(), 0.0, f64::INFINITY)
+                .filter(|&t| t > 0.0)
         });
         assert_eq!(hit.map(|h| h.0), Some(31));
     }

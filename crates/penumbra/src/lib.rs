@@ -25,6 +25,8 @@
 //! ```
 
 #![warn(missing_docs)]
+// `!(x > 0.0)` is deliberate throughout: it is true for NaN, unlike `x <= 0.0`.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod accel;
 pub mod backprojection;

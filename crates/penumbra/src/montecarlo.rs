@@ -58,7 +58,11 @@ pub fn irradiance(scene: &Scene, q: &Query, samples: usize, seed: u64) -> Estima
         }
     }
     let m = strata as f64;
-    Estimate { mean: sum / (2.0 * m), stderr: (var_sum / (m * m)).sqrt(), samples: 2 * strata }
+    Estimate {
+        mean: sum / (2.0 * m),
+        stderr: (var_sum / (m * m)).sqrt(),
+        samples: 2 * strata,
+    }
 }
 
 /// `L V cos(theta_p) cos(theta_l) / r^2` for one light point `w`.
@@ -91,9 +95,13 @@ struct LightSampler {
 
 impl LightSampler {
     fn new(vertices: &[DVec3]) -> Self {
-        let triangles: Vec<[DVec3; 3]> =
-            (1..vertices.len() - 1).map(|i| [vertices[0], vertices[i], vertices[i + 1]]).collect();
-        let areas: Vec<f64> = triangles.iter().map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length()).collect();
+        let triangles: Vec<[DVec3; 3]> = (1..vertices.len() - 1)
+            .map(|i| [vertices[0], vertices[i], vertices[i + 1]])
+            .collect();
+        let areas: Vec<f64> = triangles
+            .iter()
+            .map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length())
+            .collect();
         let total: f64 = areas.iter().sum();
         let mut acc = 0.0;
         let cdf = areas
@@ -107,7 +115,11 @@ impl LightSampler {
     }
 
     fn sample(&self, u: f64, v: f64) -> DVec3 {
-        let i = self.cdf.iter().position(|&c| u <= c).unwrap_or(self.cdf.len() - 1);
+        let i = self
+            .cdf
+            .iter()
+            .position(|&c| u <= c)
+            .unwrap_or(self.cdf.len() - 1);
         let lo = if i == 0 { 0.0 } else { self.cdf[i - 1] };
         let u = ((u - lo) / (self.cdf[i] - lo)).clamp(0.0, 1.0);
         let [a, b, c] = self.triangles[i];

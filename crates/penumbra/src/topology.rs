@@ -57,7 +57,9 @@ impl Topology {
                     for dy in -1..=1 {
                         for dz in -1..=1 {
                             if let Some(list) = grid.get(&(kx + dx, ky + dy, kz + dz)) {
-                                if let Some(&id) = list.iter().find(|&&id| topo.vertices[id as usize].distance(*v) <= tol.weld) {
+                                if let Some(&id) = list.iter().find(|&&id| {
+                                    topo.vertices[id as usize].distance(*v) <= tol.weld
+                                }) {
                                     found = Some(id);
                                     break 'search;
                                 }
@@ -108,11 +110,18 @@ impl Topology {
         }
         for adj in &self.edge_polygons {
             for w in adj.windows(2) {
-                let (a, b) = (find(&mut parent, w[0] as usize), find(&mut parent, w[1] as usize));
+                let (a, b) = (
+                    find(&mut parent, w[0] as usize),
+                    find(&mut parent, w[1] as usize),
+                );
                 parent[a] = b;
             }
         }
-        let mut next = polygons.iter().filter_map(|p| p.object).max().map_or(0, |m| m + 1);
+        let mut next = polygons
+            .iter()
+            .filter_map(|p| p.object)
+            .max()
+            .map_or(0, |m| m + 1);
         let mut component_id: HashMap<usize, u32> = HashMap::new();
         (0..n)
             .map(|i| match polygons[i].object {
@@ -192,7 +201,10 @@ mod tests {
         assert_eq!(topo.edge_count(), 11);
         let shared = topo.polygon_edges(0)[1];
         assert_eq!(topo.edge_polygons(shared), &[0, 1]);
-        assert_eq!(polys[1].vertices[0], polys[0].vertices[1], "welded vertices are bitwise equal");
+        assert_eq!(
+            polys[1].vertices[0], polys[0].vertices[1],
+            "welded vertices are bitwise equal"
+        );
         assert_eq!(topo.object(0), topo.object(1));
         assert_ne!(topo.object(0), topo.object(2));
         assert_eq!(topo.object_count(), 2);

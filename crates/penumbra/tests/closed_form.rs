@@ -19,11 +19,21 @@ fn square_light(h: f64) -> Light {
 }
 
 fn quad(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Polygon {
-    Polygon::new(vec![DVec3::new(x0, y0, z), DVec3::new(x1, y0, z), DVec3::new(x1, y1, z), DVec3::new(x0, y1, z)])
+    Polygon::new(vec![
+        DVec3::new(x0, y0, z),
+        DVec3::new(x1, y0, z),
+        DVec3::new(x1, y1, z),
+        DVec3::new(x0, y1, z),
+    ])
 }
 
 fn scene(polygons: Vec<Polygon>, light: Light) -> Scene {
-    let desc = SceneDescription { name: "test".into(), polygons, light, views: vec![] };
+    let desc = SceneDescription {
+        name: "test".into(),
+        polygons,
+        light,
+        views: vec![],
+    };
     Scene::build(desc, "test").unwrap()
 }
 
@@ -63,8 +73,14 @@ fn quadrature(p: DVec3, n: DVec3, x0: f64, x1: f64, y0: f64, y1: f64, h: f64) ->
     let mut sum = 0.0;
     for cx in 0..cells {
         for cy in 0..cells {
-            let (ax, bx) = (x0 + (x1 - x0) * cx as f64 / cells as f64, x0 + (x1 - x0) * (cx + 1) as f64 / cells as f64);
-            let (ay, by) = (y0 + (y1 - y0) * cy as f64 / cells as f64, y0 + (y1 - y0) * (cy + 1) as f64 / cells as f64);
+            let (ax, bx) = (
+                x0 + (x1 - x0) * cx as f64 / cells as f64,
+                x0 + (x1 - x0) * (cx + 1) as f64 / cells as f64,
+            );
+            let (ay, by) = (
+                y0 + (y1 - y0) * cy as f64 / cells as f64,
+                y0 + (y1 - y0) * (cy + 1) as f64 / cells as f64,
+            );
             for i in 0..m {
                 for j in 0..m {
                     let x = 0.5 * (ax + bx) + 0.5 * (bx - ax) * nodes[i];
@@ -73,7 +89,8 @@ fn quadrature(p: DVec3, n: DVec3, x0: f64, x1: f64, y0: f64, y1: f64, h: f64) ->
                     let r2 = d.length_squared();
                     let cos_p = (n.dot(d) / r2.sqrt()).max(0.0);
                     let cos_l = (d.z / r2.sqrt()).max(0.0);
-                    sum += weights[i] * weights[j] * 0.25 * (bx - ax) * (by - ay) * cos_p * cos_l / r2;
+                    sum +=
+                        weights[i] * weights[j] * 0.25 * (bx - ax) * (by - ay) * cos_p * cos_l / r2;
                 }
             }
         }
@@ -86,11 +103,19 @@ fn unit_square_light_at_height_one() {
     let s = scene(vec![floor()], square_light(1.0));
     let q = Query::on_scene(&s, DVec3::ZERO).unwrap();
     let e = irradiance::at_point(&s, &q);
-    assert!((e.irradiance - 0.7522747).abs() < 1e-6, "E = {}", e.irradiance);
+    assert!(
+        (e.irradiance - 0.7522747).abs() < 1e-6,
+        "E = {}",
+        e.irradiance
+    );
     assert!((e.irradiance / std::f64::consts::PI - 0.2394565).abs() < 1e-6);
     assert_eq!(e.instance.class, FaceClass::Light);
     // By symmetry the gradient vanishes in the plane.
-    assert!(e.gradient.x.abs() < 1e-12 && e.gradient.y.abs() < 1e-12, "{:?}", e.gradient);
+    assert!(
+        e.gradient.x.abs() < 1e-12 && e.gradient.y.abs() < 1e-12,
+        "{:?}",
+        e.gradient
+    );
     // And agrees with the quadrature oracle.
     let oracle = quadrature(DVec3::ZERO, DVec3::Z, -0.5, 0.5, -0.5, 0.5, 1.0);
     assert!((oracle - 0.7522747).abs() < 1e-7, "oracle {oracle}");
@@ -99,10 +124,17 @@ fn unit_square_light_at_height_one() {
 #[test]
 fn off_centre_points_match_quadrature() {
     let s = scene(vec![floor()], square_light(1.0));
-    for p in [DVec3::new(0.3, -0.2, 0.0), DVec3::new(1.7, 0.9, 0.0), DVec3::new(-3.0, 2.0, 0.0)] {
+    for p in [
+        DVec3::new(0.3, -0.2, 0.0),
+        DVec3::new(1.7, 0.9, 0.0),
+        DVec3::new(-3.0, 2.0, 0.0),
+    ] {
         let e = irradiance::value_at_point(&s, &Query::on_scene(&s, p).unwrap());
         let oracle = quadrature(p, DVec3::Z, -0.5, 0.5, -0.5, 0.5, 1.0);
-        assert!((e - oracle).abs() < 1e-9 * oracle.max(1e-3), "at {p}: {e} vs {oracle}");
+        assert!(
+            (e - oracle).abs() < 1e-9 * oracle.max(1e-3),
+            "at {p}: {e} vs {oracle}"
+        );
     }
 }
 
@@ -115,12 +147,23 @@ fn symmetric_half_occluder_gives_exactly_half() {
     let q = Query::on_scene(&s, DVec3::ZERO).unwrap();
     let e = irradiance::at_point(&s, &q);
     let full = 0.7522747;
-    assert!((e.irradiance - 0.5 * full).abs() < 1e-6, "E = {}", e.irradiance);
+    assert!(
+        (e.irradiance - 0.5 * full).abs() < 1e-6,
+        "E = {}",
+        e.irradiance
+    );
     assert_eq!(e.instance.class, FaceClass::Penumbra);
     let labels = &e.instance.loops[0].labels;
     assert_eq!(e.instance.loops.len(), 1);
-    assert_eq!(labels.len(), 4, "two source vertices and two SE crossings: {labels:?}");
-    assert_eq!(labels.iter().filter(|l| matches!(l, Label::SE(..))).count(), 2);
+    assert_eq!(
+        labels.len(),
+        4,
+        "two source vertices and two SE crossings: {labels:?}"
+    );
+    assert_eq!(
+        labels.iter().filter(|l| matches!(l, Label::SE(..))).count(),
+        2
+    );
     // Moving towards the lit side increases irradiance.
     assert!(e.gradient.x < 0.0);
 }
@@ -137,7 +180,10 @@ fn receiver_tilted_away_sees_part_of_the_light() {
         let oracle = quadrature(DVec3::ZERO, n, -0.5, 0.5, -0.5, 0.5, 1.0);
         // Clamping makes the integrand non-smooth, so the oracle is less accurate there.
         let tol = if angle_deg > 45.0 { 2e-4 } else { 1e-9 };
-        assert!((e - oracle).abs() < tol * oracle.max(1e-3), "{angle_deg} deg: {e} vs {oracle}");
+        assert!(
+            (e - oracle).abs() < tol * oracle.max(1e-3),
+            "{angle_deg} deg: {e} vs {oracle}"
+        );
     }
     // Tilted 90 degrees: the horizon halves the light; exactly the x > 0 half remains.
     let q = Query::new(DVec3::ZERO, DVec3::X, None).unwrap();
@@ -180,5 +226,10 @@ fn full_occluder_gives_umbra_and_hole_subtracts() {
     // The hole is the square [-0.2, 0.2]^2 on the light: light minus hole.
     let outer = quadrature(DVec3::ZERO, DVec3::Z, -0.5, 0.5, -0.5, 0.5, 1.0);
     let hole = quadrature(DVec3::ZERO, DVec3::Z, -0.2, 0.2, -0.2, 0.2, 1.0);
-    assert!((e.irradiance - (outer - hole)).abs() < 1e-9, "{} vs {}", e.irradiance, outer - hole);
+    assert!(
+        (e.irradiance - (outer - hole)).abs() < 1e-9,
+        "{} vs {}",
+        e.irradiance,
+        outer - hole
+    );
 }

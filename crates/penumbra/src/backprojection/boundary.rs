@@ -109,31 +109,52 @@ impl SourceEdges {
     }
     #[inline]
     fn inside(&self, x: DVec2) -> bool {
-        self.origin.iter().zip(&self.inward).all(|(o, n)| (x - *o).dot(*n) >= 0.0)
+        self.origin
+            .iter()
+            .zip(&self.inward)
+            .all(|(o, n)| (x - *o).dot(*n) >= 0.0)
     }
     /// Whether the segment lies entirely (beyond `margin`) outside one edge line.
     fn segment_outside(&self, a: DVec2, b: DVec2, margin: f64) -> bool {
-        self.origin.iter().zip(&self.inward).any(|(o, n)| (a - *o).dot(*n) < -margin && (b - *o).dot(*n) < -margin)
+        self.origin
+            .iter()
+            .zip(&self.inward)
+            .any(|(o, n)| (a - *o).dot(*n) < -margin && (b - *o).dot(*n) < -margin)
     }
 }
 
 /// The loops bounding the visible part of `source` given the projected occluders.
-pub(super) fn visible_loops(scene: &Scene, source: &EffectiveSource, occluders: &[ProjectedOccluder]) -> Extracted {
+pub(super) fn visible_loops(
+    scene: &Scene,
+    source: &EffectiveSource,
+    occluders: &[ProjectedOccluder],
+) -> Extracted {
     let lo = source.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = source.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let hi = source
+        .local
+        .iter()
+        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     let diameter = (hi - lo).length();
     let merge = NODE_MERGE * diameter;
     let offset = SIDE_OFFSET * diameter;
     let edges = SourceEdges::new(&source.local);
 
-    let mut nodes = Nodes { pos: Vec::new(), parent: Vec::new(), keyed: Vec::new() };
+    let mut nodes = Nodes {
+        pos: Vec::new(),
+        parent: Vec::new(),
+        keyed: Vec::new(),
+    };
     let mut segments = carrier_segments(source, occluders, &edges, merge, &mut nodes);
     split_segments(&mut segments, &mut nodes, merge);
 
     let covered = |x: DVec2| {
         !edges.inside(x)
             || occluders.iter().any(|o| {
-                x.x >= o.lo.x && x.x <= o.hi.x && x.y >= o.lo.y && x.y <= o.hi.y && winding_number(&o.points, x) != 0
+                x.x >= o.lo.x
+                    && x.x <= o.hi.x
+                    && x.y >= o.lo.y
+                    && x.y <= o.hi.y
+                    && winding_number(&o.points, x) != 0
             })
     };
     let mut pieces = Vec::new();
@@ -161,7 +182,11 @@ pub(super) fn visible_loops(scene: &Scene, source: &EffectiveSource, occluders: 
             let (cl, cr) = (covered(mid + left), covered(mid - left));
             if cl != cr {
                 let (from, to) = if cr { (n0, n1) } else { (n1, n0) };
-                pieces.push(Piece { from, to, carrier: seg.carrier });
+                pieces.push(Piece {
+                    from,
+                    to,
+                    carrier: seg.carrier,
+                });
             }
         }
     }
@@ -178,7 +203,9 @@ fn carrier_segments(
     nodes: &mut Nodes,
 ) -> Vec<Segment> {
     let n = source.local.len();
-    let src: Vec<u32> = (0..n).map(|i| nodes.keyed(NodeKey::Source(i as u32), source.local[i])).collect();
+    let src: Vec<u32> = (0..n)
+        .map(|i| nodes.keyed(NodeKey::Source(i as u32), source.local[i]))
+        .collect();
     let mut segments: Vec<Segment> = (0..n)
         .map(|j| Segment {
             a: source.local[j],
@@ -191,7 +218,9 @@ fn carrier_segments(
         .collect();
     for occ in occluders {
         let m = occ.points.len();
-        let ids: Vec<u32> = (0..m).map(|k| nodes.keyed(NodeKey::End(occ.keys[k]), occ.points[k])).collect();
+        let ids: Vec<u32> = (0..m)
+            .map(|k| nodes.keyed(NodeKey::End(occ.keys[k]), occ.points[k]))
+            .collect();
         for k in 0..m {
             let carrier = occ.carriers[k];
             if carrier == Carrier::Clip {
@@ -202,11 +231,18 @@ fn carrier_segments(
             if na == nb || a == b || edges.segment_outside(a, b, margin) {
                 continue;
             }
-            let duplicate = segments
-                .iter()
-                .any(|s| s.carrier == carrier && ((s.na == na && s.nb == nb) || (s.na == nb && s.nb == na)));
+            let duplicate = segments.iter().any(|s| {
+                s.carrier == carrier && ((s.na == na && s.nb == nb) || (s.na == nb && s.nb == na))
+            });
             if !duplicate {
-                segments.push(Segment { a, b, na, nb, carrier, splits: Vec::new() });
+                segments.push(Segment {
+                    a,
+                    b,
+                    na,
+                    nb,
+                    carrier,
+                    splits: Vec::new(),
+                });
             }
         }
     }
@@ -235,9 +271,12 @@ fn split_segments(segments: &mut [Segment], nodes: &mut Nodes, merge: f64) {
             let mut touched = false;
             let mut splits_i = Vec::new();
             let mut splits_j = Vec::new();
-            for (p, np, other, on_i) in
-                [(sj.a, sj.na, si, true), (sj.b, sj.nb, si, true), (si.a, si.na, sj, false), (si.b, si.nb, sj, false)]
-            {
+            for (p, np, other, on_i) in [
+                (sj.a, sj.na, si, true),
+                (sj.b, sj.nb, si, true),
+                (si.a, si.na, sj, false),
+                (si.b, si.nb, sj, false),
+            ] {
                 if np == other.na || np == other.nb {
                     touched = true;
                     continue;
@@ -245,7 +284,11 @@ fn split_segments(segments: &mut [Segment], nodes: &mut Nodes, merge: f64) {
                 let (t, d) = project_on_segment(p, other.a, other.b);
                 if d <= merge {
                     touched = true;
-                    if on_i { splits_i.push((t, np)) } else { splits_j.push((t, np)) }
+                    if on_i {
+                        splits_i.push((t, np))
+                    } else {
+                        splits_j.push((t, np))
+                    }
                 }
             }
             let (ai, bi, aj, bj) = (si.a, si.b, sj.a, sj.b);
@@ -270,12 +313,21 @@ fn split_segments(segments: &mut [Segment], nodes: &mut Nodes, merge: f64) {
 }
 
 /// Chain boundary pieces into loops and label their vertices.
-fn chain_loops(scene: &Scene, source: &EffectiveSource, pieces: Vec<Piece>, nodes: &mut Nodes) -> Extracted {
+fn chain_loops(
+    scene: &Scene,
+    source: &EffectiveSource,
+    pieces: Vec<Piece>,
+    nodes: &mut Nodes,
+) -> Extracted {
     let mut pieces: Vec<Piece> = pieces
         .into_iter()
         .filter_map(|p| {
             let (from, to) = (nodes.find(p.from), nodes.find(p.to));
-            (from != to).then_some(Piece { from, to, carrier: p.carrier })
+            (from != to).then_some(Piece {
+                from,
+                to,
+                carrier: p.carrier,
+            })
         })
         .collect();
     // Coincident pieces of collinear carriers: keep one (source edges first).
@@ -298,10 +350,15 @@ fn chain_loops(scene: &Scene, source: &EffectiveSource, pieces: Vec<Piece>, node
         let mut cur = start;
         let closed = loop {
             let back = -dir(&pieces[cur]);
-            let candidates = out[pieces[cur].to as usize].iter().copied().filter(|&c| !used[c] || c == start);
+            let candidates = out[pieces[cur].to as usize]
+                .iter()
+                .copied()
+                .filter(|&c| !used[c] || c == start);
             // The next boundary piece with the visible side on the left is the
             // first one clockwise from the way back.
-            let next = candidates.min_by(|&a, &b| clockwise(back, dir(&pieces[a])).total_cmp(&clockwise(back, dir(&pieces[b]))));
+            let next = candidates.min_by(|&a, &b| {
+                clockwise(back, dir(&pieces[a])).total_cmp(&clockwise(back, dir(&pieces[b])))
+            });
             match next {
                 None => break false,
                 Some(c) if c == start => break true,
@@ -316,7 +373,11 @@ fn chain_loops(scene: &Scene, source: &EffectiveSource, pieces: Vec<Piece>, node
             degenerate = true;
             continue;
         }
-        let labels = label_loop(scene, source, &chain.iter().map(|&k| pieces[k].carrier).collect::<Vec<_>>());
+        let labels = label_loop(
+            scene,
+            source,
+            &chain.iter().map(|&k| pieces[k].carrier).collect::<Vec<_>>(),
+        );
         if labels.len() >= 3 {
             loops.push(canonical_rotation(labels));
         } else {
@@ -396,7 +457,13 @@ fn canonical_rotation(labels: Vec<Label>) -> Vec<Label> {
     let least = *labels.iter().min().expect("non-empty loop");
     (0..n)
         .filter(|&s| labels[s] == least)
-        .map(|s| labels[s..].iter().chain(&labels[..s]).copied().collect::<Vec<_>>())
+        .map(|s| {
+            labels[s..]
+                .iter()
+                .chain(&labels[..s])
+                .copied()
+                .collect::<Vec<_>>()
+        })
         .min()
         .expect("the least label occurs")
 }

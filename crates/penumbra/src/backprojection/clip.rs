@@ -79,38 +79,66 @@ fn pyramid(scene: &Scene, q: &Query, source: &EffectiveSource) -> Vec<ClipPlane>
     let light = scene.light();
     let n = source.vertices.len();
     let centre = source.vertices.iter().copied().sum::<DVec3>() / n as f64;
-    let enlarged: Vec<DVec3> = source.vertices.iter().map(|&w| centre + (w - centre) * PYRAMID_ENLARGEMENT).collect();
+    let enlarged: Vec<DVec3> = source
+        .vertices
+        .iter()
+        .map(|&w| centre + (w - centre) * PYRAMID_ENLARGEMENT)
+        .collect();
     let mut planes = Vec::with_capacity(n + 1);
     for j in 0..n {
-        let mut normal = (enlarged[j] - q.point).cross(enlarged[(j + 1) % n] - q.point).normalize_or_zero();
+        let mut normal = (enlarged[j] - q.point)
+            .cross(enlarged[(j + 1) % n] - q.point)
+            .normalize_or_zero();
         if normal.dot(centre - q.point) < 0.0 {
             normal = -normal;
         }
-        planes.push(ClipPlane { normal, offset: normal.dot(q.point), carrier: Carrier::Clip });
+        planes.push(ClipPlane {
+            normal,
+            offset: normal.dot(q.point),
+            carrier: Carrier::Clip,
+        });
     }
-    planes.push(ClipPlane { normal: light.plane.normal, offset: light.plane.offset, carrier: Carrier::Clip });
+    planes.push(ClipPlane {
+        normal: light.plane.normal,
+        offset: light.plane.offset,
+        carrier: Carrier::Clip,
+    });
     planes
 }
 
 /// Every polygon that may hide part of the source from the query point,
 /// clipped to the pyramid and projected onto the source plane.
-pub(super) fn occluders_in_pyramid(scene: &Scene, q: &Query, source: &EffectiveSource) -> Vec<ProjectedOccluder> {
+pub(super) fn occluders_in_pyramid(
+    scene: &Scene,
+    q: &Query,
+    source: &EffectiveSource,
+) -> Vec<ProjectedOccluder> {
     let planes = pyramid(scene, q, source);
     let slack = scene.tolerance().weld;
     let in_receiver_plane = scene.tolerance().planarity;
     let mut out = Vec::new();
     scene.bvh().for_each_candidate(
-        |b| !planes.iter().any(|pl| b.below_plane(pl.normal, pl.offset, slack)),
+        |b| {
+            !planes
+                .iter()
+                .any(|pl| b.below_plane(pl.normal, pl.offset, slack))
+        },
         |id| {
             if Some(id) == q.receiver {
                 return;
             }
             let g = scene.geometry(id as usize);
-            if planes.iter().any(|pl| g.bounds.below_plane(pl.normal, pl.offset, slack)) {
+            if planes
+                .iter()
+                .any(|pl| g.bounds.below_plane(pl.normal, pl.offset, slack))
+            {
                 return;
             }
             let verts = &scene.polygons()[id as usize].vertices;
-            if verts.iter().all(|&v| (v - q.point).dot(q.normal).abs() <= in_receiver_plane) {
+            if verts
+                .iter()
+                .all(|&v| (v - q.point).dot(q.normal).abs() <= in_receiver_plane)
+            {
                 return; // lies in the receiver's plane: only touches the horizon
             }
             if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
@@ -134,7 +162,11 @@ fn clip_and_project(
     let mut poly: Vec<ClipVertex> = vids
         .iter()
         .zip(eids)
-        .map(|(&v, &e)| ClipVertex { pos: topo.vertex(v), key: EndKey::Vertex(v), next: Carrier::Edge(e) })
+        .map(|(&v, &e)| ClipVertex {
+            pos: topo.vertex(v),
+            key: EndKey::Vertex(v),
+            next: Carrier::Edge(e),
+        })
         .collect();
     let last = planes.len() - 1;
     for (k, plane) in planes.iter().enumerate() {
@@ -171,7 +203,13 @@ fn clip_and_project(
     }
     let lo = points.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = points.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-    Some(ProjectedOccluder { points, carriers, keys, lo, hi })
+    Some(ProjectedOccluder {
+        points,
+        carriers,
+        keys,
+        lo,
+        hi,
+    })
 }
 
 /// Sutherland-Hodgman against one half-space `distance >= 0`, tracking the
@@ -198,11 +236,19 @@ fn clip_by_plane(poly: &[ClipVertex], plane: &ClipPlane, source_plane: bool) -> 
             } else {
                 out.push(*cur);
                 let pos = crossing(cur.pos, dc, nxt.pos, dn);
-                out.push(ClipVertex { pos, key, next: plane.carrier });
+                out.push(ClipVertex {
+                    pos,
+                    key,
+                    next: plane.carrier,
+                });
             }
         } else if dn >= 0.0 {
             let pos = crossing(cur.pos, dc, nxt.pos, dn);
-            out.push(ClipVertex { pos, key, next: cur.next });
+            out.push(ClipVertex {
+                pos,
+                key,
+                next: cur.next,
+            });
         }
     }
     out
@@ -213,6 +259,10 @@ fn clip_by_plane(poly: &[ClipVertex], plane: &ClipPlane, source_plane: bool) -> 
 /// the same point from both.
 #[inline]
 fn crossing(a: DVec3, da: f64, b: DVec3, db: f64) -> DVec3 {
-    let (a, da, b, db) = if (a.x, a.y, a.z) <= (b.x, b.y, b.z) { (a, da, b, db) } else { (b, db, a, da) };
+    let (a, da, b, db) = if (a.x, a.y, a.z) <= (b.x, b.y, b.z) {
+        (a, da, b, db)
+    } else {
+        (b, db, a, da)
+    };
     a + (b - a) * (da / (da - db))
 }

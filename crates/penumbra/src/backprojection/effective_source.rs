@@ -62,12 +62,20 @@ impl EffectiveSource {
         if !(area > 0.0) {
             return None;
         }
-        Some(EffectiveSource { vertices, kinds, local, area, height })
+        Some(EffectiveSource {
+            vertices,
+            kinds,
+            local,
+            area,
+            height,
+        })
     }
 
     /// Whether the whole light is above the receiver's horizon.
     pub fn is_whole_light(&self) -> bool {
-        self.kinds.iter().all(|k| matches!(k, SourceVertex::Light(_)))
+        self.kinds
+            .iter()
+            .all(|k| matches!(k, SourceVertex::Light(_)))
     }
 }
 

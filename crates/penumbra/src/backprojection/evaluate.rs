@@ -14,7 +14,12 @@ use crate::scene::Scene;
 
 /// The effective source's vertices as functions of the receiver point: light
 /// vertices are constant, horizon vertices move with the receiver's plane.
-pub fn source_vertices<T: Real>(scene: &Scene, source: &EffectiveSource, p: &V3<T>, normal: DVec3) -> Vec<V3<T>> {
+pub fn source_vertices<T: Real>(
+    scene: &Scene,
+    source: &EffectiveSource,
+    p: &V3<T>,
+    normal: DVec3,
+) -> Vec<V3<T>> {
     let light = &scene.light().vertices;
     let n = light.len();
     source
@@ -76,7 +81,11 @@ pub fn direction<T: Real>(scene: &Scene, src: &[V3<T>], p: &V3<T>, label: &Label
             let d = edge_plane_normal(scene, e1, p).cross(&edge_plane_normal(scene, e2, p));
             // Towards the light's plane, which faces the receiver point.
             if d.dot_c(ns).value() > 0.0 {
-                V3 { x: -d.x, y: -d.y, z: -d.z }
+                V3 {
+                    x: -d.x,
+                    y: -d.y,
+                    z: -d.z,
+                }
             } else {
                 d
             }
@@ -98,14 +107,27 @@ pub fn direction<T: Real>(scene: &Scene, src: &[V3<T>], p: &V3<T>, label: &Label
             let plane = scene.geometry(f as usize).plane;
             let ne = edge_plane_normal(scene, e, p);
             let ce = ne.dot(p);
-            three_planes([V3::constant(ns), V3::constant(plane.normal), ne], [T::constant(cs), T::constant(plane.offset), ce])
-                - *p
+            three_planes(
+                [V3::constant(ns), V3::constant(plane.normal), ne],
+                [T::constant(cs), T::constant(plane.offset), ce],
+            ) - *p
         }
         Label::FF(f, g) => {
-            let (pf, pg) = (scene.geometry(f as usize).plane, scene.geometry(g as usize).plane);
+            let (pf, pg) = (
+                scene.geometry(f as usize).plane,
+                scene.geometry(g as usize).plane,
+            );
             let x = three_planes(
-                [V3::constant(ns), V3::constant(pf.normal), V3::constant(pg.normal)],
-                [T::constant(cs), T::constant(pf.offset), T::constant(pg.offset)],
+                [
+                    V3::constant(ns),
+                    V3::constant(pf.normal),
+                    V3::constant(pg.normal),
+                ],
+                [
+                    T::constant(cs),
+                    T::constant(pf.offset),
+                    T::constant(pg.offset),
+                ],
             );
             x - *p
         }

@@ -30,7 +30,7 @@ mod query;
 
 pub use effective_source::{EffectiveSource, SourceVertex};
 pub use label::Label;
-pub use query::{Query, QueryError};
+pub use query::{containing_polygon, Query, QueryError};
 
 use glam::DVec3;
 use serde::Serialize;
@@ -114,10 +114,18 @@ impl Instance {
             return Some(BackprojectionType::Disconnected);
         }
         let convex = self.loops.len() == 1 && {
-            let pts: Vec<_> = self.loops[0].positions.iter().map(|&p| frame.to_local(p)).collect();
+            let pts: Vec<_> = self.loops[0]
+                .positions
+                .iter()
+                .map(|&p| frame.to_local(p))
+                .collect();
             crate::geometry::polygon2d::is_convex(&pts)
         };
-        Some(if convex { BackprojectionType::SimpleConvex } else { BackprojectionType::SimpleConcave })
+        Some(if convex {
+            BackprojectionType::SimpleConvex
+        } else {
+            BackprojectionType::SimpleConcave
+        })
     }
 }
 
@@ -128,7 +136,11 @@ impl Instance {
 /// are skipped (they cannot hide anything above it).
 pub fn from_point(scene: &Scene, query: &Query) -> Instance {
     let Some(source) = EffectiveSource::new(scene.light(), query) else {
-        return Instance { loops: Vec::new(), class: FaceClass::Umbra, degenerate: false };
+        return Instance {
+            loops: Vec::new(),
+            class: FaceClass::Umbra,
+            degenerate: false,
+        };
     };
     let occluders = clip::occluders_in_pyramid(scene, query, &source);
     let extracted = boundary::visible_loops(scene, &source, &occluders);
@@ -136,7 +148,10 @@ pub fn from_point(scene: &Scene, query: &Query) -> Instance {
         .loops
         .into_iter()
         .map(|labels| {
-            let positions = labels.iter().map(|l| evaluate::position(scene, &source, query.point, l)).collect();
+            let positions = labels
+                .iter()
+                .map(|l| evaluate::position(scene, &source, query.point, l))
+                .collect();
             Loop { labels, positions }
         })
         .collect::<Vec<_>>();
@@ -150,5 +165,9 @@ pub fn from_point(scene: &Scene, query: &Query) -> Instance {
     } else {
         FaceClass::Penumbra
     };
-    Instance { loops, class, degenerate: extracted.degenerate }
+    Instance {
+        loops,
+        class,
+        degenerate: extracted.degenerate,
+    }
 }

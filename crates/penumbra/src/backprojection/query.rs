@@ -41,29 +41,54 @@ pub enum QueryError {
 
 impl Query {
     /// A query with an explicit normal (normalised here); `receiver` is optional.
-    pub fn new(point: DVec3, normal: DVec3, receiver: Option<PolygonId>) -> Result<Query, QueryError> {
+    pub fn new(
+        point: DVec3,
+        normal: DVec3,
+        receiver: Option<PolygonId>,
+    ) -> Result<Query, QueryError> {
         if !point.is_finite() {
-            return Err(QueryError::Invalid(format!("point {point} has a NaN or infinite coordinate")));
+            return Err(QueryError::Invalid(format!(
+                "point {point} has a NaN or infinite coordinate"
+            )));
         }
         if !normal.is_finite() || normal.length_squared() == 0.0 {
-            return Err(QueryError::Invalid(format!("normal {normal} is zero, NaN or infinite")));
+            return Err(QueryError::Invalid(format!(
+                "normal {normal} is zero, NaN or infinite"
+            )));
         }
-        Ok(Query { point, normal: normal.normalize(), receiver })
+        Ok(Query {
+            point,
+            normal: normal.normalize(),
+            receiver,
+        })
     }
 
     /// A query at a point on a scene polygon, with that polygon's normal turned
     /// towards the light's side (receivers are two-sided).
     pub fn on_scene(scene: &Scene, point: DVec3) -> Result<Query, QueryError> {
         if !point.is_finite() {
-            return Err(QueryError::Invalid(format!("point {point} has a NaN or infinite coordinate")));
+            return Err(QueryError::Invalid(format!(
+                "point {point} has a NaN or infinite coordinate"
+            )));
         }
         match containing_polygon(scene, point) {
             Some(id) => Ok(Self::on_polygon(scene, id, point)),
             None => {
                 let hint = nearest_polygon(scene, point)
-                    .map(|(id, d)| format!(" (nearest: {} at distance {d:.3e})", scene.polygon_label(id as usize)))
+                    .map(|(id, d)| {
+                        format!(
+                            " (nearest: {} at distance {d:.3e})",
+                            scene.polygon_label(id as usize)
+                        )
+                    })
                     .unwrap_or_default();
-                Err(QueryError::NotOnSurface { x: point.x, y: point.y, z: point.z, scene: scene.name().into(), hint })
+                Err(QueryError::NotOnSurface {
+                    x: point.x,
+                    y: point.y,
+                    z: point.z,
+                    scene: scene.name().into(),
+                    hint,
+                })
             }
         }
     }
@@ -72,7 +97,11 @@ impl Query {
     pub fn on_polygon(scene: &Scene, id: PolygonId, point: DVec3) -> Query {
         let n = scene.geometry(id as usize).plane.normal;
         let towards_light = (scene.light().centroid - point).dot(n) >= 0.0;
-        Query { point, normal: if towards_light { n } else { -n }, receiver: Some(id) }
+        Query {
+            point,
+            normal: if towards_light { n } else { -n },
+            receiver: Some(id),
+        }
     }
 }
 
@@ -90,7 +119,9 @@ pub fn containing_polygon(scene: &Scene, p: DVec3) -> Option<PolygonId> {
                 return;
             }
             let local = g.frame.to_local(p);
-            if polygon2d::winding_number(&g.local, local) != 0 || distance_to_boundary(&g.local, local) <= tol {
+            if polygon2d::winding_number(&g.local, local) != 0
+                || distance_to_boundary(&g.local, local) <= tol
+            {
                 best = Some((d, id));
             }
         },

@@ -13,7 +13,10 @@ impl Plane {
     /// The plane through `point` with the given (not necessarily unit, non-zero) normal.
     pub fn from_point_normal(point: DVec3, normal: DVec3) -> Self {
         let normal = normal.normalize();
-        Plane { normal, offset: normal.dot(point) }
+        Plane {
+            normal,
+            offset: normal.dot(point),
+        }
     }
 
     /// Signed distance of `p` from the plane (positive on the side the normal points to).
@@ -24,7 +27,10 @@ impl Plane {
 
     /// The same plane with the opposite orientation.
     pub fn flipped(&self) -> Self {
-        Plane { normal: -self.normal, offset: -self.offset }
+        Plane {
+            normal: -self.normal,
+            offset: -self.offset,
+        }
     }
 }
 
@@ -55,7 +61,12 @@ impl Frame {
         }
         let u = u.normalize();
         let v = normal.cross(u);
-        Frame { origin, u, v, normal }
+        Frame {
+            origin,
+            u,
+            v,
+            normal,
+        }
     }
 
     /// Coordinates of `p` (projected orthogonally on the plane).

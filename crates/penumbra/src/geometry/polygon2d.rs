@@ -134,7 +134,12 @@ mod tests {
     use super::*;
 
     fn square() -> Vec<DVec2> {
-        vec![DVec2::new(0.0, 0.0), DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0), DVec2::new(0.0, 1.0)]
+        vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ]
     }
 
     #[test]
@@ -161,7 +166,12 @@ mod tests {
         ];
         assert!(!is_convex(&l_shape));
         assert!(is_simple(&l_shape));
-        let bowtie = vec![DVec2::new(0.0, 0.0), DVec2::new(1.0, 1.0), DVec2::new(1.0, 0.0), DVec2::new(0.0, 1.0)];
+        let bowtie = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 1.0),
+        ];
         assert!(!is_simple(&bowtie));
         assert!(!is_convex(&bowtie));
         let pentagram: Vec<DVec2> = (0..5)

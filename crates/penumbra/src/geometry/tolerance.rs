@@ -37,7 +37,11 @@ pub struct Tolerance {
 impl Tolerance {
     /// The policy for a scene of the given diameter (a non-positive diameter is taken as 1).
     pub fn for_diameter(diameter: f64) -> Self {
-        let d = if diameter.is_finite() && diameter > 0.0 { diameter } else { 1.0 };
+        let d = if diameter.is_finite() && diameter > 0.0 {
+            diameter
+        } else {
+            1.0
+        };
         Tolerance {
             diameter: d,
             weld: 1e-9 * d,

@@ -90,7 +90,12 @@ pub fn from_structure<T: Real>(
     let src = evaluate::source_vertices(scene, source, p, normal);
     let loops: Vec<Vec<V3<T>>> = structure
         .iter()
-        .map(|labels| labels.iter().map(|l| evaluate::direction(scene, &src, p, l)).collect())
+        .map(|labels| {
+            labels
+                .iter()
+                .map(|l| evaluate::direction(scene, &src, p, l))
+                .collect()
+        })
         .collect();
     lambert(&loops, normal, scene.light().radiance)
 }
@@ -107,24 +112,48 @@ pub fn from_structure<T: Real>(
 pub fn at_point(scene: &Scene, q: &Query) -> PointIrradiance {
     let instance = from_point(scene, q);
     let Some(source) = EffectiveSource::new(scene.light(), q) else {
-        return PointIrradiance { irradiance: 0.0, gradient: DVec3::ZERO, instance };
+        return PointIrradiance {
+            irradiance: 0.0,
+            gradient: DVec3::ZERO,
+            instance,
+        };
     };
-    let e = from_structure(scene, &source, &instance.structure(), &point_variable(q.point), q.normal);
-    PointIrradiance { irradiance: e.v, gradient: e.d, instance }
+    let e = from_structure(
+        scene,
+        &source,
+        &instance.structure(),
+        &point_variable(q.point),
+        q.normal,
+    );
+    PointIrradiance {
+        irradiance: e.v,
+        gradient: e.d,
+        instance,
+    }
 }
 
 /// Exact irradiance at a point, without the gradient (the fast path for images).
 pub fn value_at_point(scene: &Scene, q: &Query) -> f64 {
-    let Some(source) = EffectiveSource::new(scene.light(), q) else { return 0.0 };
+    let Some(source) = EffectiveSource::new(scene.light(), q) else {
+        return 0.0;
+    };
     let instance = from_point(scene, q);
-    from_structure(scene, &source, &instance.structure(), &V3::constant(q.point), q.normal)
+    from_structure(
+        scene,
+        &source,
+        &instance.structure(),
+        &V3::constant(q.point),
+        q.normal,
+    )
 }
 
 /// Irradiance at a point if nothing occluded the light (the effective source
 /// only: the part of the light above the receiver's horizon).
 pub fn unoccluded(scene: &Scene, q: &Query) -> f64 {
     match EffectiveSource::new(scene.light(), q) {
-        Some(source) => lambert_polygon(q.point, q.normal, &source.vertices, scene.light().radiance),
+        Some(source) => {
+            lambert_polygon(q.point, q.normal, &source.vertices, scene.light().radiance)
+        }
         None => 0.0,
     }
 }

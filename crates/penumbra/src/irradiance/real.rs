@@ -83,21 +83,30 @@ impl Add for Dual3 {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        Dual3 { v: self.v + o.v, d: self.d + o.d }
+        Dual3 {
+            v: self.v + o.v,
+            d: self.d + o.d,
+        }
     }
 }
 impl Sub for Dual3 {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        Dual3 { v: self.v - o.v, d: self.d - o.d }
+        Dual3 {
+            v: self.v - o.v,
+            d: self.d - o.d,
+        }
     }
 }
 impl Mul for Dual3 {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
-        Dual3 { v: self.v * o.v, d: self.d * o.v + o.d * self.v }
+        Dual3 {
+            v: self.v * o.v,
+            d: self.d * o.v + o.d * self.v,
+        }
     }
 }
 impl Div for Dual3 {
@@ -105,35 +114,50 @@ impl Div for Dual3 {
     #[inline]
     fn div(self, o: Self) -> Self {
         let inv = 1.0 / o.v;
-        Dual3 { v: self.v * inv, d: (self.d - o.d * (self.v * inv)) * inv }
+        Dual3 {
+            v: self.v * inv,
+            d: (self.d - o.d * (self.v * inv)) * inv,
+        }
     }
 }
 impl Neg for Dual3 {
     type Output = Self;
     #[inline]
     fn neg(self) -> Self {
-        Dual3 { v: -self.v, d: -self.d }
+        Dual3 {
+            v: -self.v,
+            d: -self.d,
+        }
     }
 }
 impl Add<f64> for Dual3 {
     type Output = Self;
     #[inline]
     fn add(self, o: f64) -> Self {
-        Dual3 { v: self.v + o, d: self.d }
+        Dual3 {
+            v: self.v + o,
+            d: self.d,
+        }
     }
 }
 impl Mul<f64> for Dual3 {
     type Output = Self;
     #[inline]
     fn mul(self, o: f64) -> Self {
-        Dual3 { v: self.v * o, d: self.d * o }
+        Dual3 {
+            v: self.v * o,
+            d: self.d * o,
+        }
     }
 }
 
 impl Real for Dual3 {
     #[inline]
     fn constant(x: f64) -> Self {
-        Dual3 { v: x, d: DVec3::ZERO }
+        Dual3 {
+            v: x,
+            d: DVec3::ZERO,
+        }
     }
     #[inline]
     fn value(self) -> f64 {
@@ -143,14 +167,20 @@ impl Real for Dual3 {
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
         let k = if s > 0.0 { 0.5 / s } else { 0.0 };
-        Dual3 { v: s, d: self.d * k }
+        Dual3 {
+            v: s,
+            d: self.d * k,
+        }
     }
     #[inline]
     fn atan2(self, x: Self) -> Self {
         // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
         let r2 = self.v * self.v + x.v * x.v;
         let k = if r2 > 0.0 { 1.0 / r2 } else { 0.0 };
-        Dual3 { v: self.v.atan2(x.v), d: (self.d * x.v - x.d * self.v) * k }
+        Dual3 {
+            v: self.v.atan2(x.v),
+            d: (self.d * x.v - x.d * self.v) * k,
+        }
     }
 }
 
@@ -169,7 +199,11 @@ impl<T: Real> V3<T> {
     /// A constant vector.
     #[inline]
     pub fn constant(v: DVec3) -> Self {
-        V3 { x: T::constant(v.x), y: T::constant(v.y), z: T::constant(v.z) }
+        V3 {
+            x: T::constant(v.x),
+            y: T::constant(v.y),
+            z: T::constant(v.z),
+        }
     }
     /// Values, derivatives dropped.
     #[inline]
@@ -189,7 +223,11 @@ impl<T: Real> V3<T> {
     /// Cross product.
     #[inline]
     pub fn cross(&self, o: &Self) -> Self {
-        V3 { x: self.y * o.z - self.z * o.y, y: self.z * o.x - self.x * o.z, z: self.x * o.y - self.y * o.x }
+        V3 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
     }
     /// Euclidean length.
     #[inline]
@@ -199,7 +237,11 @@ impl<T: Real> V3<T> {
     /// `self * s`.
     #[inline]
     pub fn scale(&self, s: T) -> Self {
-        V3 { x: self.x * s, y: self.y * s, z: self.z * s }
+        V3 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
     }
     /// Unit vector (the zero vector stays zero).
     #[inline]
@@ -218,18 +260,30 @@ impl<T: Real> Add for V3<T> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        V3 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
     }
 }
 impl<T: Real> Sub for V3<T> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        V3 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
     }
 }
 
 /// The receiver point as the differentiation variable.
 pub fn point_variable(p: DVec3) -> V3<Dual3> {
-    V3 { x: Dual3::variable(p.x, 0), y: Dual3::variable(p.y, 1), z: Dual3::variable(p.z, 2) }
+    V3 {
+        x: Dual3::variable(p.x, 0),
+        y: Dual3::variable(p.y, 1),
+        z: Dual3::variable(p.z, 2),
+    }
 }

@@ -42,9 +42,15 @@ pub enum SceneError {
 
 impl SceneError {
     pub(crate) fn invalid(origin: &str, problem: impl Into<String>) -> Self {
-        SceneError::Invalid { origin: origin.to_string(), problem: problem.into() }
+        SceneError::Invalid {
+            origin: origin.to_string(),
+            problem: problem.into(),
+        }
     }
     pub(crate) fn light(origin: &str, problem: impl Into<String>) -> Self {
-        SceneError::Light { origin: origin.to_string(), problem: problem.into() }
+        SceneError::Light {
+            origin: origin.to_string(),
+            problem: problem.into(),
+        }
     }
 }

@@ -81,12 +81,17 @@ pub fn parse(text: &str, file: &str) -> Result<SceneDescription, SceneError> {
         })
         .collect();
     let name = scene.name.unwrap_or_else(|| {
-        std::path::Path::new(file).file_stem().map_or(file.to_string(), |s| s.to_string_lossy().into_owned())
+        std::path::Path::new(file)
+            .file_stem()
+            .map_or(file.to_string(), |s| s.to_string_lossy().into_owned())
     });
     Ok(SceneDescription {
         name,
         polygons,
-        light: Light::new(light.vertices.into_iter().map(glam::DVec3::from).collect(), light.radiance),
+        light: Light::new(
+            light.vertices.into_iter().map(glam::DVec3::from).collect(),
+            light.radiance,
+        ),
         views: scene.views,
     })
 }
@@ -94,7 +99,9 @@ pub fn parse(text: &str, file: &str) -> Result<SceneDescription, SceneError> {
 /// Read and parse a JSON scene file.
 pub fn read(path: &std::path::Path) -> Result<SceneDescription, SceneError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError::Read { file: file.clone(), message: format!("cannot read: {e}") })?;
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
+        file: file.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
     parse(&text, &file)
 }

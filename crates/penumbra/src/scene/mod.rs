@@ -31,9 +31,11 @@ mod error;
 pub mod json;
 pub mod obj;
 mod ray;
+mod sample;
 mod validate;
 
 pub use error::SceneError;
+pub use sample::SurfaceSampler;
 
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
@@ -61,7 +63,12 @@ pub struct Polygon {
 impl Polygon {
     /// A grey (reflectance 0.7) polygon with no name and an automatic object id.
     pub fn new(vertices: Vec<DVec3>) -> Self {
-        Polygon { vertices, name: None, reflectance: [0.7; 3], object: None }
+        Polygon {
+            vertices,
+            name: None,
+            reflectance: [0.7; 3],
+            object: None,
+        }
     }
 
     /// The same polygon with a name.
@@ -197,7 +204,16 @@ impl Scene {
         if views.is_empty() {
             views.push(default_view(&geometry, &light));
         }
-        Ok(Scene { name: desc.name, polygons, geometry, light, topology, bvh, tolerance, views })
+        Ok(Scene {
+            name: desc.name,
+            polygons,
+            geometry,
+            light,
+            topology,
+            bvh,
+            tolerance,
+            views,
+        })
     }
 
     /// Scene name.
@@ -243,7 +259,10 @@ impl Scene {
             let names: Vec<&str> = self.views.iter().map(|v| v.name.as_str()).collect();
             SceneError::invalid(
                 &self.name,
-                format!("no view named '{name}'; this scene has: {}", names.join(", ")),
+                format!(
+                    "no view named '{name}'; this scene has: {}",
+                    names.join(", ")
+                ),
             )
         })
     }
@@ -264,7 +283,13 @@ fn polygon_geometry(polygon: &Polygon) -> PolygonGeometry {
     let plane = Plane::from_point_normal(centroid, newell);
     let frame = Frame::new(centroid, plane.normal, vs[1] - vs[0]);
     let local = vs.iter().map(|&p| frame.to_local(p)).collect();
-    PolygonGeometry { plane, frame, local, area: 0.5 * newell.length(), bounds: Aabb::from_points(vs) }
+    PolygonGeometry {
+        plane,
+        frame,
+        local,
+        area: 0.5 * newell.length(),
+        bounds: Aabb::from_points(vs),
+    }
 }
 
 /// A view from the light's side of the scene looking at the scene's centre.
@@ -281,7 +306,11 @@ fn default_view(geometry: &[PolygonGeometry], light: &LightGeometry) -> View {
         name: "default".into(),
         eye: centre + dir * radius * 2.2,
         target: centre,
-        up: if dir.y.abs() > 0.95 { DVec3::Z } else { DVec3::Y },
+        up: if dir.y.abs() > 0.95 {
+            DVec3::Z
+        } else {
+            DVec3::Y
+        },
         fov_y_deg: 45.0,
     }
 }

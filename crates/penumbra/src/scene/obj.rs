@@ -1,1 +1,1243 @@
-//! Wavefront OBJ input (placeholder, being written).
+//! Wavefront OBJ input (with MTL material libraries).
+//!
+//! Every face becomes one [`Polygon`] (faces are kept as they are, not
+//! triangulated). The supported subset:
+//!
+//! * `v x y z [w]` (`w` ignored; further numbers, such as vertex colours, are
+//!   checked and ignored);
+//! * `f` with `v`, `v/vt`, `v//vn` and `v/vt/vn` references, positive or negative
+//!   (relative) indices; positive indices may refer to vertices defined later in
+//!   the file;
+//! * `o NAME` starts a new object (ids 0, 1, ... in file order; faces before any
+//!   `o` get no id, i.e. their connected component); `g NAME` names a group;
+//!   faces are named `"<group or object name> face <k>"` (`k` counting from 0
+//!   within that name) when such a name is active;
+//! * `mtllib FILE...` (relative to the OBJ's directory) and `usemtl NAME`: a
+//!   face's reflectance is its material's `Kd` (0.7 grey without a material or
+//!   without `Kd`);
+//! * `#` comments, blank lines, and lines continued with a trailing backslash;
+//! * `s`, `vt`, `vn`, `l`, `p` and every unknown statement are ignored.
+//!
+//! In MTL files `newmtl`, `Kd r [g b]` and `Ke r [g b]` are read, everything else
+//! is ignored.
+//!
+//! **The light.** If [`ObjOptions::light`] is given, it is the light and every
+//! face is an ordinary polygon. Otherwise the light is made of the faces whose
+//! material has a non-zero `Ke`; they are removed from the polygons. Its radiance
+//! is the mean of the `Ke` components. Several emissive faces must have the same
+//! radiance, face the same way, be coplanar (within `1e-6` of the scene diameter)
+//! and together form one convex polygon: the light is then the convex hull of
+//! their vertices, counter-clockwise seen from the side their normals point to.
+//!
+//! We parse OBJ ourselves rather than with `tobj` because `tobj` reports no line
+//! numbers, and every error here names the file and the line
+//! (`scene.obj: line 12: face refers to vertex 9 but only 8 are defined`).
+
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::path::Path;
+
+use glam::{DVec2, DVec3};
+
+use super::{Light, Polygon, Rgb, SceneDescription, SceneError};
+use crate::geometry::{newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance};
+
+/// Options of the OBJ reader.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ObjOptions {
+    /// The light, if given explicitly (e.g. with `--light`): then faces with an
+    /// emissive material are ordinary polygons.
+    pub light: Option<Light>,
+}
+
+/// Reflectance of faces without a material or whose material has no `Kd`.
+const DEFAULT_REFLECTANCE: Rgb = [0.7; 3];
+
+/// A material of an MTL library.
+#[derive(Clone, Debug, Default)]
+struct Material {
+    kd: Option<Rgb>,
+    ke: Rgb,
+}
+
+/// One `f` statement.
+struct Face {
+    line: usize,
+    /// 0-based vertex indices (positive OBJ indices are range-checked at the end).
+    vertices: Vec<usize>,
+    /// Index into the list of `usemtl` statements.
+    material: Option<usize>,
+    name: Option<String>,
+    object: Option<u32>,
+}
+
+/// Split text into logical lines: comments removed, backslash continuations
+/// joined. Each logical line carries the number of its first physical line.
+fn logical_lines(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    let mut pending: Option<(usize, String)> = None;
+    for (k, raw) in text.lines().enumerate() {
+        let number = k + 1;
+        let content = raw.split('#').next().unwrap_or("").trim_end();
+        let (content, continued) = match content.strip_suffix('\\') {
+            Some(head) => (head, true),
+            None => (content, false),
+        };
+        let (start, mut buffer) = pending.take().unwrap_or((number, String::new()));
+        buffer.push(' ');
+        buffer.push_str(content);
+        if continued {
+            pending = Some((start, buffer));
+        } else {
+            out.push((start, buffer));
+        }
+    }
+    if let Some(p) = pending {
+        out.push(p);
+    }
+    out
+}
+
+/// A finite floating-point number, or a message naming the token.
+fn number(token: &str, what: &str) -> Result<f64, String> {
+    match token.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("{what} '{token}' is not a finite number")),
+        Err(_) => Err(format!("{what} '{token}' is not a number")),
+    }
+}
+
+/// An OBJ index (non-zero integer), or a message naming the reference.
+fn index(piece: &str, reference: &str, what: &str) -> Result<i64, String> {
+    match piece.parse::<i64>() {
+        Ok(0) => Err(format!(
+            "face vertex '{reference}': {what} index 0 is invalid (OBJ indices start at 1)"
+        )),
+        Ok(i) => Ok(i),
+        Err(_) => Err(format!(
+            "face vertex '{reference}': {what} index '{piece}' is not an integer"
+        )),
+    }
+}
+
+/// Parse a colour statement's arguments: `r` or `r g b`.
+fn colour(args: &[&str], keyword: &str) -> Result<Rgb, String> {
+    if matches!(args.first(), Some(&"spectral") | Some(&"xyz")) {
+        return Err(format!(
+            "{keyword} {} colours are not supported; give r g b",
+            args[0]
+        ));
+    }
+    let what = format!("{keyword} component");
+    match args {
+        [r] => {
+            let r = number(r, &what)?;
+            Ok([r; 3])
+        }
+        [r, g, b] => Ok([number(r, &what)?, number(g, &what)?, number(b, &what)?]),
+        _ => Err(format!(
+            "{keyword} needs 3 numbers (r g b), got {}",
+            args.len()
+        )),
+    }
+}
+
+/// Parse an MTL library; errors are `"line N: ..."` within the library.
+fn parse_mtl(text: &str) -> Result<Vec<(String, Material)>, String> {
+    let mut materials: Vec<(String, Material)> = Vec::new();
+    for (line, content) in logical_lines(text) {
+        let mut tokens = content.split_whitespace();
+        let Some(keyword) = tokens.next() else {
+            continue;
+        };
+        let args: Vec<&str> = tokens.collect();
+        let at = |message: String| format!("line {line}: {message}");
+        match keyword {
+            "newmtl" => {
+                if args.is_empty() {
+                    return Err(at("newmtl needs a material name".into()));
+                }
+                materials.push((args.join(" "), Material::default()));
+            }
+            "Kd" | "Ke" => {
+                let value = colour(&args, keyword).map_err(at)?;
+                let Some((_, material)) = materials.last_mut() else {
+                    return Err(at(format!("{keyword} before any newmtl")));
+                };
+                if keyword == "Kd" {
+                    material.kd = Some(value);
+                } else {
+                    material.ke = value;
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(materials)
+}
+
+/// Resolve a negative (relative) OBJ vertex index against the `count` vertices
+/// defined so far, to a 0-based index.
+fn relative(i: i64, count: usize) -> Result<usize, String> {
+    let back = i.unsigned_abs() as usize;
+    if back > count {
+        Err(format!(
+            "face refers to vertex {i} (relative) but only {count} are defined before this line"
+        ))
+    } else {
+        Ok(count - back)
+    }
+}
+
+/// Lines of faces as `"lines 10, 14"` (at most ten listed).
+fn lines_list(lines: &[usize]) -> String {
+    let shown: Vec<String> = lines.iter().take(10).map(|l| l.to_string()).collect();
+    let more = if lines.len() > 10 {
+        format!(", ... ({} faces)", lines.len())
+    } else {
+        String::new()
+    };
+    let word = if lines.len() == 1 { "line" } else { "lines" };
+    format!("{word} {}{more}", shown.join(", "))
+}
+
+/// Convex hull (counter-clockwise, collinear points dropped) as indices into `points`.
+fn convex_hull(points: &[DVec2]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        points[a]
+            .x
+            .total_cmp(&points[b].x)
+            .then(points[a].y.total_cmp(&points[b].y))
+    });
+    order.dedup_by(|a, b| points[*a] == points[*b]);
+    if order.len() < 3 {
+        return order;
+    }
+    let chain = |sequence: &mut dyn Iterator<Item = usize>| {
+        let mut hull: Vec<usize> = Vec::new();
+        for i in sequence {
+            while hull.len() >= 2
+                && polygon2d::orient(
+                    points[hull[hull.len() - 2]],
+                    points[hull[hull.len() - 1]],
+                    points[i],
+                ) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(i);
+        }
+        hull.pop();
+        hull
+    };
+    let mut hull = chain(&mut order.iter().copied());
+    hull.extend(chain(&mut order.iter().rev().copied()));
+    hull
+}
+
+/// One emissive face: its vertices, OBJ line and radiance (mean of `Ke`).
+struct Emitter {
+    vertices: Vec<DVec3>,
+    line: usize,
+    radiance: f64,
+}
+
+/// Merge the emissive faces into one convex light.
+fn merge_light(emitters: &[Emitter], diameter: f64, file: &str) -> Result<Light, SceneError> {
+    let lines: Vec<usize> = emitters.iter().map(|e| e.line).collect();
+    let radiance = emitters[0].radiance;
+    if let Some(other) = emitters
+        .iter()
+        .find(|e| (e.radiance - radiance).abs() > 1e-9 * radiance.abs().max(e.radiance.abs()))
+    {
+        return Err(SceneError::light(
+            file,
+            format!(
+                "the emissive faces have different radiances (mean Ke {radiance} at line {}, {} at line {}); \
+                 one light has one radiance; give the light with --light",
+                emitters[0].line, other.radiance, other.line
+            ),
+        ));
+    }
+    if emitters.len() == 1 {
+        return Ok(Light::new(emitters[0].vertices.clone(), radiance));
+    }
+    let not_convex = || {
+        SceneError::light(
+            file,
+            format!(
+                "the emissive faces ({}) do not form one convex polygon; give the light with --light",
+                lines_list(&lines)
+            ),
+        )
+    };
+    let normals: Vec<DVec3> = emitters
+        .iter()
+        .map(|e| newell_normal(&e.vertices))
+        .collect();
+    // The largest face sets the orientation every other face must share.
+    let mut reference = 0;
+    for (k, n) in normals.iter().enumerate() {
+        if n.length() > normals[reference].length() {
+            reference = k;
+        }
+    }
+    for (e, n) in emitters.iter().zip(&normals) {
+        if n.dot(normals[reference]).partial_cmp(&0.0) != Some(Ordering::Greater) {
+            return Err(SceneError::light(
+                file,
+                format!(
+                    "the emissive face at line {} faces the other way from the emissive face at line {} \
+                     (or has zero area); give the light with --light",
+                    e.line, emitters[reference].line
+                ),
+            ));
+        }
+    }
+    let normal: DVec3 = normals.iter().copied().sum();
+    let all: Vec<DVec3> = emitters
+        .iter()
+        .flat_map(|e| e.vertices.iter().copied())
+        .collect();
+    let plane = Plane::from_point_normal(vertex_centroid(&all), normal);
+    let tolerance = Tolerance::for_diameter(diameter);
+    for e in emitters {
+        for v in &e.vertices {
+            let d = plane.signed_distance(*v).abs();
+            if d > tolerance.planarity {
+                return Err(SceneError::light(
+                    file,
+                    format!(
+                        "the emissive faces ({}) are not coplanar: a vertex of the face at line {} is {d:.3e} \
+                         from their common plane (tolerance {:.1e}); give the light with --light",
+                        lines_list(&lines),
+                        e.line,
+                        tolerance.planarity
+                    ),
+                ));
+            }
+        }
+    }
+    let frame = Frame::new(vertex_centroid(&all), plane.normal, all[1] - all[0]);
+    let mut sum = 0.0;
+    for e in emitters {
+        let local: Vec<DVec2> = e.vertices.iter().map(|&v| frame.to_local(v)).collect();
+        let area = polygon2d::signed_area(&local);
+        if area.partial_cmp(&0.0) != Some(Ordering::Greater) {
+            return Err(SceneError::light(
+                file,
+                format!(
+                    "the emissive face at line {} has zero area in the plane of the emissive faces ({}); \
+                     give the light with --light",
+                    e.line,
+                    lines_list(&lines)
+                ),
+            ));
+        }
+        sum += area;
+    }
+    let local: Vec<DVec2> = all.iter().map(|&v| frame.to_local(v)).collect();
+    let hull = convex_hull(&local);
+    if hull.len() < 3 {
+        return Err(not_convex());
+    }
+    let hull_local: Vec<DVec2> = hull.iter().map(|&i| local[i]).collect();
+    let hull_area = polygon2d::signed_area(&hull_local);
+    let mismatch = (hull_area - sum).abs();
+    if mismatch.is_nan() || mismatch > 1e-9 * hull_area {
+        return Err(not_convex());
+    }
+    let mut vertices: Vec<DVec3> = hull.iter().map(|&i| all[i]).collect();
+    vertices.dedup_by(|a, b| a.distance(*b) <= tolerance.weld);
+    while vertices.len() > 3 && vertices[0].distance(vertices[vertices.len() - 1]) <= tolerance.weld
+    {
+        vertices.pop();
+    }
+    Ok(Light::new(vertices, radiance))
+}
+
+/// Parse an OBJ scene from text.
+///
+/// `file` names the source in error messages and gives the scene its name (the
+/// file stem); `mtl` loads a material library by the name given in `mtllib`
+/// (`Err(message)` if it cannot be read). See the [module documentation](self)
+/// for the supported statements and how the light is found.
+///
+/// ```
+/// use penumbra::scene::obj::{parse, ObjOptions};
+/// let obj = "mtllib room.mtl
+/// v 0 0 0
+/// v 1 0 0
+/// v 1 1 0
+/// v 0 1 0
+/// f 1 2 3 4          # the floor, facing +z
+/// v 0 0 1
+/// v 0 1 1
+/// v 1 1 1
+/// v 1 0 1
+/// usemtl lamp
+/// f 5 6 7 8          # the lamp, facing -z
+/// ";
+/// let mtl = |name: &str| match name {
+///     "room.mtl" => Ok("newmtl lamp\nKe 2 2 2\n".to_string()),
+///     _ => Err("no such file".to_string()),
+/// };
+/// let desc = parse(obj, "room.obj", &mtl, &ObjOptions::default()).unwrap();
+/// assert_eq!(desc.name, "room");
+/// assert_eq!(desc.polygons.len(), 1);
+/// assert_eq!(desc.light.vertices.len(), 4);
+/// assert_eq!(desc.light.radiance, 2.0);
+///
+/// // Errors name the file and the line.
+/// let err = parse("v 0 0 0\nf 1 2 3\n", "bad.obj", &mtl, &ObjOptions::default()).unwrap_err();
+/// assert_eq!(err.to_string(), "bad.obj: line 2: face refers to vertex 2 but only 1 are defined");
+/// ```
+pub fn parse(
+    text: &str,
+    file: &str,
+    mtl: &dyn Fn(&str) -> Result<String, String>,
+    options: &ObjOptions,
+) -> Result<SceneDescription, SceneError> {
+    let read_error = |line: usize, message: String| SceneError::Read {
+        file: file.to_string(),
+        message: format!("line {line}: {message}"),
+    };
+    let mut positions: Vec<DVec3> = Vec::new();
+    let mut texcoords = 0usize;
+    let mut normals = 0usize;
+    let mut faces: Vec<Face> = Vec::new();
+    // Positive vertex indices, checked once all vertices are known: (line, 1-based index).
+    let mut forward: Vec<(usize, i64)> = Vec::new();
+    let mut materials: HashMap<String, Material> = HashMap::new();
+    let mut libraries = 0usize;
+    let mut uses: Vec<(String, usize)> = Vec::new();
+    let mut current_material: Option<usize> = None;
+    let mut object_name: Option<String> = None;
+    let mut group_name: Option<String> = None;
+    let mut object: Option<u32> = None;
+    let mut next_object = 0u32;
+    let mut face_counts: HashMap<String, usize> = HashMap::new();
+
+    for (line, content) in logical_lines(text) {
+        let mut tokens = content.split_whitespace();
+        let Some(keyword) = tokens.next() else {
+            continue;
+        };
+        let args: Vec<&str> = tokens.collect();
+        match keyword {
+            "v" => {
+                if args.len() < 3 {
+                    return Err(read_error(
+                        line,
+                        format!("vertex needs 3 coordinates (x y z), got {}", args.len()),
+                    ));
+                }
+                let values = args
+                    .iter()
+                    .map(|t| number(t, "vertex coordinate"))
+                    .collect::<Result<Vec<f64>, String>>()
+                    .map_err(|m| read_error(line, m))?;
+                positions.push(DVec3::new(values[0], values[1], values[2]));
+            }
+            "vt" => texcoords += 1,
+            "vn" => normals += 1,
+            "f" => {
+                if args.len() < 3 {
+                    return Err(read_error(
+                        line,
+                        format!("face has {} vertices; at least 3 are needed", args.len()),
+                    ));
+                }
+                let mut vertices = Vec::with_capacity(args.len());
+                for reference in &args {
+                    let pieces: Vec<&str> = reference.split('/').collect();
+                    if pieces.len() > 3 {
+                        return Err(read_error(
+                            line,
+                            format!("face vertex '{reference}' has more than v/vt/vn"),
+                        ));
+                    }
+                    let v =
+                        index(pieces[0], reference, "vertex").map_err(|m| read_error(line, m))?;
+                    for (piece, what, count) in [
+                        (pieces.get(1), "texture coordinate", texcoords),
+                        (pieces.get(2), "normal", normals),
+                    ] {
+                        if let Some(piece) = piece.filter(|p| !p.is_empty()) {
+                            let i =
+                                index(piece, reference, what).map_err(|m| read_error(line, m))?;
+                            if i < 0 && i.unsigned_abs() as usize > count {
+                                return Err(read_error(
+                                    line,
+                                    format!(
+                                        "face vertex '{reference}' refers to {what} {i} (relative) \
+                                         but only {count} are defined before this line"
+                                    ),
+                                ));
+                            }
+                        }
+                    }
+                    let index = if v < 0 {
+                        relative(v, positions.len()).map_err(|m| read_error(line, m))?
+                    } else {
+                        forward.push((line, v));
+                        (v - 1) as usize
+                    };
+                    vertices.push(index);
+                }
+                let name = group_name.as_ref().or(object_name.as_ref()).map(|n| {
+                    let k = face_counts.entry(n.clone()).or_insert(0);
+                    *k += 1;
+                    format!("{n} face {}", *k - 1)
+                });
+                faces.push(Face {
+                    line,
+                    vertices,
+                    material: current_material,
+                    name,
+                    object,
+                });
+            }
+            "o" => {
+                object = Some(next_object);
+                next_object += 1;
+                object_name = (!args.is_empty()).then(|| args.join(" "));
+                group_name = None;
+            }
+            "g" => group_name = (!args.is_empty()).then(|| args.join(" ")),
+            "usemtl" => {
+                if args.is_empty() {
+                    return Err(read_error(line, "usemtl needs a material name".into()));
+                }
+                uses.push((args.join(" "), line));
+                current_material = Some(uses.len() - 1);
+            }
+            "mtllib" => {
+                if args.is_empty() {
+                    return Err(read_error(line, "mtllib needs a file name".into()));
+                }
+                for name in &args {
+                    let text = mtl(name).map_err(|e| {
+                        read_error(line, format!("cannot read material library '{name}': {e}"))
+                    })?;
+                    let library = parse_mtl(&text).map_err(|e| {
+                        read_error(line, format!("in material library '{name}': {e}"))
+                    })?;
+                    materials.extend(library);
+                    libraries += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+
+    // Errors found once the whole file is known: report the earliest line.
+    let mut late: Option<(usize, String)> = None;
+    let mut note = |line: usize, message: String| {
+        if late.as_ref().is_none_or(|(l, _)| line < *l) {
+            late = Some((line, message));
+        }
+    };
+    if let Some(&(line, v)) = forward.iter().find(|(_, v)| *v as usize > positions.len()) {
+        note(
+            line,
+            format!(
+                "face refers to vertex {v} but only {} are defined",
+                positions.len()
+            ),
+        );
+    }
+    if let Some((name, line)) = uses.iter().find(|(name, _)| !materials.contains_key(name)) {
+        let message = if libraries == 0 {
+            format!("unknown material '{name}': the OBJ loads no material library (mtllib)")
+        } else {
+            let mut known: Vec<&str> = materials.keys().map(String::as_str).collect();
+            known.sort_unstable();
+            format!(
+                "unknown material '{name}'; the material libraries define: {}",
+                if known.is_empty() {
+                    "none".to_string()
+                } else {
+                    known.join(", ")
+                }
+            )
+        };
+        note(*line, message);
+    }
+    if let Some((line, message)) = late {
+        return Err(read_error(line, message));
+    }
+
+    let material_of = |face: &Face| face.material.map(|m| &materials[&uses[m].0]);
+    let mut diameter_lo = DVec3::splat(f64::INFINITY);
+    let mut diameter_hi = DVec3::splat(f64::NEG_INFINITY);
+    let mut polygons = Vec::new();
+    let mut emitters = Vec::new();
+    for face in &faces {
+        let vertices: Vec<DVec3> = face.vertices.iter().map(|&i| positions[i]).collect();
+        for v in &vertices {
+            diameter_lo = diameter_lo.min(*v);
+            diameter_hi = diameter_hi.max(*v);
+        }
+        let material = material_of(face);
+        let emissive = material.filter(|m| m.ke.iter().any(|&c| c != 0.0));
+        match emissive {
+            Some(m) if options.light.is_none() => emitters.push(Emitter {
+                vertices,
+                line: face.line,
+                radiance: m.ke.iter().sum::<f64>() / 3.0,
+            }),
+            _ => polygons.push(Polygon {
+                vertices,
+                name: face.name.clone(),
+                reflectance: material.and_then(|m| m.kd).unwrap_or(DEFAULT_REFLECTANCE),
+                object: face.object,
+            }),
+        }
+    }
+
+    let light = match &options.light {
+        Some(light) => light.clone(),
+        None if emitters.is_empty() => {
+            return Err(SceneError::light(
+                file,
+                "no light: the OBJ has no material with a non-zero Ke; give one with \
+                 --light \"x,y,z;x,y,z;...\" --radiance L",
+            ));
+        }
+        None => {
+            let diameter = (diameter_hi - diameter_lo).length();
+            merge_light(&emitters, diameter, file)?
+        }
+    };
+
+    let name = Path::new(file)
+        .file_stem()
+        .map_or(file.to_string(), |s| s.to_string_lossy().into_owned());
+    Ok(SceneDescription {
+        name,
+        polygons,
+        light,
+        views: Vec::new(),
+    })
+}
+
+/// Read and parse an OBJ scene file; `mtllib` files are looked up relative to
+/// the OBJ file's directory.
+pub fn read(path: &Path, options: &ObjOptions) -> Result<SceneDescription, SceneError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
+        file: file.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    let directory = path.parent().unwrap_or(Path::new(""));
+    let mtl = |name: &str| {
+        let mtl_path = directory.join(name);
+        std::fs::read_to_string(&mtl_path).map_err(|e| format!("{}: {e}", mtl_path.display()))
+    };
+    parse(&text, &file, &mtl, options)
+}
+
+/// Parse a light given on the command line as `"x,y,z;x,y,z;x,y,z;..."`
+/// (whitespace around numbers and separators is allowed, as is a trailing `;`).
+///
+/// The vertices must be counter-clockwise seen from the lit side; shape checks
+/// (planarity, convexity) are left to scene validation.
+///
+/// ```
+/// let light = penumbra::scene::obj::parse_light_arg("0,2,0; 1,2,0; 1,2,1", 5.0).unwrap();
+/// assert_eq!(light.vertices.len(), 3);
+/// assert_eq!(light.radiance, 5.0);
+/// assert!(penumbra::scene::obj::parse_light_arg("0,2,0;1,2", 5.0).is_err());
+/// ```
+pub fn parse_light_arg(spec: &str, radiance: f64) -> Result<Light, String> {
+    let mut pieces: Vec<&str> = spec.split(';').map(str::trim).collect();
+    if pieces.last() == Some(&"") {
+        pieces.pop();
+    }
+    if pieces.iter().all(|p| p.is_empty()) {
+        return Err("the light is empty; expected vertices as \"x,y,z;x,y,z;x,y,z;...\"".into());
+    }
+    let count = pieces.len();
+    let mut vertices = Vec::with_capacity(count);
+    for (k, piece) in pieces.iter().enumerate() {
+        let which = format!("light vertex {} of {count} (\"{piece}\")", k + 1);
+        let coordinates: Vec<&str> = piece.split(',').map(str::trim).collect();
+        if coordinates.len() != 3 {
+            return Err(format!(
+                "{which} has {} coordinates; expected 3 as x,y,z",
+                if piece.is_empty() {
+                    0
+                } else {
+                    coordinates.len()
+                }
+            ));
+        }
+        let mut xyz = [0.0; 3];
+        for (axis, (c, name)) in coordinates.iter().zip(["x", "y", "z"]).enumerate() {
+            xyz[axis] = match c.parse::<f64>() {
+                Ok(x) if x.is_finite() => x,
+                _ => {
+                    return Err(format!(
+                        "{which}: {name} coordinate '{c}' is not a finite number"
+                    ))
+                }
+            };
+        }
+        vertices.push(DVec3::from(xyz));
+    }
+    if vertices.len() < 3 {
+        return Err(format!(
+            "the light has {} vertices; at least 3 are needed (\"x,y,z;x,y,z;x,y,z;...\")",
+            vertices.len()
+        ));
+    }
+    Ok(Light::new(vertices, radiance))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An MTL loader serving the given (name, text) pairs.
+    fn loader(
+        files: &'static [(&'static str, &'static str)],
+    ) -> impl Fn(&str) -> Result<String, String> {
+        move |name: &str| {
+            files
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, t)| t.to_string())
+                .ok_or_else(|| format!("{name}: no such file"))
+        }
+    }
+
+    fn no_mtl(name: &str) -> Result<String, String> {
+        Err(format!("{name}: no such file"))
+    }
+
+    fn parse_default(
+        text: &str,
+        files: &'static [(&'static str, &'static str)],
+    ) -> Result<SceneDescription, SceneError> {
+        parse(text, "dir/test.obj", &loader(files), &ObjOptions::default())
+    }
+
+    fn read_message(err: SceneError) -> String {
+        match err {
+            SceneError::Read { file, message } => {
+                assert_eq!(file, "dir/test.obj");
+                message
+            }
+            other => panic!("expected a read error, got {other:?}"),
+        }
+    }
+
+    fn light_message(err: SceneError) -> String {
+        match err {
+            SceneError::Light { origin, problem } => {
+                assert_eq!(origin, "dir/test.obj");
+                problem
+            }
+            other => panic!("expected a light error, got {other:?}"),
+        }
+    }
+
+    const MTL: &[(&str, &str)] = &[(
+        "cube.mtl",
+        "# materials\nnewmtl red\nKd 0.8 0.1 0.1\nNs 10\nnewmtl lamp\nKd 0.5 0.5 0.5\nKe 3 6 9\nnewmtl dim\nKe 1\n",
+    )];
+
+    /// A unit cube (outward faces) and, above it, a quad facing down (-y).
+    const CUBE: &str = "\
+# a cube with a lamp
+mtllib cube.mtl
+o cube
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+usemtl red
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 4 8 7 3
+f 1 5 8 4
+f 2 3 7 6
+o lamp
+v 0.25 2 0.25
+v 0.75 2 0.25
+v 0.75 2 0.75
+v 0.25 2 0.75
+usemtl lamp
+f 9 10 11 12
+";
+
+    fn unit(v: DVec3) -> DVec3 {
+        v.normalize()
+    }
+
+    #[test]
+    fn cube_with_emissive_quad() {
+        let desc = parse_default(CUBE, MTL).unwrap();
+        assert_eq!(desc.name, "test");
+        assert_eq!(desc.polygons.len(), 6);
+        assert!(desc.views.is_empty());
+        for (k, p) in desc.polygons.iter().enumerate() {
+            assert_eq!(p.vertices.len(), 4);
+            assert_eq!(p.reflectance, [0.8, 0.1, 0.1]);
+            assert_eq!(p.object, Some(0));
+            assert_eq!(p.name.as_deref(), Some(format!("cube face {k}").as_str()));
+            // No cube face lies at y = 2: the lamp was removed from the polygons.
+            assert!(p.vertices.iter().all(|v| v.y <= 1.0));
+            // Outward faces: the normal points away from the cube's centre.
+            let n = newell_normal(&p.vertices);
+            assert!(n.dot(vertex_centroid(&p.vertices) - DVec3::splat(0.5)) > 0.0);
+        }
+        assert_eq!(desc.light.radiance, 6.0);
+        assert_eq!(
+            desc.light.vertices,
+            vec![
+                DVec3::new(0.25, 2.0, 0.25),
+                DVec3::new(0.75, 2.0, 0.25),
+                DVec3::new(0.75, 2.0, 0.75),
+                DVec3::new(0.25, 2.0, 0.75)
+            ]
+        );
+        // The light emits where the face's normal points: down, towards the cube.
+        let n = unit(newell_normal(&desc.light.vertices));
+        assert!(n.distance(DVec3::NEG_Y) < 1e-12, "{n}");
+    }
+
+    #[test]
+    fn explicit_light_keeps_emissive_faces_as_polygons() {
+        let light = parse_light_arg("0,5,0;0,5,1;1,5,1", 2.5).unwrap();
+        let options = ObjOptions {
+            light: Some(light.clone()),
+        };
+        let desc = parse(CUBE, "dir/test.obj", &loader(MTL), &options).unwrap();
+        assert_eq!(desc.polygons.len(), 7);
+        assert_eq!(desc.light, light);
+        let lamp = &desc.polygons[6];
+        assert_eq!(lamp.reflectance, [0.5; 3]);
+        assert_eq!(lamp.object, Some(1));
+        assert_eq!(lamp.name.as_deref(), Some("lamp face 0"));
+    }
+
+    const FLOOR: &str = "\
+v -5 0 -5
+v 5 0 -5
+v 5 0 5
+v -5 0 5
+f 1 4 3 2
+";
+
+    fn with_floor(light_part: &str) -> String {
+        format!("mtllib cube.mtl\n{FLOOR}{light_part}")
+    }
+
+    #[test]
+    fn two_triangles_merge_into_a_square_light() {
+        // Square at y = 3 facing down (same orientation as the cube's lamp).
+        let text = with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nf 5 7 8\n");
+        let desc = parse_default(&text, MTL).unwrap();
+        assert_eq!(desc.polygons.len(), 1);
+        assert_eq!(desc.polygons[0].reflectance, DEFAULT_REFLECTANCE);
+        assert_eq!(desc.polygons[0].name, None);
+        assert_eq!(desc.polygons[0].object, None);
+        assert_eq!(desc.light.radiance, 1.0);
+        let light = &desc.light.vertices;
+        assert_eq!(light.len(), 4);
+        for corner in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            assert!(
+                light.contains(&DVec3::new(corner.0, 3.0, corner.1)),
+                "{light:?}"
+            );
+        }
+        let n = newell_normal(light);
+        assert!(
+            (n.length() - 2.0).abs() < 1e-12,
+            "area 1 expected, normal {n}"
+        );
+        assert!(unit(n).distance(DVec3::NEG_Y) < 1e-12, "{n}");
+    }
+
+    #[test]
+    fn merged_light_passes_scene_validation() {
+        let text = with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nf 5 7 8\n");
+        let desc = parse_default(&text, MTL).unwrap();
+        let scene = crate::scene::Scene::build(desc, "dir/test.obj").unwrap();
+        assert!(scene.light().plane.normal.distance(DVec3::NEG_Y) < 1e-12);
+        assert!((scene.light().area - 1.0).abs() < 1e-12);
+        assert_eq!(scene.light().radiance, 1.0);
+    }
+
+    #[test]
+    fn three_faces_with_a_vertex_on_an_edge_merge_without_it() {
+        // Square at y = 3 facing up, split at the midpoint (0.5, 3, 0) of an edge.
+        let text = with_floor(
+            "v 0 3 0\nv 0.5 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 9 6\nf 6 9 8\nf 6 8 7\n",
+        );
+        let desc = parse_default(&text, MTL).unwrap();
+        let light = &desc.light.vertices;
+        assert_eq!(light.len(), 4, "{light:?}");
+        assert!(!light.contains(&DVec3::new(0.5, 3.0, 0.0)));
+        let n = newell_normal(light);
+        assert!(unit(n).distance(DVec3::Y) < 1e-12, "{n}");
+        assert!((n.length() - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn l_shaped_emissive_faces_are_rejected() {
+        // A 2x1 rectangle and a 1x1 square on top of its left half, at y = 3.
+        let text = with_floor(
+            "v 0 3 0\nv 2 3 0\nv 2 3 1\nv 0 3 1\nv 1 3 1\nv 1 3 2\nv 0 3 2\n\
+             usemtl dim\nf 5 6 7 8\nf 8 9 10 11\n",
+        );
+        // Lines: 1 mtllib, 2-6 floor, 7-13 vertices, 14 usemtl, 15-16 faces.
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert_eq!(
+            problem,
+            "the emissive faces (lines 15, 16) do not form one convex polygon; give the light with --light"
+        );
+    }
+
+    #[test]
+    fn separated_emissive_faces_are_rejected() {
+        let text = with_floor(
+            "v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nv 2 3 0\nv 3 3 0\nv 3 3 1\nv 2 3 1\n\
+             usemtl dim\nf 5 6 7 8\nf 9 10 11 12\n",
+        );
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert!(
+            problem.contains("(lines 16, 17) do not form one convex polygon"),
+            "{problem}"
+        );
+    }
+
+    #[test]
+    fn overlapping_emissive_faces_are_rejected() {
+        let text = with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nusemtl dim\nf 5 6 7\nf 5 6 7\n");
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert!(
+            problem.contains("(lines 11, 12) do not form one convex polygon"),
+            "{problem}"
+        );
+    }
+
+    #[test]
+    fn non_coplanar_emissive_faces_are_rejected() {
+        // A square folded along its diagonal.
+        let text =
+            with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3.5 1\nusemtl dim\nf 5 6 7\nf 5 7 8\n");
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert!(problem.contains("are not coplanar"), "{problem}");
+        assert!(problem.contains("lines 12, 13"), "{problem}");
+    }
+
+    #[test]
+    fn opposite_emissive_faces_are_rejected() {
+        let text = with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nf 5 8 7\n");
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert!(
+            problem.contains(
+                "emissive face at line 13 faces the other way from the emissive face at line 12"
+            ),
+            "{problem}"
+        );
+    }
+
+    #[test]
+    fn emissive_faces_with_different_radiance_are_rejected() {
+        let text = with_floor(
+            "v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nusemtl lamp\nf 5 7 8\n",
+        );
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert!(problem.contains("different radiances"), "{problem}");
+        assert!(
+            problem.contains("line 12") && problem.contains("line 14"),
+            "{problem}"
+        );
+    }
+
+    #[test]
+    fn negative_indices_are_relative() {
+        let text = "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf -3 -2 -1\nv 0 1 0\nf -4 -2 -1\n";
+        let options = ObjOptions {
+            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+        };
+        let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
+        assert_eq!(desc.polygons.len(), 2);
+        assert_eq!(
+            desc.polygons[0].vertices,
+            vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0)]
+        );
+        // In the second face -1 is the newly defined fifth vertex.
+        assert_eq!(
+            desc.polygons[1].vertices,
+            vec![DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::Y]
+        );
+    }
+
+    #[test]
+    fn texture_and_normal_references_are_accepted() {
+        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\n\
+                    f 1//1 2//1 3//1\nf 1/1 3/3 4/2\nf 1/1/1 2/2/-1 3/-1/1 4/1/1\n";
+        let options = ObjOptions {
+            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+        };
+        let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
+        assert_eq!(desc.polygons.len(), 3);
+        assert_eq!(
+            desc.polygons[0].vertices,
+            vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0)]
+        );
+        assert_eq!(
+            desc.polygons[1].vertices,
+            vec![DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::Y]
+        );
+        assert_eq!(desc.polygons[2].vertices.len(), 4);
+    }
+
+    #[test]
+    fn comments_continuations_and_unknown_statements() {
+        let text = "# header\n\nv 0 0 0 1.0\nv 1 \\\n  0 0 # continued\nv 1 1 0\n\
+                    vp 0.5\ns off\ncstype bezier\nl 1 2\np 1\nf 1 2 \\\n 3\n";
+        let options = ObjOptions {
+            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+        };
+        let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
+        assert_eq!(desc.polygons.len(), 1);
+        assert_eq!(
+            desc.polygons[0].vertices,
+            vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0)]
+        );
+        // A continued line reports its first line: the face at line 12 refers to vertex 7.
+        let bad = text.replace("f 1 2 \\\n 3", "f 1 7 \\\n 3");
+        let message = read_message(parse(&bad, "dir/test.obj", &no_mtl, &options).unwrap_err());
+        assert_eq!(
+            message,
+            "line 12: face refers to vertex 7 but only 3 are defined"
+        );
+    }
+
+    #[test]
+    fn objects_and_groups_name_faces() {
+        let text =
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\no table\nf 1 2 3\ng top\nf 1 2 3\nf 1 2 3\n\
+                    g legs\nf 1 2 3\ng top\nf 1 2 3\no chair\nf 1 2 3\n";
+        let options = ObjOptions {
+            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+        };
+        let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
+        let names: Vec<Option<&str>> = desc.polygons.iter().map(|p| p.name.as_deref()).collect();
+        assert_eq!(
+            names,
+            vec![
+                None,
+                Some("table face 0"),
+                Some("top face 0"),
+                Some("top face 1"),
+                Some("legs face 0"),
+                Some("top face 2"),
+                Some("chair face 0"),
+            ]
+        );
+        let objects: Vec<Option<u32>> = desc.polygons.iter().map(|p| p.object).collect();
+        assert_eq!(
+            objects,
+            vec![None, Some(0), Some(0), Some(0), Some(0), Some(0), Some(1)]
+        );
+    }
+
+    #[test]
+    fn malformed_numbers_name_the_line() {
+        let message =
+            read_message(parse_default("v 0 0 0\nv 1 0 0\nv 1 abc 0\n", MTL).unwrap_err());
+        assert_eq!(message, "line 3: vertex coordinate 'abc' is not a number");
+        let message = read_message(parse_default("v 0 0 0\n\nv 1 0\n", MTL).unwrap_err());
+        assert_eq!(message, "line 3: vertex needs 3 coordinates (x y z), got 2");
+        let message = read_message(parse_default("v 0 0 0\nv 1 0 nan\n", MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 2: vertex coordinate 'nan' is not a finite number"
+        );
+        let message = read_message(
+            parse_default("v 0 0 0\nv 1 0 0\nv 1 1 0\n# c\nf 1 2 x\n", MTL).unwrap_err(),
+        );
+        assert_eq!(
+            message,
+            "line 5: face vertex 'x': vertex index 'x' is not an integer"
+        );
+        let message =
+            read_message(parse_default("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2/z 3\n", MTL).unwrap_err());
+        assert!(
+            message.starts_with("line 4: face vertex '2/z'"),
+            "{message}"
+        );
+        let message =
+            read_message(parse_default("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 0 3\n", MTL).unwrap_err());
+        assert!(
+            message.starts_with("line 4: ") && message.contains("index 0 is invalid"),
+            "{message}"
+        );
+        let message = read_message(parse_default("v 0 0 0\nv 1 0 0\nf 1 2\n", MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 3: face has 2 vertices; at least 3 are needed"
+        );
+    }
+
+    #[test]
+    fn out_of_range_indices_name_the_line() {
+        let mut text = String::from("mtllib cube.mtl\n");
+        for k in 0..8 {
+            text.push_str(&format!("v {k} 0 0\n"));
+        }
+        text.push_str("f 1 2 3\nf 1 2 9\n");
+        let message = read_message(parse_default(&text, MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 11: face refers to vertex 9 but only 8 are defined"
+        );
+        let text = "v 0 0 0\nv 1 0 0\nf -1 -2 -3\n";
+        let message = read_message(parse_default(text, MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 3: face refers to vertex -3 (relative) but only 2 are defined before this line"
+        );
+    }
+
+    #[test]
+    fn forward_positive_references_are_allowed() {
+        let text = "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 1 1 0\n";
+        let options = ObjOptions {
+            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+        };
+        let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
+        assert_eq!(
+            desc.polygons[0].vertices,
+            vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0)]
+        );
+    }
+
+    #[test]
+    fn unknown_material_names_the_line() {
+        let text = CUBE.replace("usemtl red", "usemtl blue");
+        let message = read_message(parse_default(&text, MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 12: unknown material 'blue'; the material libraries define: dim, lamp, red"
+        );
+        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl red\nf 1 2 3\n";
+        let message = read_message(parse_default(text, MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 4: unknown material 'red': the OBJ loads no material library (mtllib)"
+        );
+    }
+
+    #[test]
+    fn missing_mtl_names_the_library_and_the_line() {
+        let text = format!(
+            "# x\n{}",
+            CUBE.replace("mtllib cube.mtl", "mtllib other.mtl")
+        );
+        let message = read_message(parse_default(&text, MTL).unwrap_err());
+        assert_eq!(
+            message,
+            "line 3: cannot read material library 'other.mtl': other.mtl: no such file"
+        );
+    }
+
+    #[test]
+    fn malformed_mtl_names_both_lines() {
+        const BAD: &[(&str, &str)] = &[("cube.mtl", "newmtl red\n\nKd 0.5 oops 0.5\n")];
+        let message = read_message(parse_default(CUBE, BAD).unwrap_err());
+        assert_eq!(
+            message,
+            "line 2: in material library 'cube.mtl': line 3: Kd component 'oops' is not a number"
+        );
+    }
+
+    #[test]
+    fn no_light_is_an_error() {
+        let text = CUBE.replace("usemtl lamp", "usemtl red");
+        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        assert_eq!(
+            problem,
+            "no light: the OBJ has no material with a non-zero Ke; give one with \
+             --light \"x,y,z;x,y,z;...\" --radiance L"
+        );
+    }
+
+    #[test]
+    fn read_resolves_mtl_relative_to_the_obj() {
+        let dir = std::env::temp_dir().join(format!("penumbra-obj-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("cube.mtl"), MTL[0].1).unwrap();
+        let path = dir.join("room.obj");
+        std::fs::write(&path, CUBE).unwrap();
+        let desc = read(&path, &ObjOptions::default());
+        let missing = read(&dir.join("absent.obj"), &ObjOptions::default());
+        std::fs::remove_dir_all(&dir).unwrap();
+        let desc = desc.unwrap();
+        assert_eq!(desc.name, "room");
+        assert_eq!(desc.polygons.len(), 6);
+        assert_eq!(desc.light.radiance, 6.0);
+        assert!(
+            matches!(missing, Err(SceneError::Read { file, .. }) if file.ends_with("absent.obj"))
+        );
+    }
+
+    #[test]
+    fn light_argument_good() {
+        let light = parse_light_arg(" 0, 2 ,0 ;1,2,0;\t1,2,1e0 ; ", 3.5).unwrap();
+        assert_eq!(
+            light.vertices,
+            vec![
+                DVec3::new(0.0, 2.0, 0.0),
+                DVec3::new(1.0, 2.0, 0.0),
+                DVec3::new(1.0, 2.0, 1.0)
+            ]
+        );
+        assert_eq!(light.radiance, 3.5);
+        assert_eq!(
+            parse_light_arg("0,0,0;1,0,0;1,1,0;0,1,0", 1.0)
+                .unwrap()
+                .vertices
+                .len(),
+            4
+        );
+    }
+
+    #[test]
+    fn light_argument_bad() {
+        assert_eq!(
+            parse_light_arg("0,0,0;1,0;1,1,0", 1.0).unwrap_err(),
+            "light vertex 2 of 3 (\"1,0\") has 2 coordinates; expected 3 as x,y,z"
+        );
+        assert_eq!(
+            parse_light_arg("0,0,0;1,0,0;1,y,0", 1.0).unwrap_err(),
+            "light vertex 3 of 3 (\"1,y,0\"): y coordinate 'y' is not a finite number"
+        );
+        assert_eq!(
+            parse_light_arg("0,0,0;;1,1,0", 1.0).unwrap_err(),
+            "light vertex 2 of 3 (\"\") has 0 coordinates; expected 3 as x,y,z"
+        );
+        let err = parse_light_arg("0,0,0;1,0,0", 1.0).unwrap_err();
+        assert!(err.contains("has 2 vertices; at least 3"), "{err}");
+        let err = parse_light_arg("  ", 1.0).unwrap_err();
+        assert!(err.contains("empty"), "{err}");
+        let err = parse_light_arg("0,0,0;1,0,0;1,1,inf", 1.0).unwrap_err();
+        assert!(
+            err.contains("vertex 3 of 3") && err.contains("z coordinate 'inf'"),
+            "{err}"
+        );
+    }
+}

@@ -9,7 +9,14 @@ use crate::topology::PolygonId;
 impl Scene {
     /// Parameter `t` where the ray `o + t d` meets polygon `id`, if it does with
     /// `t` in `(t_min, t_max)`. Rays parallel to the polygon's plane miss.
-    pub fn intersect_polygon(&self, id: PolygonId, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> Option<f64> {
+    pub fn intersect_polygon(
+        &self,
+        id: PolygonId,
+        o: DVec3,
+        d: DVec3,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<f64> {
         let g = self.geometry(id as usize);
         let denom = g.plane.normal.dot(d);
         if denom == 0.0 {

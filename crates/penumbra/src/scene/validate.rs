@@ -9,7 +9,11 @@ use crate::geometry::{newell_normal, polygon2d, vertex_centroid, Frame, Plane, T
 pub(super) fn diameter(desc: &SceneDescription) -> f64 {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
-    let all = desc.polygons.iter().flat_map(|p| p.vertices.iter()).chain(desc.light.vertices.iter());
+    let all = desc
+        .polygons
+        .iter()
+        .flat_map(|p| p.vertices.iter())
+        .chain(desc.light.vertices.iter());
     for v in all.filter(|v| v.is_finite()) {
         lo = lo.min(*v);
         hi = hi.max(*v);
@@ -44,10 +48,16 @@ fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Stri
     }
     dedup_cyclic(vertices, tol.weld);
     if vertices.len() < 3 {
-        return Err(format!("has {} distinct vertices; at least 3 are needed", vertices.len()));
+        return Err(format!(
+            "has {} distinct vertices; at least 3 are needed",
+            vertices.len()
+        ));
     }
     let newell = newell_normal(vertices);
-    let extent = vertices.iter().map(|v| v.distance(vertices[0])).fold(0.0, f64::max);
+    let extent = vertices
+        .iter()
+        .map(|v| v.distance(vertices[0]))
+        .fold(0.0, f64::max);
     let area = 0.5 * newell.length();
     if !(area > tol.weld * extent) {
         return Err("has zero area (its vertices are collinear)".into());
@@ -67,7 +77,9 @@ fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Stri
     let frame = Frame::new(vertices[0], plane.normal, vertices[1] - vertices[0]);
     let local: Vec<DVec2> = vertices.iter().map(|&p| frame.to_local(p)).collect();
     if let Some((i, j)) = polygon2d::first_self_intersection(&local) {
-        return Err(format!("is self-intersecting: edges {i} and {j} cross or overlap"));
+        return Err(format!(
+            "is self-intersecting: edges {i} and {j} cross or overlap"
+        ));
     }
     Ok(plane.normal)
 }
@@ -86,7 +98,11 @@ pub(super) fn polygon(
     };
     let mut vertices = polygon.vertices.clone();
     check_shape(&mut vertices, tol).map_err(err)?;
-    if let Some(c) = polygon.reflectance.iter().find(|c| !(0.0..=1.0).contains(*c)) {
+    if let Some(c) = polygon
+        .reflectance
+        .iter()
+        .find(|c| !(0.0..=1.0).contains(*c))
+    {
         return Err(err(format!("reflectance {c} is outside [0, 1]")));
     }
     polygon.vertices = vertices;
@@ -94,20 +110,33 @@ pub(super) fn polygon(
 }
 
 /// Validate the light: a shape as above, convex, with positive finite radiance.
-pub(super) fn light(light: &super::Light, tol: &Tolerance, origin: &str) -> Result<LightGeometry, SceneError> {
+pub(super) fn light(
+    light: &super::Light,
+    tol: &Tolerance,
+    origin: &str,
+) -> Result<LightGeometry, SceneError> {
     let err = |problem: String| SceneError::light(origin, problem);
     if light.vertices.is_empty() {
         return Err(err("the scene has no light; give one (JSON \"light\", an OBJ material with Ke, or --light)".into()));
     }
     if !(light.radiance.is_finite() && light.radiance > 0.0) {
-        return Err(err(format!("radiance must be positive and finite, got {}", light.radiance)));
+        return Err(err(format!(
+            "radiance must be positive and finite, got {}",
+            light.radiance
+        )));
     }
     let mut vertices = light.vertices.clone();
     let normal = check_shape(&mut vertices, tol).map_err(err)?;
-    let frame = Frame::new(vertex_centroid(&vertices), normal, vertices[1] - vertices[0]);
+    let frame = Frame::new(
+        vertex_centroid(&vertices),
+        normal,
+        vertices[1] - vertices[0],
+    );
     let mut local: Vec<DVec2> = vertices.iter().map(|&p| frame.to_local(p)).collect();
     if !polygon2d::is_convex(&local) {
-        return Err(err("is not convex; split it into convex lights or use its convex hull".into()));
+        return Err(err(
+            "is not convex; split it into convex lights or use its convex hull".into(),
+        ));
     }
     // Collinear vertices add nothing but zero-angle labels: drop them.
     let mut k = 0;

@@ -1,0 +1,137 @@
+//! Command-line arguments.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Exact soft shadows from polygonal area lights (Drettakis & Fiume 1996).
+#[derive(Parser, Debug)]
+#[command(name = "penumbra", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// List the built-in scenes with their polygon, vertex and edge counts.
+    Scenes {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Irradiance, its gradient and the backprojection at receiver points.
+    Irradiance(IrradianceArgs),
+    /// Ray-cast an image of a scene.
+    Render(RenderArgs),
+    /// Benchmarks (medians of several runs).
+    #[command(subcommand)]
+    Bench(BenchCommand),
+}
+
+/// Which scene, and its light.
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// A built-in scene name (see `penumbra scenes`) or a .json / .obj file.
+    #[arg(long)]
+    pub scene: String,
+    /// Built-in scenes: the light position index (default 0). Files: the light's
+    /// vertices as "x,y,z;x,y,z;x,y,z;...", replacing the file's light.
+    #[arg(long)]
+    pub light: Option<String>,
+    /// Radiance of a light given with --light on a file scene (default 1).
+    #[arg(long)]
+    pub radiance: Option<f64>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointMethod {
+    /// From the exact from-point backprojection.
+    Exact,
+    /// The stratified Monte Carlo oracle (with standard error).
+    Montecarlo,
+}
+
+#[derive(Args, Debug)]
+pub struct IrradianceArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The receiver point "x,y,z".
+    #[arg(long, conflicts_with = "points", required_unless_present = "points")]
+    pub at: Option<String>,
+    /// The receiver normal "nx,ny,nz" (default: the normal of the polygon containing the point, turned towards the light).
+    #[arg(long, conflicts_with = "points")]
+    pub normal: Option<String>,
+    /// A JSON batch: {"queries": [{"point": [x,y,z], "normal": [nx,ny,nz]}]} ("normal" optional).
+    #[arg(long)]
+    pub points: Option<PathBuf>,
+    /// How irradiance is computed.
+    #[arg(long, value_enum, default_value = "exact")]
+    pub method: PointMethod,
+    /// Shadow rays per point for --method montecarlo.
+    #[arg(long, default_value_t = 65536)]
+    pub spp: usize,
+    /// Seed of the Monte Carlo estimate.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// A named view of the scene (default: its first).
+    #[arg(long, conflicts_with = "camera")]
+    pub view: Option<String>,
+    /// A JSON camera: {"eye": [..], "target": [..], "up": [..], "fov_y_deg": 45}.
+    #[arg(long)]
+    pub camera: Option<PathBuf>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 480)]
+    pub height: u32,
+    /// Sub-pixel rays per axis (anti-aliasing).
+    #[arg(long, default_value_t = 1)]
+    pub supersample: u32,
+    /// How irradiance is computed.
+    #[arg(long, value_enum, default_value = "exact")]
+    pub method: PointMethod,
+    /// Shadow rays per shading point for --method montecarlo.
+    #[arg(long, default_value_t = 64)]
+    pub spp: usize,
+    /// Radiance multiplier before sRGB encoding (default: automatic, see the README).
+    #[arg(long)]
+    pub exposure: Option<f64>,
+    /// Output PNG file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum BenchCommand {
+    /// Throughput of exact from-point irradiance at penumbra points, all cores.
+    Irradiance(BenchIrradianceArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchIrradianceArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Number of penumbra points evaluated per run.
+    #[arg(long, default_value_t = 20000)]
+    pub points: usize,
+    /// Number of timed runs (the median is reported).
+    #[arg(long, default_value_t = 7)]
+    pub runs: usize,
+    /// Also time with the gradient.
+    #[arg(long)]
+    pub gradient: bool,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}

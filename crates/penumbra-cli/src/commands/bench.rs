@@ -1,0 +1,107 @@
+//! `penumbra bench`: throughput measurements (medians of several runs).
+
+use std::time::Instant;
+
+use crate::output;
+use anyhow::{bail, Result};
+use penumbra::backprojection::{from_point, FaceClass, Query};
+use penumbra::irradiance;
+use penumbra::scene::{Scene, SurfaceSampler};
+use rand::SeedableRng;
+use rayon::prelude::*;
+
+use crate::args::BenchIrradianceArgs;
+use crate::scene_arg;
+
+/// Up to `count` random penumbra points (area-uniform over all polygons).
+fn penumbra_points(scene: &Scene, count: usize) -> Vec<Query> {
+    let sampler = SurfaceSampler::new(scene);
+    let chunks = rayon::current_num_threads().max(1) * 4;
+    let per_chunk = count.div_ceil(chunks);
+    (0..chunks)
+        .into_par_iter()
+        .flat_map_iter(|c| {
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(0x5eed + c as u64);
+            let mut found = Vec::with_capacity(per_chunk);
+            for _ in 0..per_chunk * 400 {
+                if found.len() == per_chunk {
+                    break;
+                }
+                let (id, p) = sampler.sample(&mut rng);
+                let q = Query::on_polygon(scene, id, p);
+                if from_point(scene, &q).class == FaceClass::Penumbra {
+                    found.push(q);
+                }
+            }
+            found
+        })
+        .take_any(count)
+        .collect()
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(|a, b| a.total_cmp(b));
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
+}
+
+pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
+    if args.points == 0 || args.runs == 0 {
+        bail!("--points and --runs must be positive");
+    }
+    let scene = scene_arg::load(&args.scene)?;
+    let points = penumbra_points(&scene, args.points);
+    if points.is_empty() {
+        bail!(
+            "{}: no penumbra point found on any polygon (is anything casting a shadow?)",
+            scene.name()
+        );
+    }
+    let mut times = Vec::with_capacity(args.runs);
+    let mut checksum = 0.0;
+    for _ in 0..args.runs {
+        let start = Instant::now();
+        checksum = if args.gradient {
+            points
+                .par_iter()
+                .map(|q| irradiance::at_point(&scene, q).irradiance)
+                .sum::<f64>()
+        } else {
+            points
+                .par_iter()
+                .map(|q| irradiance::value_at_point(&scene, q))
+                .sum::<f64>()
+        };
+        times.push(start.elapsed().as_secs_f64());
+    }
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = times.iter().copied().fold(0.0, f64::max);
+    let med = median(times);
+    let rate = points.len() as f64 / med;
+    let threads = rayon::current_num_threads();
+    if args.json {
+        let v = serde_json::json!({
+            "scene": scene.name(), "points": points.len(), "runs": args.runs, "threads": threads,
+            "gradient": args.gradient, "median_s": med, "min_s": min, "max_s": max,
+            "points_per_s": rate, "mean_irradiance": checksum / points.len() as f64,
+        });
+        output::print(&format!("{}", serde_json::to_string_pretty(&v)?))?;
+    } else {
+        output::print(&format!(
+            "{}: {} penumbra points, {} runs on {threads} threads: median {:.4} s (min {:.4}, max {:.4}) = {:.0} points/s{}",
+            scene.name(),
+            points.len(),
+            args.runs,
+            med,
+            min,
+            max,
+            rate,
+            if args.gradient { " (with gradient)" } else { "" }
+        ))?;
+    }
+    Ok(())
+}

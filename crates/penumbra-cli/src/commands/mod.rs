@@ -1,0 +1,20 @@
+//! One module per subcommand.
+
+mod bench;
+mod irradiance;
+mod render;
+mod scenes;
+
+use anyhow::Result;
+
+use crate::args::{BenchCommand, Cli, Command};
+
+/// Run the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Scenes { json } => scenes::run(json),
+        Command::Irradiance(args) => irradiance::run(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
+    }
+}

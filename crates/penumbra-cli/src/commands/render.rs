@@ -1,0 +1,108 @@
+//! `penumbra render`: ray-cast PNG images.
+
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use glam::DVec3;
+use penumbra::render::{self, Camera, Method, RenderOptions};
+use penumbra::scene::View;
+use serde::Deserialize;
+
+use crate::args::{PointMethod, RenderArgs};
+use crate::{output, progress, scene_arg};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    eye: [f64; 3],
+    target: [f64; 3],
+    up: Option<[f64; 3]>,
+    fov_y_deg: Option<f64>,
+}
+
+fn camera_view(path: &std::path::Path) -> Result<View> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("{file}: cannot read"))?;
+    let c: CameraFile =
+        serde_json::from_str(&text).with_context(|| format!("{file}: invalid camera JSON"))?;
+    let fov = c.fov_y_deg.unwrap_or(45.0);
+    if !(fov > 0.0 && fov < 180.0) {
+        bail!("{file}: fov_y_deg must be in (0, 180), got {fov}");
+    }
+    let (eye, target) = (DVec3::from(c.eye), DVec3::from(c.target));
+    if !(eye.is_finite() && target.is_finite()) || eye == target {
+        bail!("{file}: eye and target must be finite and distinct");
+    }
+    Ok(View {
+        name: file,
+        eye,
+        target,
+        up: c.up.map_or(DVec3::Y, DVec3::from),
+        fov_y_deg: fov,
+    })
+}
+
+pub fn run(args: &RenderArgs) -> Result<()> {
+    if args.width == 0 || args.height == 0 || args.width > 16384 || args.height > 16384 {
+        bail!("--width and --height must be between 1 and 16384");
+    }
+    if args.supersample == 0 || args.supersample > 16 {
+        bail!("--supersample must be between 1 and 16");
+    }
+    if let Some(x) = args.exposure {
+        if !(x > 0.0 && x.is_finite()) {
+            bail!("--exposure must be positive and finite, got {x}");
+        }
+    }
+    let method = match args.method {
+        PointMethod::Exact => Method::Exact,
+        PointMethod::Montecarlo if args.spp >= 2 => Method::MonteCarlo { spp: args.spp },
+        PointMethod::Montecarlo => bail!("--spp must be at least 2"),
+    };
+    // Fail before rendering if the output cannot be written.
+    let dir = args
+        .output
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !dir.is_dir() {
+        bail!(
+            "{}: cannot write: directory '{}' does not exist",
+            args.output.display(),
+            dir.display()
+        );
+    }
+    let scene = scene_arg::load(&args.scene)?;
+    let view = match (&args.camera, &args.view) {
+        (Some(path), _) => camera_view(path)?,
+        (None, Some(name)) => scene.view(name)?.clone(),
+        (None, None) => scene.views()[0].clone(),
+    };
+    let camera = Camera::from_view(&view, args.width, args.height);
+    let bar = progress::bar(args.height as u64, "render");
+    let start = Instant::now();
+    let options = RenderOptions {
+        method,
+        supersample: args.supersample,
+    };
+    let image = render::render(&scene, &camera, &options, &|n| bar.inc(n));
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let exposure = args.exposure.unwrap_or(image.auto_exposure);
+    let png = image.encode_png(exposure).context("encoding the PNG")?;
+    output::write_atomic(&args.output, &png)?;
+    eprintln!(
+        "wrote {} ({}x{}, {}, view '{}', {:.2} s, exposure {:.6})",
+        args.output.display(),
+        args.width,
+        args.height,
+        match method {
+            Method::Exact => "exact".to_string(),
+            Method::MonteCarlo { spp } => format!("montecarlo {spp} spp"),
+        },
+        view.name,
+        seconds,
+        exposure
+    );
+    Ok(())
+}
