@@ -5,7 +5,10 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn penumbra(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_penumbra")).args(args).output().expect("runs");
+    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+        .args(args)
+        .output()
+        .expect("runs");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -14,7 +17,8 @@ fn penumbra(args: &[&str]) -> (i32, String, String) {
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("penumbra-bad-input-{}-{name}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("penumbra-bad-input-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
@@ -31,7 +35,11 @@ fn fails_with(args: &[&str], needles: &[&str]) {
     assert_ne!(code, 0, "{args:?} should fail; stderr: {stderr}");
     assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
     assert!(stdout.is_empty(), "{args:?} printed output: {stdout}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: one line expected: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "{args:?}: one line expected: {stderr}"
+    );
     for n in needles {
         assert!(stderr.contains(n), "{args:?}: '{n}' missing from: {stderr}");
     }
@@ -41,34 +49,71 @@ const LIGHT: &str = r#""light": {"vertices": [[-0.5,-0.5,1],[-0.5,0.5,1],[0.5,0.
 const FLOOR: &str = r#"{"vertices": [[-5,-5,0],[5,-5,0],[5,5,0],[-5,5,0]], "name": "floor"}"#;
 
 fn scene_with_polygon(name: &str, polygon: &str) -> String {
-    write(name, "scene.json", &format!(r#"{{"polygons": [{FLOOR}, {polygon}], {LIGHT}}}"#))
+    write(
+        name,
+        "scene.json",
+        &format!(r#"{{"polygons": [{FLOOR}, {polygon}], {LIGHT}}}"#),
+    )
 }
 
 fn scene_with_light(name: &str, light: &str) -> String {
-    write(name, "scene.json", &format!(r#"{{"polygons": [{FLOOR}], "light": {light}}}"#))
+    write(
+        name,
+        "scene.json",
+        &format!(r#"{{"polygons": [{FLOOR}], "light": {light}}}"#),
+    )
 }
 
 fn irradiance_at_origin(scene: &str) -> Vec<String> {
-    ["irradiance", "--scene", scene, "--at", "0,0,0"].iter().map(|s| s.to_string()).collect()
+    ["irradiance", "--scene", scene, "--at", "0,0,0"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
 }
 
 fn fails_scene(scene: &str, needles: &[&str]) {
     let args = irradiance_at_origin(scene);
-    fails_with(&args.iter().map(String::as_str).collect::<Vec<_>>(), needles);
+    fails_with(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        needles,
+    );
 }
 
 #[test]
 fn unreadable_and_malformed_files() {
-    fails_scene("/nonexistent/scene.json", &["/nonexistent/scene.json", "cannot read"]);
-    let bad = write("malformed", "scene.json", "{\"polygons\": [\n  {\"vertices\": [[0,0,0],}\n]}");
+    fails_scene(
+        "/nonexistent/scene.json",
+        &["/nonexistent/scene.json", "cannot read"],
+    );
+    let bad = write(
+        "malformed",
+        "scene.json",
+        "{\"polygons\": [\n  {\"vertices\": [[0,0,0],}\n]}",
+    );
     fails_scene(&bad, &[&bad, "invalid scene JSON", "line 2"]);
-    let typo = write("typo", "scene.json", &format!(r#"{{"polygons": [{FLOOR}], "ligth": {{}}}}"#));
+    let typo = write(
+        "typo",
+        "scene.json",
+        &format!(r#"{{"polygons": [{FLOOR}], "ligth": {{}}}}"#),
+    );
     fails_scene(&typo, &[&typo, "unknown field `ligth`"]);
-    let obj = write("malformed-obj", "scene.obj", "v 0 0 0\nv 1 0 0\nv 1 x 0\nf 1 2 3\n");
+    let obj = write(
+        "malformed-obj",
+        "scene.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 x 0\nf 1 2 3\n",
+    );
     fails_scene(&obj, &[&obj, "line 3"]);
-    let obj = write("missing-vertex", "scene.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n");
+    let obj = write(
+        "missing-vertex",
+        "scene.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n",
+    );
     fails_scene(&obj, &[&obj, "line 4", "vertex 9"]);
-    let obj = write("nan-obj", "scene.obj", "v 0 0 0\nv 1 0 nan\nv 1 1 0\nf 1 2 3\n");
+    let obj = write(
+        "nan-obj",
+        "scene.obj",
+        "v 0 0 0\nv 1 0 nan\nv 1 1 0\nf 1 2 3\n",
+    );
     fails_scene(&obj, &[&obj, "line 2"]);
     let unknown = write("unknown-ext", "scene.txt", "hello");
     fails_scene(&unknown, &[&unknown, "unknown scene file type"]);
@@ -77,12 +122,30 @@ fn unreadable_and_malformed_files() {
 #[test]
 fn invalid_polygons_are_named() {
     let cases = [
-        (r#"{"vertices": [[0,0,1],[1,0,1],[1,0,1]], "name": "thin"}"#, "2 distinct vertices"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[2,0,1]], "name": "thin"}"#, "zero area"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[1,1,1.1],[0,1,1]], "name": "thin"}"#, "not planar"),
-        (r#"{"vertices": [[0,0,1],[1,1,1],[1,0,1],[0,1,1]], "name": "thin"}"#, "self-intersecting"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1e999]], "name": "thin"}"#, "invalid scene JSON"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "name": "thin", "reflectance": 1.5}"#, "reflectance"),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[1,0,1]], "name": "thin"}"#,
+            "2 distinct vertices",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[2,0,1]], "name": "thin"}"#,
+            "zero area",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[1,1,1.1],[0,1,1]], "name": "thin"}"#,
+            "not planar",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,1,1],[1,0,1],[0,1,1]], "name": "thin"}"#,
+            "self-intersecting",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1e999]], "name": "thin"}"#,
+            "invalid scene JSON",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "name": "thin", "reflectance": 1.5}"#,
+            "reflectance",
+        ),
     ];
     for (k, (polygon, problem)) in cases.iter().enumerate() {
         let scene = scene_with_polygon(&format!("polygon-{k}"), polygon);
@@ -96,54 +159,166 @@ fn invalid_polygons_are_named() {
 
 #[test]
 fn invalid_lights() {
-    let no_light = write("no-light", "scene.json", &format!(r#"{{"polygons": [{FLOOR}]}}"#));
+    let no_light = write(
+        "no-light",
+        "scene.json",
+        &format!(r#"{{"polygons": [{FLOOR}]}}"#),
+    );
     fails_scene(&no_light, &[&no_light, "light", "no \"light\""]);
     let cases = [
-        (r#"{"vertices": [[0,0,1],[1,0,1],[1,1,1],[0.9,0.5,1]], "radiance": 1}"#, "not convex"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[2,0,1]], "radiance": 1}"#, "zero area"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "radiance": 0}"#, "radiance must be positive"),
-        (r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "radiance": -2}"#, "radiance must be positive"),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[1,1,1],[0.9,0.5,1]], "radiance": 1}"#,
+            "not convex",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[2,0,1]], "radiance": 1}"#,
+            "zero area",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "radiance": 0}"#,
+            "radiance must be positive",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "radiance": -2}"#,
+            "radiance must be positive",
+        ),
     ];
     for (k, (light, problem)) in cases.iter().enumerate() {
         let scene = scene_with_light(&format!("light-{k}"), light);
         fails_scene(&scene, &[&scene, "light:", problem]);
     }
-    let obj = write("obj-no-light", "scene.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    let obj = write(
+        "obj-no-light",
+        "scene.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n",
+    );
     fails_scene(&obj, &[&obj, "no light", "--light"]);
-    let args = ["irradiance", "--scene", &obj, "--at", "0.5,0.2,0", "--light", "0,0,1;1,0"];
+    let args = [
+        "irradiance",
+        "--scene",
+        &obj,
+        "--at",
+        "0.5,0.2,0",
+        "--light",
+        "0,0,1;1,0",
+    ];
     fails_with(&args, &["--light", "vertex 2"]);
 }
 
 #[test]
 fn unknown_scene_light_index_and_view() {
-    fails_with(&["irradiance", "--scene", "no-such-scene", "--at", "0,0,0"], &["no-such-scene", "penumbra scenes"]);
-    fails_with(&["irradiance", "--scene", "simple-desk", "--light", "12", "--at", "0,0,0"], &["simple-desk", "12"]);
-    fails_with(&["irradiance", "--scene", "simple-desk", "--light", "two", "--at", "0,0,0"], &["--light", "index"]);
+    fails_with(
+        &["irradiance", "--scene", "no-such-scene", "--at", "0,0,0"],
+        &["no-such-scene", "penumbra scenes"],
+    );
+    fails_with(
+        &[
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--light",
+            "12",
+            "--at",
+            "0,0,0",
+        ],
+        &["simple-desk", "12"],
+    );
+    fails_with(
+        &[
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--light",
+            "two",
+            "--at",
+            "0,0,0",
+        ],
+        &["--light", "index"],
+    );
     let out = temp_dir("view").join("x.png");
     let out = out.to_str().unwrap();
-    fails_with(&["render", "--scene", "cornell-box", "--view", "nope", "-o", out], &["no view named 'nope'"]);
+    fails_with(
+        &[
+            "render",
+            "--scene",
+            "cornell-box",
+            "--view",
+            "nope",
+            "-o",
+            out,
+        ],
+        &["no view named 'nope'"],
+    );
     assert!(!std::path::Path::new(out).exists());
 }
 
 #[test]
 fn query_point_off_every_polygon() {
-    let scene = scene_with_polygon("off", r#"{"vertices": [[0,0,2],[1,0,2],[0,1,2]], "name": "tri"}"#);
-    fails_with(&["irradiance", "--scene", &scene, "--at", "0,0,0.5"], &["lies on no polygon", "--normal"]);
-    fails_with(&["irradiance", "--scene", &scene, "--at", "0,0"], &["--at", "three"]);
-    fails_with(&["irradiance", "--scene", &scene, "--at", "0,0,0", "--normal", "0,0,0"], &["normal"]);
-    let batch = write("batch", "q.json", r#"{"queries": [{"point": [0,0,0]}, {"point": [0,0,0.5]}]}"#);
-    fails_with(&["irradiance", "--scene", &scene, "--points", &batch], &[&batch, "query 1", "lies on no polygon"]);
+    let scene = scene_with_polygon(
+        "off",
+        r#"{"vertices": [[0,0,2],[1,0,2],[0,1,2]], "name": "tri"}"#,
+    );
+    fails_with(
+        &["irradiance", "--scene", &scene, "--at", "0,0,0.5"],
+        &["lies on no polygon", "--normal"],
+    );
+    fails_with(
+        &["irradiance", "--scene", &scene, "--at", "0,0"],
+        &["--at", "three"],
+    );
+    fails_with(
+        &[
+            "irradiance",
+            "--scene",
+            &scene,
+            "--at",
+            "0,0,0",
+            "--normal",
+            "0,0,0",
+        ],
+        &["normal"],
+    );
+    let batch = write(
+        "batch",
+        "q.json",
+        r#"{"queries": [{"point": [0,0,0]}, {"point": [0,0,0.5]}]}"#,
+    );
+    fails_with(
+        &["irradiance", "--scene", &scene, "--points", &batch],
+        &[&batch, "query 1", "lies on no polygon"],
+    );
     // With a normal the same point is fine.
-    let (code, stdout, _) = penumbra(&["irradiance", "--scene", &scene, "--at", "0,0,0.5", "--normal", "0,0,1"]);
+    let (code, stdout, _) = penumbra(&[
+        "irradiance",
+        "--scene",
+        &scene,
+        "--at",
+        "0,0,0.5",
+        "--normal",
+        "0,0,1",
+    ]);
     assert_eq!(code, 0);
     assert!(stdout.contains("irradiance"));
 }
 
 #[test]
 fn unwritable_output_leaves_nothing() {
-    let scene = scene_with_polygon("out", r#"{"vertices": [[0,0,0.5],[1,0,0.5],[0,1,0.5]], "name": "tri"}"#);
+    let scene = scene_with_polygon(
+        "out",
+        r#"{"vertices": [[0,0,0.5],[1,0,0.5],[0,1,0.5]], "name": "tri"}"#,
+    );
     fails_with(
-        &["render", "--scene", &scene, "--width", "8", "--height", "8", "-o", "/nonexistent/dir/out.png"],
+        &[
+            "render",
+            "--scene",
+            &scene,
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "-o",
+            "/nonexistent/dir/out.png",
+        ],
         &["/nonexistent/dir/out.png", "cannot write"],
     );
     // The target is a directory: the rename fails after rendering; no temporary file remains.
@@ -151,7 +326,19 @@ fn unwritable_output_leaves_nothing() {
     let target = dir.join("taken.png");
     std::fs::create_dir_all(&target).unwrap();
     let t = target.to_str().unwrap();
-    fails_with(&["render", "--scene", &scene, "--width", "8", "--height", "8", "-o", t], &[t, "cannot write"]);
-    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(leftovers.len(), 1, "only the directory itself: {leftovers:?}");
+    fails_with(
+        &[
+            "render", "--scene", &scene, "--width", "8", "--height", "8", "-o", t,
+        ],
+        &[t, "cannot write"],
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        leftovers.len(),
+        1,
+        "only the directory itself: {leftovers:?}"
+    );
 }

@@ -116,6 +116,7 @@ pub(super) fn occluders_in_pyramid(
     let planes = pyramid(scene, q, source);
     let slack = scene.tolerance().weld;
     let in_receiver_plane = scene.tolerance().planarity;
+    let light_plane = scene.light().plane;
     let mut out = Vec::new();
     scene.bvh().for_each_candidate(
         |b| {
@@ -140,6 +141,12 @@ pub(super) fn occluders_in_pyramid(
                 .all(|&v| (v - q.point).dot(q.normal).abs() <= in_receiver_plane)
             {
                 return; // lies in the receiver's plane: only touches the horizon
+            }
+            if verts
+                .iter()
+                .all(|&v| light_plane.signed_distance(v).abs() <= in_receiver_plane)
+            {
+                return; // lies in the light's plane (a ceiling around the light): touches it from the side
             }
             if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
                 out.push(p);

@@ -107,8 +107,8 @@ pub fn render(
                             let seed = ((y as u64 * w as u64 + x as u64) * (s * s) as u64)
                                 + (sy * s + sx) as u64;
                             let shade = shade(scene, o, d, options.method, seed);
-                            for c in 0..3 {
-                                sum[c] += shade.radiance[c];
+                            for (acc, value) in sum.iter_mut().zip(shade.radiance) {
+                                *acc += value;
                             }
                             unshadowed.extend(shade.unshadowed);
                         }

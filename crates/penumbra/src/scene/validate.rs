@@ -54,12 +54,19 @@ fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Stri
         ));
     }
     let newell = newell_normal(vertices);
-    let extent = vertices.iter().map(|v| v.distance(vertices[0])).fold(0.0, f64::max);
+    let extent = vertices
+        .iter()
+        .map(|v| v.distance(vertices[0]))
+        .fold(0.0, f64::max);
     let area = 0.5 * newell.length();
     let zero_area = !(area > tol.weld * extent);
     // A zero net area is either collinear vertices or a figure-eight whose lobes
     // cancel: tell them apart with the widest triangle of the vertices.
-    let normal = if zero_area { widest_triangle_normal(vertices, tol.weld) } else { Some(newell) };
+    let normal = if zero_area {
+        widest_triangle_normal(vertices, tol.weld)
+    } else {
+        Some(newell)
+    };
     let Some(normal) = normal else {
         return Err("has zero area (its vertices are collinear)".into());
     };
@@ -89,10 +96,14 @@ fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Stri
 /// vertex farthest from their line; `None` if all lie within `tol` of a line.
 fn widest_triangle_normal(vertices: &[DVec3], tol: f64) -> Option<DVec3> {
     let a = vertices[0];
-    let b = *vertices.iter().max_by(|p, q| p.distance(a).total_cmp(&q.distance(a)))?;
+    let b = *vertices
+        .iter()
+        .max_by(|p, q| p.distance(a).total_cmp(&q.distance(a)))?;
     let axis = (b - a).normalize_or_zero();
     let off_line = |p: &DVec3| (*p - a).reject_from_normalized(axis).length();
-    let c = *vertices.iter().max_by(|p, q| off_line(p).total_cmp(&off_line(q)))?;
+    let c = *vertices
+        .iter()
+        .max_by(|p, q| off_line(p).total_cmp(&off_line(q)))?;
     (off_line(&c) > tol).then(|| (b - a).cross(c - a))
 }
 
