@@ -89,7 +89,7 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
             "gradient": args.gradient, "median_s": med, "min_s": min, "max_s": max,
             "points_per_s": rate, "mean_irradiance": checksum / points.len() as f64,
         });
-        output::print(&format!("{}", serde_json::to_string_pretty(&v)?))?;
+        output::print(&serde_json::to_string_pretty(&v)?)?;
     } else {
         output::print(&format!(
             "{}: {} penumbra points, {} runs on {threads} threads: median {:.4} s (min {:.4}, max {:.4}) = {:.0} points/s{}",

@@ -95,10 +95,7 @@ pub fn run(args: &IrradianceArgs) -> Result<()> {
     let q = query_for(&scene, point, normal)?;
     let eval = evaluate(&scene, &q, args);
     if args.json {
-        output::print(&format!(
-            "{}",
-            serde_json::to_string_pretty(&single_json(&scene, &eval))?
-        ))?;
+        output::print(&serde_json::to_string_pretty(&single_json(&scene, &eval))?)?;
     } else {
         output::print(&text_report(&scene, &eval))?;
     }
@@ -123,10 +120,9 @@ fn run_batch(scene: &Scene, path: &std::path::Path, args: &IrradianceArgs) -> Re
         .par_iter()
         .map(|q| evaluate(scene, q, args))
         .collect();
-    output::print(&format!(
-        "{}",
-        serde_json::to_string_pretty(&serde_json::json!({ "results": results }))?
-    ))?;
+    output::print(&serde_json::to_string_pretty(
+        &serde_json::json!({ "results": results }),
+    )?)?;
     Ok(())
 }
 

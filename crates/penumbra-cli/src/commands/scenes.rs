@@ -31,10 +31,9 @@ pub fn run(json: bool) -> Result<()> {
         });
     }
     if json {
-        output::print(&format!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "scenes": rows }))?
-        ))?;
+        output::print(&serde_json::to_string_pretty(
+            &serde_json::json!({ "scenes": rows }),
+        )?)?;
         return Ok(());
     }
     output::print(&format!(
