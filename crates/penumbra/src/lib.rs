@@ -29,6 +29,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod accel;
+pub mod arrangement;
 pub mod backprojection;
 pub mod geometry;
 pub mod irradiance;

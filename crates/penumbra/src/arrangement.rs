@@ -1,0 +1,602 @@
+//! Planar arrangement of tagged segments: nodes, edges, faces with holes.
+//!
+//! The discontinuity mesh of a receiver is the arrangement of the traces of
+//! visual events and the receiver's boundary (CONCEPTS.md section 4). Segments
+//! are split where they cross or touch (orientation signs from exact
+//! predicates), split points closer than a merge distance become one node,
+//! overlapping collinear pieces become one edge carrying every tag, and faces
+//! are traced on the half-edge structure (each face on the left of its
+//! half-edges), with hole cycles assigned to the faces that contain them.
+//!
+//! We write this ourselves: `spade` builds triangulations, not arrangements of
+//! crossing segments, and its constraint handling fails on the dense fans of
+//! nearly concurrent traces that discontinuity meshes produce
+//! (`CRATES.md`); no maintained crate offers a robust 2D arrangement with
+//! per-edge payloads.
+//!
+//! ```
+//! use glam::DVec2;
+//! use penumbra::arrangement::{Arrangement, Segment};
+//! let s = |a: (f64, f64), b: (f64, f64), tag: u32| Segment { a: DVec2::new(a.0, a.1), b: DVec2::new(b.0, b.1), tag };
+//! // A unit square cut by one diagonal: two triangles.
+//! let segments = vec![
+//!     s((0.0, 0.0), (1.0, 0.0), 0), s((1.0, 0.0), (1.0, 1.0), 0),
+//!     s((1.0, 1.0), (0.0, 1.0), 0), s((0.0, 1.0), (0.0, 0.0), 0),
+//!     s((0.0, 0.0), (1.0, 1.0), 1),
+//! ];
+//! let arr = Arrangement::build(segments, 1e-9);
+//! assert_eq!(arr.faces.len(), 2);
+//! assert!((arr.faces.iter().map(|f| f.area).sum::<f64>() - 1.0).abs() < 1e-12);
+//! ```
+
+use std::collections::HashMap;
+
+use glam::DVec2;
+
+use crate::geometry::polygon2d::{orient, signed_area, winding_number};
+
+/// An input segment with a payload.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment<T> {
+    /// Start.
+    pub a: DVec2,
+    /// End.
+    pub b: DVec2,
+    /// Payload (e.g. the generating event).
+    pub tag: T,
+}
+
+/// An edge of the arrangement between two distinct nodes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Edge<T> {
+    /// End nodes, smaller id first.
+    pub nodes: [u32; 2],
+    /// Tags of every input segment covering this edge.
+    pub tags: Vec<T>,
+    /// Face on the left of `nodes[0] -> nodes[1]` and on its right
+    /// (`None`: the unbounded face).
+    pub faces: [Option<u32>; 2],
+}
+
+/// A bounded face: an outer counter-clockwise cycle and clockwise hole cycles,
+/// as node ids.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Face {
+    /// Outer boundary, counter-clockwise.
+    pub outer: Vec<u32>,
+    /// Holes, each clockwise.
+    pub holes: Vec<Vec<u32>>,
+    /// Area (outer minus holes).
+    pub area: f64,
+}
+
+/// The arrangement.
+#[derive(Clone, Debug)]
+pub struct Arrangement<T> {
+    /// Node positions.
+    pub nodes: Vec<DVec2>,
+    /// Edges.
+    pub edges: Vec<Edge<T>>,
+    /// Bounded faces.
+    pub faces: Vec<Face>,
+}
+
+struct UnionFind(Vec<u32>);
+
+impl UnionFind {
+    fn find(&mut self, mut i: u32) -> u32 {
+        while self.0[i as usize] != i {
+            let g = self.0[self.0[i as usize] as usize];
+            self.0[i as usize] = g;
+            i = g;
+        }
+        i
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            self.0[ra.max(rb) as usize] = ra.min(rb);
+        }
+    }
+}
+
+/// Uniform grid over segment bounding boxes, to find candidate pairs.
+struct Grid {
+    lo: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+impl Grid {
+    fn new(boxes: &[(DVec2, DVec2)]) -> Grid {
+        let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
+        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
+        let ext = (hi - lo).max(DVec2::splat(1e-300));
+        let n = boxes.len().max(1) as f64;
+        let cell = (ext.x * ext.y / n)
+            .sqrt()
+            .max(ext.max_element() / 1024.0)
+            .max(1e-300)
+            * 2.0;
+        let nx = ((ext.x / cell).ceil() as usize).clamp(1, 1024);
+        let ny = ((ext.y / cell).ceil() as usize).clamp(1, 1024);
+        let mut grid = Grid {
+            lo,
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        };
+        for (i, b) in boxes.iter().enumerate() {
+            let (x0, y0) = grid.index(b.0);
+            let (x1, y1) = grid.index(b.1);
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    grid.cells[y * nx + x].push(i as u32);
+                }
+            }
+        }
+        grid
+    }
+    fn index(&self, p: DVec2) -> (usize, usize) {
+        let q = (p - self.lo) / self.cell;
+        (
+            (q.x.max(0.0) as usize).min(self.nx - 1),
+            (q.y.max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+}
+
+fn project_on_segment(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (t, (a + ab * t).distance(p))
+}
+
+impl<T: Clone + PartialEq> Arrangement<T> {
+    /// Build the arrangement of `segments`; points closer than `merge` are one node.
+    pub fn build(segments: Vec<Segment<T>>, merge: f64) -> Arrangement<T> {
+        let segments: Vec<Segment<T>> = segments
+            .into_iter()
+            .filter(|s| s.a.is_finite() && s.b.is_finite())
+            .collect();
+        let mut nodes: Vec<DVec2> = Vec::with_capacity(segments.len() * 2);
+        // Endpoints: snap coincident ones (within `merge`) to one node.
+        let mut snap: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
+        let cell = (merge * 4.0).max(1e-300);
+        let mut endpoint = |p: DVec2, nodes: &mut Vec<DVec2>| -> u32 {
+            let k = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    if let Some(list) = snap.get(&(k.0 + dx, k.1 + dy)) {
+                        if let Some(&id) = list
+                            .iter()
+                            .find(|&&id| nodes[id as usize].distance(p) <= merge)
+                        {
+                            return id;
+                        }
+                    }
+                }
+            }
+            nodes.push(p);
+            let id = nodes.len() as u32 - 1;
+            snap.entry(k).or_default().push(id);
+            id
+        };
+        let ends: Vec<[u32; 2]> = segments
+            .iter()
+            .map(|s| [endpoint(s.a, &mut nodes), endpoint(s.b, &mut nodes)])
+            .collect();
+        let mut splits: Vec<Vec<(f64, u32)>> = vec![Vec::new(); segments.len()];
+        let boxes: Vec<(DVec2, DVec2)> = segments
+            .iter()
+            .map(|s| (s.a.min(s.b) - merge, s.a.max(s.b) + merge))
+            .collect();
+        let grid = Grid::new(&boxes);
+        let mut tested = std::collections::HashSet::new();
+        for cell in &grid.cells {
+            for (x, &i) in cell.iter().enumerate() {
+                for &j in &cell[x + 1..] {
+                    let (i, j) = (i.min(j) as usize, i.max(j) as usize);
+                    let (bi, bj) = (boxes[i], boxes[j]);
+                    if bj.1.x < bi.0.x || bj.0.x > bi.1.x || bj.1.y < bi.0.y || bj.0.y > bi.1.y {
+                        continue;
+                    }
+                    if !tested.insert((i as u32, j as u32)) {
+                        continue;
+                    }
+                    intersect(&segments, &ends, i, j, merge, &mut nodes, &mut splits);
+                }
+            }
+        }
+        let mut uf = UnionFind((0..nodes.len() as u32).collect());
+        let mut pieces: Vec<([u32; 2], T)> = Vec::new();
+        for (k, seg) in segments.iter().enumerate() {
+            let mut chain = std::mem::take(&mut splits[k]);
+            chain.push((0.0, ends[k][0]));
+            chain.push((1.0, ends[k][1]));
+            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
+            for w in 1..chain.len() {
+                let (p, q) = (chain[w - 1].1, chain[w].1);
+                if nodes[p as usize].distance(nodes[q as usize]) <= merge {
+                    uf.union(p, q);
+                }
+            }
+            for w in chain.windows(2) {
+                pieces.push(([w[0].1, w[1].1], seg.tag.clone()));
+            }
+        }
+        // Unique undirected edges between distinct merged nodes.
+        let mut index: HashMap<[u32; 2], usize> = HashMap::new();
+        let mut edges: Vec<Edge<T>> = Vec::new();
+        for ([p, q], tag) in pieces {
+            let (p, q) = (uf.find(p), uf.find(q));
+            if p == q {
+                continue;
+            }
+            let key = [p.min(q), p.max(q)];
+            let e = *index.entry(key).or_insert_with(|| {
+                edges.push(Edge {
+                    nodes: key,
+                    tags: Vec::new(),
+                    faces: [None, None],
+                });
+                edges.len() - 1
+            });
+            if !edges[e].tags.contains(&tag) {
+                edges[e].tags.push(tag);
+            }
+        }
+        let mut arr = Arrangement {
+            nodes,
+            edges,
+            faces: Vec::new(),
+        };
+        arr.trace_faces();
+        arr
+    }
+
+    /// Trace the faces of the current edges (replacing any previous faces).
+    fn trace_faces(&mut self) {
+        let n_half = self.edges.len() * 2;
+        let origin = |h: usize, edges: &[Edge<T>]| edges[h / 2].nodes[h % 2];
+        let dest = |h: usize, edges: &[Edge<T>]| edges[h / 2].nodes[1 - h % 2];
+        // Outgoing half-edges around every node, counter-clockwise by angle.
+        let mut around: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        for h in 0..n_half {
+            around[origin(h, &self.edges) as usize].push(h);
+        }
+        let angle = |h: usize, edges: &[Edge<T>], nodes: &[DVec2]| {
+            let d = nodes[dest(h, edges) as usize] - nodes[origin(h, edges) as usize];
+            d.y.atan2(d.x)
+        };
+        let mut position = vec![0usize; n_half];
+        for list in around.iter_mut() {
+            list.sort_by(|&a, &b| {
+                angle(a, &self.edges, &self.nodes).total_cmp(&angle(b, &self.edges, &self.nodes))
+            });
+            for (k, &h) in list.iter().enumerate() {
+                position[h] = k;
+            }
+        }
+        // next(h): at h's destination, the outgoing half-edge just clockwise of twin(h).
+        let next = |h: usize| {
+            let twin = h ^ 1;
+            let list = &around[origin(twin, &self.edges) as usize];
+            let k = position[twin];
+            list[(k + list.len() - 1) % list.len()]
+        };
+        let mut cycle_of = vec![usize::MAX; n_half];
+        let mut cycles: Vec<Vec<usize>> = Vec::new();
+        for start in 0..n_half {
+            if cycle_of[start] != usize::MAX {
+                continue;
+            }
+            let id = cycles.len();
+            let mut cycle = Vec::new();
+            let mut h = start;
+            while cycle_of[h] == usize::MAX {
+                cycle_of[h] = id;
+                cycle.push(h);
+                h = next(h);
+            }
+            cycles.push(cycle);
+        }
+        let poly = |c: &Vec<usize>| -> Vec<DVec2> {
+            c.iter()
+                .map(|&h| self.nodes[origin(h, &self.edges) as usize])
+                .collect()
+        };
+        let areas: Vec<f64> = cycles.iter().map(|c| signed_area(&poly(c))).collect();
+        // Positive cycles bound faces; each non-positive one is a hole of the
+        // smallest positive cycle containing it (or of the unbounded face).
+        let mut face_of_cycle = vec![None; cycles.len()];
+        let mut faces = Vec::new();
+        for (c, cycle) in cycles.iter().enumerate() {
+            if areas[c] > 0.0 {
+                face_of_cycle[c] = Some(faces.len() as u32);
+                faces.push(Face {
+                    outer: cycle.iter().map(|&h| origin(h, &self.edges)).collect(),
+                    holes: Vec::new(),
+                    area: areas[c],
+                });
+            }
+        }
+        let outers: Vec<(usize, Vec<DVec2>, DVec2, DVec2)> = (0..cycles.len())
+            .filter(|&c| areas[c] > 0.0)
+            .map(|c| {
+                let p = poly(&cycles[c]);
+                let lo = p.iter().fold(DVec2::INFINITY, |a, &q| a.min(q));
+                let hi = p.iter().fold(DVec2::NEG_INFINITY, |a, &q| a.max(q));
+                (c, p, lo, hi)
+            })
+            .collect();
+        for (c, cycle) in cycles.iter().enumerate() {
+            if areas[c] > 0.0 {
+                continue;
+            }
+            let pts = poly(cycle);
+            // A point just left of the hole cycle's first edge lies in the containing face.
+            let probe = hole_probe(&pts);
+            let container = outers
+                .iter()
+                .filter(|(oc, p, lo, hi)| {
+                    *oc != c
+                        && probe.cmpge(*lo).all()
+                        && probe.cmple(*hi).all()
+                        && winding_number(p, probe) != 0
+                })
+                .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]))
+                .map(|(oc, ..)| *oc);
+            if let Some(oc) = container {
+                let f = face_of_cycle[oc].expect("positive cycle");
+                face_of_cycle[c] = Some(f);
+                faces[f as usize]
+                    .holes
+                    .push(cycle.iter().map(|&h| origin(h, &self.edges)).collect());
+                faces[f as usize].area += areas[c];
+            }
+        }
+        for h in 0..n_half {
+            self.edges[h / 2].faces[h % 2] = face_of_cycle[cycle_of[h]];
+        }
+        self.faces = faces;
+    }
+
+    /// Remove the edges for which `drop` is true and re-trace the faces.
+    /// Returns, for every new face, one old face it contains.
+    pub fn remove_edges(&mut self, mut drop: impl FnMut(&Edge<T>) -> bool) -> Vec<Option<u32>> {
+        let keep: Vec<Edge<T>> = self.edges.iter().filter(|e| !drop(e)).cloned().collect();
+        let witness: Vec<[Option<u32>; 2]> = keep.iter().map(|e| e.faces).collect();
+        self.edges = keep;
+        self.trace_faces();
+        let mut old_of_new = vec![None; self.faces.len()];
+        for (e, w) in self.edges.iter().zip(witness) {
+            for side in 0..2 {
+                if let (Some(new), Some(old)) = (e.faces[side], w[side]) {
+                    old_of_new[new as usize].get_or_insert(old);
+                }
+            }
+        }
+        old_of_new
+    }
+
+    /// Polygon of a face's outer cycle.
+    pub fn outer_polygon(&self, f: usize) -> Vec<DVec2> {
+        self.faces[f]
+            .outer
+            .iter()
+            .map(|&n| self.nodes[n as usize])
+            .collect()
+    }
+
+    /// Whether `p` lies in face `f` (inside its outer cycle, outside its holes).
+    pub fn face_contains(&self, f: usize, p: DVec2) -> bool {
+        let face = &self.faces[f];
+        let ring = |c: &Vec<u32>| {
+            c.iter()
+                .map(|&n| self.nodes[n as usize])
+                .collect::<Vec<_>>()
+        };
+        winding_number(&ring(&face.outer), p) != 0
+            && face.holes.iter().all(|h| winding_number(&ring(h), p) == 0)
+    }
+
+    /// A point well inside face `f`: the middle of the widest span of a
+    /// horizontal line through the face (between boundary crossings).
+    pub fn interior_point(&self, f: usize) -> DVec2 {
+        let face = &self.faces[f];
+        let rings: Vec<Vec<DVec2>> = std::iter::once(&face.outer)
+            .chain(face.holes.iter())
+            .map(|c| c.iter().map(|&n| self.nodes[n as usize]).collect())
+            .collect();
+        let (ylo, yhi) = rings[0]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.y), b.max(p.y))
+            });
+        let mut best = (f64::NEG_INFINITY, rings[0][0]);
+        // A few scan lines at irrational fractions avoid passing through vertices.
+        for frac in [0.5, 0.381_966, 0.618_034, 0.236_068, 0.763_932] {
+            let y = ylo + (yhi - ylo) * frac;
+            let mut xs = Vec::new();
+            for ring in &rings {
+                let n = ring.len();
+                for i in 0..n {
+                    let (a, b) = (ring[i], ring[(i + 1) % n]);
+                    if (a.y <= y) != (b.y <= y) {
+                        xs.push(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
+                    }
+                }
+            }
+            xs.sort_by(|a, b| a.total_cmp(b));
+            for pair in xs.chunks_exact(2) {
+                let w = pair[1] - pair[0];
+                if w > best.0 {
+                    best = (w, DVec2::new(0.5 * (pair[0] + pair[1]), y));
+                }
+            }
+        }
+        best.1
+    }
+}
+
+/// A point on the left of a cycle's first edge, close to its midpoint.
+fn hole_probe(pts: &[DVec2]) -> DVec2 {
+    let (a, b) = (pts[0], pts[1 % pts.len()]);
+    let d = b - a;
+    let mid = 0.5 * (a + b);
+    mid + DVec2::new(-d.y, d.x) * 1e-6
+}
+
+/// Record where segments `i` and `j` cross or touch.
+fn intersect<T>(
+    segments: &[Segment<T>],
+    ends: &[[u32; 2]],
+    i: usize,
+    j: usize,
+    merge: f64,
+    nodes: &mut Vec<DVec2>,
+    splits: &mut [Vec<(f64, u32)>],
+) {
+    let (si, sj) = (&segments[i], &segments[j]);
+    let mut touched = false;
+    for (p, np, other, k) in [
+        (sj.a, ends[j][0], i, true),
+        (sj.b, ends[j][1], i, true),
+        (si.a, ends[i][0], j, false),
+        (si.b, ends[i][1], j, false),
+    ] {
+        if np == ends[other][0] || np == ends[other][1] {
+            touched = true;
+            continue;
+        }
+        let o = &segments[other];
+        let (t, d) = project_on_segment(p, o.a, o.b);
+        if d <= merge {
+            touched = true;
+            splits[if k { i } else { j }].push((t, np));
+        }
+    }
+    if touched {
+        return;
+    }
+    let (o1, o2) = (orient(si.a, si.b, sj.a), orient(si.a, si.b, sj.b));
+    let (o3, o4) = (orient(sj.a, sj.b, si.a), orient(sj.a, sj.b, si.b));
+    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+        let (di, dj) = (si.b - si.a, sj.b - sj.a);
+        let denom = di.perp_dot(dj);
+        let ti = ((sj.a - si.a).perp_dot(dj) / denom).clamp(0.0, 1.0);
+        let tj = ((sj.a - si.a).perp_dot(di) / denom).clamp(0.0, 1.0);
+        nodes.push(si.a + di * ti);
+        let node = nodes.len() as u32 - 1;
+        splits[i].push((ti, node));
+        splits[j].push((tj, node));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seg(a: (f64, f64), b: (f64, f64), tag: u32) -> Segment<u32> {
+        Segment {
+            a: DVec2::new(a.0, a.1),
+            b: DVec2::new(b.0, b.1),
+            tag,
+        }
+    }
+
+    fn square(tag: u32, lo: f64, hi: f64) -> Vec<Segment<u32>> {
+        vec![
+            seg((lo, lo), (hi, lo), tag),
+            seg((hi, lo), (hi, hi), tag),
+            seg((hi, hi), (lo, hi), tag),
+            seg((lo, hi), (lo, lo), tag),
+        ]
+    }
+
+    #[test]
+    fn grid_of_lines_makes_cells() {
+        // A square cut by 3 vertical and 3 horizontal lines: 16 cells.
+        let mut s = square(0, 0.0, 4.0);
+        for k in 1..4 {
+            s.push(seg((k as f64, 0.0), (k as f64, 4.0), 1));
+            s.push(seg((0.0, k as f64), (4.0, k as f64), 2));
+        }
+        let arr = Arrangement::build(s, 1e-9);
+        assert_eq!(arr.faces.len(), 16);
+        assert!(arr.faces.iter().all(|f| (f.area - 1.0).abs() < 1e-12));
+        // Euler: V - E + F = 1 + components (F counts the unbounded face).
+        assert_eq!(
+            arr.nodes.len() as i64 - arr.edges.len() as i64 + arr.faces.len() as i64 + 1,
+            2
+        );
+    }
+
+    #[test]
+    fn holes_and_overlaps() {
+        let mut s = square(0, 0.0, 10.0);
+        s.extend(square(1, 4.0, 6.0));
+        // The same inner square again, split differently: overlapping collinear pieces.
+        s.push(seg((4.0, 4.0), (5.0, 4.0), 2));
+        let arr = Arrangement::build(s, 1e-9);
+        assert_eq!(arr.faces.len(), 2);
+        let outer = arr.faces.iter().find(|f| !f.holes.is_empty()).unwrap();
+        assert!((outer.area - 96.0).abs() < 1e-9);
+        let shared = arr.edges.iter().find(|e| e.tags.contains(&2)).unwrap();
+        assert!(
+            shared.tags.contains(&1),
+            "overlapping pieces are one edge with both tags"
+        );
+        let inner = arr.faces.iter().position(|f| f.holes.is_empty()).unwrap();
+        let p = arr.interior_point(inner);
+        assert!(arr.face_contains(inner, p) && p.x > 4.0 && p.x < 6.0);
+    }
+
+    #[test]
+    fn concurrent_lines_meet_in_one_node() {
+        // Many lines through one point, slightly perturbed: one node at the centre.
+        let mut s = square(0, -1.0, 1.0);
+        for k in 0..40 {
+            let a = std::f64::consts::PI * k as f64 / 40.0;
+            let (c, sn) = (a.cos(), a.sin());
+            let eps = 1e-13 * (k as f64 - 20.0);
+            s.push(seg(
+                (-2.0 * c + eps, -2.0 * sn),
+                (2.0 * c, 2.0 * sn + eps),
+                k + 1,
+            ));
+        }
+        let arr = Arrangement::build(s, 1e-10);
+        let centre = arr
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.length() < 1e-9)
+            .count();
+        let area: f64 = arr.faces.iter().map(|f| f.area).sum();
+        assert!((area - 4.0).abs() < 1e-9, "coverage {area}");
+        assert!(centre >= 1);
+        // 80 sectors around the centre; the spokes' ends outside the square dangle.
+        assert_eq!(arr.faces.len(), 80);
+    }
+
+    #[test]
+    fn removing_an_edge_merges_faces() {
+        let mut s = square(0, 0.0, 1.0);
+        s.push(seg((0.0, 0.0), (1.0, 1.0), 1));
+        let mut arr = Arrangement::build(s, 1e-9);
+        let witness = arr.remove_edges(|e| e.tags.contains(&1));
+        assert_eq!(arr.faces.len(), 1);
+        assert_eq!(witness.len(), 1);
+        assert!((arr.faces[0].area - 1.0).abs() < 1e-12);
+    }
+}
