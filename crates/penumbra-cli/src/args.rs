@@ -24,6 +24,9 @@ pub enum Command {
     Irradiance(IrradianceArgs),
     /// Ray-cast an image of a scene.
     Render(RenderArgs),
+    /// Build the discontinuity mesh and check its invariants (purity, spurious
+    /// edges, coverage, exactness); exits non-zero if any fails.
+    Verify(VerifyArgs),
     /// Benchmarks (medians of several runs).
     #[command(subcommand)]
     Bench(BenchCommand),
@@ -131,6 +134,21 @@ pub struct BenchIrradianceArgs {
     /// Also time with the gradient.
     #[arg(long)]
     pub gradient: bool,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Random sample points over all receivers.
+    #[arg(long, default_value_t = 20000)]
+    pub samples: usize,
+    /// Seed of the sample points.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

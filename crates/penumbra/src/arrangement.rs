@@ -379,8 +379,8 @@ impl<T: Clone + PartialEq> Arrangement<T> {
         self.trace_faces();
         let mut old_of_new = vec![None; self.faces.len()];
         for (e, w) in self.edges.iter().zip(witness) {
-            for side in 0..2 {
-                if let (Some(new), Some(old)) = (e.faces[side], w[side]) {
+            for (new, old) in e.faces.iter().zip(w) {
+                if let (Some(new), Some(old)) = (*new, old) {
                     old_of_new[new as usize].get_or_insert(old);
                 }
             }
@@ -495,7 +495,12 @@ fn intersect<T>(
         let denom = di.perp_dot(dj);
         let ti = ((sj.a - si.a).perp_dot(dj) / denom).clamp(0.0, 1.0);
         let tj = ((sj.a - si.a).perp_dot(di) / denom).clamp(0.0, 1.0);
-        nodes.push(si.a + di * ti);
+        // From the nearer endpoint: less cancellation on long segments.
+        nodes.push(if ti <= 0.5 {
+            si.a + di * ti
+        } else {
+            si.b - di * (1.0 - ti)
+        });
         let node = nodes.len() as u32 - 1;
         splits[i].push((ti, node));
         splits[j].push((tj, node));

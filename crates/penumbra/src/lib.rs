@@ -31,8 +31,10 @@
 pub mod accel;
 pub mod arrangement;
 pub mod backprojection;
+pub mod events;
 pub mod geometry;
 pub mod irradiance;
+pub mod mesh;
 pub mod montecarlo;
 pub mod render;
 pub mod scene;

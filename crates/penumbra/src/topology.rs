@@ -32,6 +32,8 @@ pub struct Topology {
     polygon_edges: Vec<Vec<EdgeId>>,
     /// Object id of each polygon.
     polygon_object: Vec<u32>,
+    /// Edges incident to each vertex.
+    vertex_edges: Vec<Vec<EdgeId>>,
 }
 
 impl Topology {
@@ -93,6 +95,11 @@ impl Topology {
             topo.polygon_edges.push(edges);
         }
         topo.polygon_object = topo.objects(polygons);
+        topo.vertex_edges = vec![Vec::new(); topo.vertices.len()];
+        for (e, [a, b]) in topo.edges.iter().enumerate() {
+            topo.vertex_edges[*a as usize].push(e as EdgeId);
+            topo.vertex_edges[*b as usize].push(e as EdgeId);
+        }
         topo
     }
 
@@ -173,6 +180,10 @@ impl Topology {
     /// Edge ids of polygon `p` (edge `k` joins its vertices `k` and `k + 1`).
     pub fn polygon_edges(&self, p: PolygonId) -> &[EdgeId] {
         &self.polygon_edges[p as usize]
+    }
+    /// Edges incident to vertex `v`.
+    pub fn vertex_edges(&self, v: VertexId) -> &[EdgeId] {
+        &self.vertex_edges[v as usize]
     }
     /// Object id of polygon `p`.
     pub fn object(&self, p: PolygonId) -> u32 {

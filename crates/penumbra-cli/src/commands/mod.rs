@@ -4,6 +4,7 @@ mod bench;
 mod irradiance;
 mod render;
 mod scenes;
+mod verify;
 
 use anyhow::Result;
 
@@ -15,6 +16,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scenes { json } => scenes::run(json),
         Command::Irradiance(args) => irradiance::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
     }
 }

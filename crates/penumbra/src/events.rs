@@ -1,0 +1,512 @@
+//! Visual events between the light and the scene, and their traces on a
+//! receiver (paper Sec. II-B; CONCEPTS.md section 4).
+//!
+//! A visual event is a critical surface where the backprojection changes: EV
+//! (a plane through a vertex and an edge) or EEE (the ruled quadric of the
+//! lines meeting three edges). Its trace on a receiver's plane is where the
+//! structure of the backprojection may change: a segment for EV, a conic arc
+//! for EEE. This module enumerates the events whose generators involve the
+//! source (EV from a source vertex or a source edge), culled to the shaft
+//! between the receiver and the light and to silhouette edges, plus the
+//! degenerate "contact" traces where occluders touch or cut the receiver and
+//! the light's plane crosses it.
+
+use glam::{DVec2, DVec3};
+use serde::Serialize;
+
+use crate::backprojection::{EffectiveSource, Query, SourceVertex};
+use crate::geometry::{Frame, Plane};
+use crate::scene::Scene;
+use crate::topology::{EdgeId, PolygonId, VertexId};
+
+/// The generators of a visual event, or another reason for a mesh edge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Event {
+    /// EV: effective-source vertex `source_vertex` and scene edge `edge`.
+    SourceVertexEdge {
+        /// Effective-source vertex index.
+        source_vertex: u32,
+        /// Scene edge.
+        edge: EdgeId,
+    },
+    /// EV: effective-source edge `source_edge` and scene vertex `vertex`.
+    SourceEdgeVertex {
+        /// Effective-source edge index.
+        source_edge: u32,
+        /// Scene vertex.
+        vertex: VertexId,
+    },
+    /// EV: scene vertex and scene edge, critical lines through the source.
+    VertexEdge {
+        /// Scene vertex.
+        vertex: VertexId,
+        /// Scene edge.
+        edge: EdgeId,
+    },
+    /// EEE: source edge and two scene edges.
+    SourceEdgeEdgeEdge {
+        /// Effective-source edge index.
+        source_edge: u32,
+        /// Scene edges, sorted.
+        edges: [EdgeId; 2],
+    },
+    /// EEE: three scene edges, critical lines through the source.
+    EdgeEdgeEdge {
+        /// Scene edges, sorted.
+        edges: [EdgeId; 3],
+    },
+    /// D0: a scene edge lying on the receiver (an occluder touching it).
+    Contact {
+        /// Scene edge.
+        edge: EdgeId,
+    },
+    /// D0: a polygon cutting through the receiver.
+    Intersection {
+        /// The cutting polygon.
+        polygon: PolygonId,
+    },
+    /// The light's plane crossing the receiver (nothing is lit behind it).
+    SourcePlane,
+    /// The receiver polygon's own boundary.
+    Boundary {
+        /// Scene edge of the receiver's boundary.
+        edge: EdgeId,
+    },
+}
+
+impl Event {
+    /// Short name of the event's kind, as in the paper (`EV`, `EEE`, `D0`, ...).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Event::SourceVertexEdge { .. }
+            | Event::SourceEdgeVertex { .. }
+            | Event::VertexEdge { .. } => "EV",
+            Event::SourceEdgeEdgeEdge { .. } | Event::EdgeEdgeEdge { .. } => "EEE",
+            Event::Contact { .. } | Event::Intersection { .. } => "D0",
+            Event::SourcePlane => "source-plane",
+            Event::Boundary { .. } => "boundary",
+        }
+    }
+}
+
+/// One receiving side of a polygon: its plane oriented towards the light, a
+/// frame on it, and the effective source (constant over the receiver).
+#[derive(Clone, Debug)]
+pub struct Receiver {
+    /// The polygon.
+    pub polygon: PolygonId,
+    /// Plane with the normal on the light's side.
+    pub plane: Plane,
+    /// Frame on the plane (counter-clockwise = seen from the light's side).
+    pub frame: Frame,
+    /// The polygon's vertices in the frame.
+    pub local: Vec<DVec2>,
+    /// The light clipped by the receiver's plane (`None`: no light reaches it).
+    pub source: Option<EffectiveSource>,
+}
+
+impl Receiver {
+    /// The receiving side of polygon `id` that faces the light's centroid.
+    pub fn new(scene: &Scene, id: PolygonId) -> Receiver {
+        let g = scene.geometry(id as usize);
+        let q = Query::on_polygon(scene, id, g.frame.origin);
+        let plane = Plane::from_point_normal(g.frame.origin, q.normal);
+        let frame = Frame::new(g.frame.origin, q.normal, g.frame.u);
+        let local = scene.polygons()[id as usize]
+            .vertices
+            .iter()
+            .map(|&p| frame.to_local(p))
+            .collect();
+        // The effective source depends on the plane only; a point in front of
+        // the light is needed to form it, so lift the query point if required.
+        let light = scene.light();
+        let probe = if light.plane.signed_distance(q.point) > 0.0 {
+            q.point
+        } else {
+            scene.polygons()[id as usize]
+                .vertices
+                .iter()
+                .copied()
+                .max_by(|a, b| {
+                    light
+                        .plane
+                        .signed_distance(*a)
+                        .total_cmp(&light.plane.signed_distance(*b))
+                })
+                .unwrap_or(q.point)
+        };
+        let source = EffectiveSource::new(light, &Query { point: probe, ..q });
+        Receiver {
+            polygon: id,
+            plane,
+            frame,
+            local,
+            source,
+        }
+    }
+
+    /// A query at local point `p` of this receiver.
+    pub fn query(&self, p: DVec2) -> Query {
+        Query {
+            point: self.frame.to_world(p),
+            normal: self.plane.normal,
+            receiver: Some(self.polygon),
+        }
+    }
+}
+
+/// A trace of an event on a receiver: a segment in the receiver's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trace {
+    /// What generates it.
+    pub event: Event,
+    /// Start (receiver frame).
+    pub a: DVec2,
+    /// End (receiver frame).
+    pub b: DVec2,
+}
+
+/// Counts of events by stage, for statistics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct EventCounts {
+    /// Generator combinations considered (before culling).
+    pub enumerated: usize,
+    /// Removed by shaft and silhouette culling.
+    pub culled: usize,
+    /// Traced onto the receiver's plane.
+    pub traced: usize,
+}
+
+/// Centre-projection of `x` from `c` onto the plane (distances `dc`, `dx` from it).
+#[inline]
+fn project_from(c: DVec3, dc: f64, x: DVec3, dx: f64) -> DVec3 {
+    c + (x - c) * (dc / (dc - dx))
+}
+
+/// Whether scene edge `e` is a silhouette (its two polygons project on the same
+/// side of it) seen from `w`; edges of one polygon, or of more than two, always are.
+fn silhouette_from(scene: &Scene, e: EdgeId, w: DVec3) -> bool {
+    match side_planes(scene, e) {
+        None => true,
+        Some((a, n1, n2)) => ((w - a).dot(n1) > 0.0) != ((w - a).dot(n2) > 0.0),
+    }
+}
+
+/// For an edge shared by exactly two non-coplanar polygons: a point of the
+/// edge and each polygon's normal oriented towards the other polygon.
+fn side_planes(scene: &Scene, e: EdgeId) -> Option<(DVec3, DVec3, DVec3)> {
+    let topo = scene.topology();
+    let polys = topo.edge_polygons(e);
+    if polys.len() != 2 {
+        return None;
+    }
+    let a = topo.vertex(topo.edge(e)[0]);
+    let (g1, g2) = (
+        scene.geometry(polys[0] as usize),
+        scene.geometry(polys[1] as usize),
+    );
+    let (c1, c2) = (g1.frame.origin, g2.frame.origin);
+    let orient = |n: DVec3, towards: DVec3| if n.dot(towards - a) >= 0.0 { n } else { -n };
+    Some((a, orient(g1.plane.normal, c2), orient(g2.plane.normal, c1)))
+}
+
+/// Whether edge `e` is a silhouette from some point of the convex polygon `ws`.
+fn silhouette_from_some(scene: &Scene, e: EdgeId, ws: &[DVec3]) -> bool {
+    let Some((a, n1, n2)) = side_planes(scene, e) else {
+        return true;
+    };
+    let (mut both_front, mut both_back) = (false, false);
+    for &w in ws {
+        let (s1, s2) = ((w - a).dot(n1) > 0.0, (w - a).dot(n2) > 0.0);
+        if s1 != s2 {
+            return true;
+        }
+        both_front |= s1;
+        both_back |= !s1;
+    }
+    both_front && both_back
+}
+
+/// The polygons that may stand between the receiver and the effective source:
+/// in the bounding box of both, in front of the light and above the receiver.
+fn shaft_polygons(scene: &Scene, r: &Receiver, source: &EffectiveSource) -> Vec<PolygonId> {
+    let mut pts: Vec<DVec3> = source.vertices.clone();
+    pts.extend(
+        scene.polygons()[r.polygon as usize]
+            .vertices
+            .iter()
+            .copied(),
+    );
+    let bounds = crate::accel::Aabb::from_points(&pts);
+    let slack = scene.tolerance().weld;
+    let light = scene.light().plane;
+    let mut out = Vec::new();
+    scene.bvh().for_each_candidate(
+        |b| {
+            b.max.cmpge(bounds.min - slack).all()
+                && b.min.cmple(bounds.max + slack).all()
+                && !b.below_plane(light.normal, light.offset, slack)
+                && !b.below_plane(r.plane.normal, r.plane.offset, slack)
+        },
+        |id| {
+            let b = &scene.geometry(id as usize).bounds;
+            if id != r.polygon
+                && b.max.cmpge(bounds.min - slack).all()
+                && b.min.cmple(bounds.max + slack).all()
+                && !b.below_plane(light.normal, light.offset, slack)
+                && !b.below_plane(r.plane.normal, r.plane.offset, slack)
+            {
+                out.push(id);
+            }
+        },
+    );
+    out.sort_unstable();
+    out
+}
+
+/// Traces of every event involving the source on receiver `r`, plus contact,
+/// intersection, source-plane and boundary traces, with counts.
+pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
+    let mut traces = Vec::new();
+    let mut counts = EventCounts::default();
+    let topo = scene.topology();
+    let tol = scene.tolerance();
+    let n_r = r.local.len();
+    let redges = topo.polygon_edges(r.polygon);
+    for (k, &edge) in redges.iter().enumerate() {
+        traces.push(Trace {
+            event: Event::Boundary { edge },
+            a: r.local[k],
+            b: r.local[(k + 1) % n_r],
+        });
+    }
+    let Some(source) = &r.source else {
+        return (traces, counts);
+    };
+    let d = |x: DVec3| r.plane.signed_distance(x);
+    let polys = shaft_polygons(scene, r, source);
+    let mut edges: Vec<EdgeId> = polys
+        .iter()
+        .flat_map(|&p| topo.polygon_edges(p).iter().copied())
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    let mut vertices: Vec<VertexId> = polys
+        .iter()
+        .flat_map(|&p| topo.polygon_vertices(p).iter().copied())
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let light_plane = scene.light().plane;
+    let local = |x: DVec3| r.frame.to_local(x);
+    let bbox = receiver_box(r);
+    // Source vertices strictly above the receiver (horizon vertices lie on it).
+    let src: Vec<(u32, DVec3, f64)> = source
+        .kinds
+        .iter()
+        .zip(&source.vertices)
+        .enumerate()
+        .filter(|(_, (k, _))| matches!(k, SourceVertex::Light(_)))
+        .map(|(i, (_, &w))| (i as u32, w, d(w)))
+        .collect();
+    for &e in &edges {
+        let [va, vb] = topo.edge(e);
+        let (a, b) = (topo.vertex(va), topo.vertex(vb));
+        let (da, db) = (d(a), d(b));
+        if da.abs() <= tol.planarity && db.abs() <= tol.planarity {
+            counts.enumerated += 1;
+            counts.traced += 1;
+            traces.push(Trace {
+                event: Event::Contact { edge: e },
+                a: local(a),
+                b: local(b),
+            });
+            continue;
+        }
+        // The part of the edge above the receiver and in front of the light.
+        let Some((a, b)) = clip_segment(a, b, d)
+            .and_then(|(a, b)| clip_segment(a, b, |x| light_plane.signed_distance(x)))
+        else {
+            counts.enumerated += src.len();
+            counts.culled += src.len();
+            continue;
+        };
+        for &(i, w, dw) in &src {
+            counts.enumerated += 1;
+            if !silhouette_from(scene, e, w) {
+                counts.culled += 1;
+                continue;
+            }
+            // Keep the part of the edge strictly between the source vertex and the receiver.
+            let below = |x: DVec3| dw * (1.0 - 1e-9) - d(x);
+            let Some((pa, pb)) =
+                clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
+            else {
+                counts.culled += 1;
+                continue;
+            };
+            counts.traced += 1;
+            let (qa, qb) = (
+                project_from(w, dw, pa, d(pa)),
+                project_from(w, dw, pb, d(pb)),
+            );
+            traces.push(Trace {
+                event: Event::SourceVertexEdge {
+                    source_vertex: i,
+                    edge: e,
+                },
+                a: local(qa),
+                b: local(qb),
+            });
+        }
+    }
+    let ns = source.vertices.len();
+    for &v in &vertices {
+        let x = topo.vertex(v);
+        let dx = d(x);
+        let relevant = dx >= -tol.planarity
+            && light_plane.signed_distance(x) >= 0.0
+            && topo
+                .vertex_edges(v)
+                .iter()
+                .any(|&e| silhouette_from_some(scene, e, &source.vertices));
+        for j in 0..ns {
+            counts.enumerated += 1;
+            let (k0, k1) = (source.kinds[j], source.kinds[(j + 1) % ns]);
+            let horizon_edge =
+                matches!(k0, SourceVertex::Horizon(_)) && matches!(k1, SourceVertex::Horizon(_));
+            if !relevant || horizon_edge {
+                counts.culled += 1;
+                continue;
+            }
+            let (w0, w1) = (source.vertices[j], source.vertices[(j + 1) % ns]);
+            // The part of the source edge higher above the receiver than the vertex.
+            let Some((w0, w1)) =
+                clip_segment(w0, w1, |w| d(w) - dx.max(0.0) * (1.0 + 1e-9) - tol.weld)
+                    .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true))
+            else {
+                counts.culled += 1;
+                continue;
+            };
+            counts.traced += 1;
+            let (qa, qb) = (
+                project_from(w0, d(w0), x, dx),
+                project_from(w1, d(w1), x, dx),
+            );
+            traces.push(Trace {
+                event: Event::SourceEdgeVertex {
+                    source_edge: j as u32,
+                    vertex: v,
+                },
+                a: local(qa),
+                b: local(qb),
+            });
+        }
+    }
+    for &p in &polys {
+        for (a, b) in plane_section(scene, p, &r.plane, tol.planarity) {
+            traces.push(Trace {
+                event: Event::Intersection { polygon: p },
+                a: local(a),
+                b: local(b),
+            });
+        }
+    }
+    for (a, b) in polygon_plane_section(
+        &scene.polygons()[r.polygon as usize].vertices,
+        &light_plane,
+        0.0,
+    ) {
+        traces.push(Trace {
+            event: Event::SourcePlane,
+            a: local(a),
+            b: local(b),
+        });
+    }
+    (traces, counts)
+}
+
+/// The receiver's bounding rectangle (padded) as 3D corners on its plane, counter-clockwise.
+fn receiver_box(r: &Receiver) -> [DVec3; 4] {
+    let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let pad = (hi - lo).max_element() * 1e-3;
+    let (lo, hi) = (lo - pad, hi + pad);
+    [
+        r.frame.to_world(lo),
+        r.frame.to_world(DVec2::new(hi.x, lo.y)),
+        r.frame.to_world(hi),
+        r.frame.to_world(DVec2::new(lo.x, hi.y)),
+    ]
+}
+
+/// Clip segment `ab` to the cone with apex `c` over the rectangle `corners`
+/// (`reflected`: the opposite cone, the points whose line through `c` hits the
+/// rectangle beyond `c`). Projections of what remains stay inside the
+/// rectangle, so no trace carries far-away coordinates.
+fn clip_to_cone(
+    a: DVec3,
+    b: DVec3,
+    c: DVec3,
+    corners: &[DVec3; 4],
+    reflected: bool,
+) -> Option<(DVec3, DVec3)> {
+    let centre = corners.iter().copied().sum::<DVec3>() / 4.0;
+    let mut seg = (a, b);
+    for k in 0..4 {
+        let mut n = (corners[k] - c).cross(corners[(k + 1) % 4] - c);
+        if n.dot(centre - c) < 0.0 {
+            n = -n;
+        }
+        if reflected {
+            n = -n;
+        }
+        seg = clip_segment(seg.0, seg.1, |x| n.dot(x - c))?;
+    }
+    Some(seg)
+}
+
+/// The part of segment `ab` where `f >= 0` (`f` affine along the segment).
+fn clip_segment(a: DVec3, b: DVec3, f: impl Fn(DVec3) -> f64) -> Option<(DVec3, DVec3)> {
+    let (fa, fb) = (f(a), f(b));
+    match (fa >= 0.0, fb >= 0.0) {
+        (true, true) => Some((a, b)),
+        (false, false) => None,
+        (true, false) => Some((a, a + (b - a) * (fa / (fa - fb)))),
+        (false, true) => Some((a + (b - a) * (fa / (fa - fb)), b)),
+    }
+}
+
+/// Segments where polygon `p` cuts through `plane` (vertices strictly on both
+/// sides beyond `tol`); touching polygons are handled as contact edges.
+fn plane_section(scene: &Scene, p: PolygonId, plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
+    let vs = &scene.polygons()[p as usize].vertices;
+    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
+    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
+        return Vec::new();
+    }
+    polygon_plane_section(vs, plane, tol)
+}
+
+/// The segments of `plane` inside the polygon `vs` (crossings paired along the line).
+fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
+    let n = vs.len();
+    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
+    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
+        return Vec::new();
+    }
+    let mut pts = Vec::new();
+    for i in 0..n {
+        let (da, db) = (ds[i], ds[(i + 1) % n]);
+        if (da > 0.0) != (db > 0.0) {
+            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
+        }
+    }
+    if pts.len() < 2 {
+        return Vec::new();
+    }
+    let dir = (pts[1] - pts[0]).normalize_or_zero();
+    pts.sort_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)));
+    pts.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+}

@@ -1,0 +1,377 @@
+//! The discontinuity mesh of every receiver: its partition into faces of
+//! constant backprojection structure (paper Sec. II-B; CONCEPTS.md section 4).
+//!
+//! Per receiver: the traces of the visual events ([`crate::events`]) and the
+//! receiver's boundary are arranged ([`crate::arrangement`]); every face of the
+//! arrangement gets the structure of the backprojection at an interior point;
+//! edges between faces of equal structure (traces of occluded or non-critical
+//! events) are removed, so adjacent faces always differ. Each remaining face
+//! keeps its structure, from which irradiance and its gradient anywhere in it
+//! follow without any visibility query ([`crate::irradiance::from_structure`]).
+//!
+//! **Status.** The events traced so far are those involving the source (EV
+//! with a source vertex or edge) and the degenerate contact, intersection and
+//! source-plane traces; EV events between two scene features and EEE events are
+//! not traced yet, so faces whose structure changes through those are not yet
+//! split (`verify` measures how often).
+
+use std::time::Instant;
+
+use glam::DVec2;
+use rand::SeedableRng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::arrangement::{Arrangement, Segment};
+use crate::backprojection::{from_point, BackprojectionType, FaceClass, Instance, Structure};
+use crate::events::{self, Event, EventCounts, Receiver};
+use crate::geometry::polygon2d::winding_number;
+use crate::irradiance;
+use crate::scene::Scene;
+use crate::topology::PolygonId;
+
+/// A face of a receiver's mesh.
+#[derive(Clone, Debug)]
+pub struct MeshFace {
+    /// Outer boundary (receiver frame), counter-clockwise.
+    pub outer: Vec<DVec2>,
+    /// Holes, clockwise.
+    pub holes: Vec<Vec<DVec2>>,
+    /// Area.
+    pub area: f64,
+    /// The backprojection structure, constant over the face.
+    pub structure: Structure,
+    /// Umbra, penumbra or light.
+    pub class: FaceClass,
+    /// Shape of a penumbral backprojection.
+    pub backprojection_type: Option<BackprojectionType>,
+    /// A point well inside the face.
+    pub sample: DVec2,
+}
+
+/// An edge of a receiver's mesh.
+#[derive(Clone, Debug)]
+pub struct MeshEdge {
+    /// End nodes.
+    pub nodes: [u32; 2],
+    /// The events whose traces cover it.
+    pub events: Vec<Event>,
+    /// Faces on its two sides (`None`: outside the receiver).
+    pub faces: [Option<u32>; 2],
+}
+
+/// The mesh of one receiver.
+#[derive(Clone, Debug)]
+pub struct ReceiverMesh {
+    /// The receiver.
+    pub receiver: Receiver,
+    /// Node positions (receiver frame).
+    pub nodes: Vec<DVec2>,
+    /// Edges.
+    pub edges: Vec<MeshEdge>,
+    /// Faces.
+    pub faces: Vec<MeshFace>,
+    /// Events considered for this receiver.
+    pub counts: EventCounts,
+    /// Faces of the arrangement before merging equal structures.
+    pub arrangement_faces: usize,
+}
+
+/// The meshes of all receivers with timings.
+#[derive(Clone, Debug)]
+pub struct SceneMesh {
+    /// One mesh per polygon, in polygon order.
+    pub receivers: Vec<ReceiverMesh>,
+    /// Seconds spent building arrangements (`t_m`, Table VIII).
+    pub t_mesh: f64,
+    /// Seconds spent computing backprojections of faces (`t_bp`).
+    pub t_backprojection: f64,
+}
+
+struct Timed<T> {
+    value: T,
+    t_mesh: f64,
+    t_bp: f64,
+}
+
+/// Mesh every polygon of the scene (in parallel).
+pub fn mesh_scene(scene: &Scene) -> SceneMesh {
+    let timed: Vec<Timed<ReceiverMesh>> = (0..scene.polygons().len() as PolygonId)
+        .into_par_iter()
+        .map(|id| mesh_receiver_timed(scene, id))
+        .collect();
+    let (t_mesh, t_bp) = timed
+        .iter()
+        .fold((0.0, 0.0), |acc, t| (acc.0 + t.t_mesh, acc.1 + t.t_bp));
+    SceneMesh {
+        receivers: timed.into_iter().map(|t| t.value).collect(),
+        t_mesh,
+        t_backprojection: t_bp,
+    }
+}
+
+/// Mesh one receiver polygon.
+pub fn mesh_receiver(scene: &Scene, id: PolygonId) -> ReceiverMesh {
+    mesh_receiver_timed(scene, id).value
+}
+
+fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
+    let start = Instant::now();
+    let receiver = Receiver::new(scene, id);
+    let (traces, counts) = events::source_traces(scene, &receiver);
+    let lo = receiver
+        .local
+        .iter()
+        .fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = receiver
+        .local
+        .iter()
+        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let merge = 1e-9 * scene.tolerance().diameter;
+    let segments: Vec<Segment<Event>> = traces
+        .into_iter()
+        .filter_map(|t| clip_to_box(t.a, t.b, lo, hi).map(|(a, b)| Segment { a, b, tag: t.event }))
+        .collect();
+    let mut arr = Arrangement::build(segments, merge);
+    let t_mesh = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let inside: Vec<bool> = (0..arr.faces.len())
+        .map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0)
+        .collect();
+    let instances: Vec<Option<Instance>> = (0..arr.faces.len())
+        .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
+        .collect();
+    let structures: Vec<Option<Structure>> = instances
+        .iter()
+        .map(|i| i.as_ref().map(Instance::structure))
+        .collect();
+    let t_bp = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let arrangement_faces = inside.iter().filter(|&&i| i).count();
+    let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
+    let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
+        (Some(a), Some(b)) => a == b,
+        (None, None) => true,
+        _ => false,
+    });
+    let mut face_index = vec![None; arr.faces.len()];
+    let mut faces = Vec::new();
+    for (new, old) in witness.iter().enumerate() {
+        let Some(old) = old.map(|o| o as usize) else {
+            continue;
+        };
+        let Some(instance) = &instances[old] else {
+            continue;
+        };
+        face_index[new] = Some(faces.len() as u32);
+        let f = &arr.faces[new];
+        let ring = |c: &Vec<u32>| c.iter().map(|&n| arr.nodes[n as usize]).collect::<Vec<_>>();
+        faces.push(MeshFace {
+            outer: ring(&f.outer),
+            holes: f.holes.iter().map(ring).collect(),
+            area: f.area,
+            structure: instance.structure(),
+            class: instance.class,
+            backprojection_type: instance.backprojection_type(scene),
+            sample: arr.interior_point(new),
+        });
+    }
+    let edges = arr
+        .edges
+        .iter()
+        .map(|e| MeshEdge {
+            nodes: e.nodes,
+            events: e.tags.clone(),
+            faces: [
+                e.faces[0].and_then(|f| face_index[f as usize]),
+                e.faces[1].and_then(|f| face_index[f as usize]),
+            ],
+        })
+        .collect();
+    let t_mesh = t_mesh + start.elapsed().as_secs_f64();
+    Timed {
+        value: ReceiverMesh {
+            receiver,
+            nodes: arr.nodes,
+            edges,
+            faces,
+            counts,
+            arrangement_faces,
+        },
+        t_mesh,
+        t_bp,
+    }
+}
+
+/// Liang-Barsky clip of a segment to an axis-aligned box (slightly enlarged).
+pub fn clip_to_box(a: DVec2, b: DVec2, lo: DVec2, hi: DVec2) -> Option<(DVec2, DVec2)> {
+    let pad = (hi - lo).max_element() * 1e-6;
+    let (lo, hi) = (lo - pad, hi + pad);
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x - lo.x),
+        (d.x, hi.x - a.x),
+        (-d.y, a.y - lo.y),
+        (d.y, hi.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    // Unclipped ends stay bitwise; clipped ones are computed from the nearer end.
+    let at = |t: f64| {
+        if t <= 0.0 {
+            a
+        } else if t >= 1.0 {
+            b
+        } else if t <= 0.5 {
+            a + d * t
+        } else {
+            b - d * (1.0 - t)
+        }
+    };
+    (t0 < t1).then(|| (at(t0), at(t1)))
+}
+
+impl ReceiverMesh {
+    /// The face containing local point `p`, if any.
+    pub fn locate(&self, p: DVec2) -> Option<usize> {
+        self.faces.iter().position(|f| {
+            winding_number(&f.outer, p) != 0 && f.holes.iter().all(|h| winding_number(h, p) == 0)
+        })
+    }
+
+    /// Distance from `p` to the nearest mesh edge.
+    pub fn distance_to_edges(&self, p: DVec2) -> f64 {
+        self.edges
+            .iter()
+            .map(|e| {
+                let (a, b) = (
+                    self.nodes[e.nodes[0] as usize],
+                    self.nodes[e.nodes[1] as usize],
+                );
+                let ab = b - a;
+                let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+                (a + ab * t).distance(p)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The invariants of CONCEPTS.md section 4, measured on a scene's mesh.
+#[derive(Clone, Debug, Serialize)]
+pub struct Verification {
+    /// Share of random interior points whose from-point structure is their face's.
+    pub purity: f64,
+    /// Points sampled.
+    pub samples: usize,
+    /// Points closer to a mesh edge than the tolerance (not counted in purity).
+    pub excluded_near_edges: usize,
+    /// Edges between two faces of equal structure.
+    pub spurious_edges: usize,
+    /// Smallest sum of face areas over receiver area.
+    pub coverage_min: f64,
+    /// Largest sum of face areas over receiver area.
+    pub coverage_max: f64,
+    /// Largest relative difference of face-evaluated and from-point irradiance.
+    pub exactness_max_rel: f64,
+    /// Faces in the mesh.
+    pub faces: usize,
+    /// Whether every invariant holds.
+    pub passed: bool,
+}
+
+/// Check purity, spurious edges, coverage and exactness with `samples` random
+/// points (area-uniform over all receivers).
+pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Verification {
+    let sampler = crate::scene::SurfaceSampler::new(scene);
+    let tol = scene.tolerance().point_on_polygon;
+    let chunks = 64usize;
+    let per = samples.div_ceil(chunks);
+    let results: Vec<(usize, usize, usize, f64)> = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut rng =
+                rand_pcg::Pcg64::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(c as u64));
+            let (mut n, mut pure, mut excluded, mut worst) = (0, 0, 0, 0.0f64);
+            for _ in 0..per {
+                let (id, p) = sampler.sample(&mut rng);
+                let rm = &mesh.receivers[id as usize];
+                let local = rm.receiver.frame.to_local(p);
+                if rm.distance_to_edges(local) <= tol {
+                    excluded += 1;
+                    continue;
+                }
+                n += 1;
+                let q = rm.receiver.query(local);
+                let Some(f) = rm.locate(local) else { continue };
+                let face = &rm.faces[f];
+                let instance = from_point(scene, &q);
+                if instance.structure() == face.structure {
+                    pure += 1;
+                    if let Some(source) = &rm.receiver.source {
+                        let p3 = crate::irradiance::real::V3::<f64>::constant(q.point);
+                        let e_face: f64 = irradiance::from_structure(
+                            scene,
+                            source,
+                            &face.structure,
+                            &p3,
+                            q.normal,
+                        );
+                        let e_point = irradiance::value_at_point(scene, &q);
+                        let scale = irradiance::unoccluded(scene, &q).max(1e-300);
+                        worst = worst.max((e_face - e_point).abs() / scale);
+                    }
+                }
+            }
+            (n, pure, excluded, worst)
+        })
+        .collect();
+    let (n, pure, excluded, worst) = results.iter().fold((0, 0, 0, 0.0f64), |a, r| {
+        (a.0 + r.0, a.1 + r.1, a.2 + r.2, a.3.max(r.3))
+    });
+    let spurious = mesh
+        .receivers
+        .iter()
+        .map(|rm| {
+            rm.edges
+                .iter()
+                .filter(|e| matches!(e.faces, [Some(a), Some(b)] if a != b && rm.faces[a as usize].structure == rm.faces[b as usize].structure))
+                .count()
+        })
+        .sum();
+    let (mut cmin, mut cmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (rm, g) in mesh.receivers.iter().zip(scene.geometries()) {
+        let c = rm.faces.iter().map(|f| f.area).sum::<f64>() / g.area;
+        cmin = cmin.min(c);
+        cmax = cmax.max(c);
+    }
+    let purity = if n > 0 { pure as f64 / n as f64 } else { 1.0 };
+    let faces = mesh.receivers.iter().map(|r| r.faces.len()).sum();
+    let passed = purity >= 0.999
+        && spurious == 0
+        && (cmin - 1.0).abs() <= 1e-9
+        && (cmax - 1.0).abs() <= 1e-9
+        && worst <= 1e-9;
+    Verification {
+        purity,
+        samples: n + excluded,
+        excluded_near_edges: excluded,
+        spurious_edges: spurious,
+        coverage_min: cmin,
+        coverage_max: cmax,
+        exactness_max_rel: worst,
+        faces,
+        passed,
+    }
+}
