@@ -15,6 +15,7 @@
 //! not traced yet, so faces whose structure changes through those are not yet
 //! split (`verify` measures how often).
 
+use std::collections::HashSet;
 use std::time::Instant;
 
 use glam::DVec2;
@@ -88,6 +89,9 @@ pub struct SceneMesh {
     pub t_backprojection: f64,
 }
 
+/// Safety bound on events discovered per receiver.
+const MAX_DISCOVERED_EVENTS: usize = 200_000;
+
 struct Timed<T> {
     value: T,
     t_mesh: f64,
@@ -118,35 +122,51 @@ pub fn mesh_receiver(scene: &Scene, id: PolygonId) -> ReceiverMesh {
 fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
-    let (traces, counts) = events::source_traces(scene, &receiver);
-    let lo = receiver
-        .local
-        .iter()
-        .fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = receiver
-        .local
-        .iter()
-        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let (mut traces, mut counts) = events::source_traces(scene, &receiver);
+    let lo = receiver.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = receiver.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     let merge = 1e-9 * scene.tolerance().diameter;
-    let segments: Vec<Segment<Event>> = traces
-        .into_iter()
-        .filter_map(|t| clip_to_box(t.a, t.b, lo, hi).map(|(a, b)| Segment { a, b, tag: t.event }))
-        .collect();
-    let mut arr = Arrangement::build(segments, merge);
-    let t_mesh = start.elapsed().as_secs_f64();
+    let mut traced: HashSet<Event> = HashSet::new();
+    let (mut t_mesh, mut t_bp) = (0.0, 0.0);
+    // Arrange, read the structure of every face, and trace the events those
+    // structures can meet in; repeat until no new event turns up.
+    let (mut arr, inside, instances) = loop {
+        let segments: Vec<Segment<Event>> = traces
+            .iter()
+            .filter_map(|t| clip_to_box(t.a, t.b, lo, hi).map(|(a, b)| Segment { a, b, tag: t.event }))
+            .collect();
+        let arr = Arrangement::build(segments, merge);
+        t_mesh += start.elapsed().as_secs_f64();
+        let start_bp = Instant::now();
+        let inside: Vec<bool> =
+            (0..arr.faces.len()).map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0).collect();
+        let instances: Vec<Option<Instance>> = (0..arr.faces.len())
+            .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
+            .collect();
+        t_bp += start_bp.elapsed().as_secs_f64();
+        let mut candidates = Vec::new();
+        for inst in instances.iter().flatten() {
+            events::candidate_events(scene.topology(), &inst.structure(), &mut candidates);
+        }
+        candidates.retain(|e| traced.insert(*e));
+        if candidates.is_empty() || traced.len() > MAX_DISCOVERED_EVENTS {
+            break (arr, inside, instances);
+        }
+        let start_tr = Instant::now();
+        for e in &candidates {
+            counts.enumerated += 1;
+            let t = events::trace(scene, &receiver, e);
+            if t.is_empty() {
+                counts.culled += 1;
+            } else {
+                counts.traced += 1;
+            }
+            traces.extend(t);
+        }
+        t_mesh += start_tr.elapsed().as_secs_f64();
+    };
     let start = Instant::now();
-    let inside: Vec<bool> = (0..arr.faces.len())
-        .map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0)
-        .collect();
-    let instances: Vec<Option<Instance>> = (0..arr.faces.len())
-        .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
-        .collect();
-    let structures: Vec<Option<Structure>> = instances
-        .iter()
-        .map(|i| i.as_ref().map(Instance::structure))
-        .collect();
-    let t_bp = start.elapsed().as_secs_f64();
-    let start = Instant::now();
+    let structures: Vec<Option<Structure>> = instances.iter().map(|i| i.as_ref().map(Instance::structure)).collect();
     let arrangement_faces = inside.iter().filter(|&&i| i).count();
     let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
     let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
@@ -188,7 +208,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             ],
         })
         .collect();
-    let t_mesh = t_mesh + start.elapsed().as_secs_f64();
+    t_mesh += start.elapsed().as_secs_f64();
     Timed {
         value: ReceiverMesh {
             receiver,

@@ -11,6 +11,12 @@
 //! degenerate "contact" traces where occluders touch or cut the receiver and
 //! the light's plane crosses it.
 
+mod critical;
+mod discover;
+
+pub use critical::{trace, CURVE_TOLERANCE};
+pub use discover::candidate_events;
+
 use glam::{DVec2, DVec3};
 use serde::Serialize;
 
@@ -43,6 +49,13 @@ pub enum Event {
         vertex: VertexId,
         /// Scene edge.
         edge: EdgeId,
+    },
+    /// EV between a polygon's own vertices and edges: the polygon seen edge-on,
+    /// where its silhouette switches from one of its edges to another. The
+    /// trace is the polygon's plane on the receiver.
+    FacePlane {
+        /// The polygon.
+        polygon: PolygonId,
     },
     /// EEE: source edge and two scene edges.
     SourceEdgeEdgeEdge {
@@ -81,7 +94,8 @@ impl Event {
         match self {
             Event::SourceVertexEdge { .. }
             | Event::SourceEdgeVertex { .. }
-            | Event::VertexEdge { .. } => "EV",
+            | Event::VertexEdge { .. }
+            | Event::FacePlane { .. } => "EV",
             Event::SourceEdgeEdgeEdge { .. } | Event::EdgeEdgeEdge { .. } => "EEE",
             Event::Contact { .. } | Event::Intersection { .. } => "D0",
             Event::SourcePlane => "source-plane",
@@ -405,6 +419,17 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         }
     }
     for &p in &polys {
+        counts.enumerated += 1;
+        let plane = scene.geometry(p as usize).plane;
+        let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
+        let (above, below) = sides.fold((false, false), |(a, b), x| (a || x > tol.weld, b || x < -tol.weld));
+        match (above && below).then(|| plane_line_in_box(&r.plane, &plane, &r.frame, &bbox)).flatten() {
+            Some((a, b)) => {
+                counts.traced += 1;
+                traces.push(Trace { event: Event::FacePlane { polygon: p }, a, b });
+            }
+            None => counts.culled += 1,
+        }
         for (a, b) in plane_section(scene, p, &r.plane, tol.planarity) {
             traces.push(Trace {
                 event: Event::Intersection { polygon: p },
@@ -465,6 +490,26 @@ fn clip_to_cone(
         seg = clip_segment(seg.0, seg.1, |x| n.dot(x - c))?;
     }
     Some(seg)
+}
+
+/// The line where `other` meets the receiver's plane, as a segment (receiver
+/// frame) spanning the receiver's bounding rectangle; `None` if the planes are
+/// parallel or the line misses the rectangle.
+fn plane_line_in_box(receiver: &Plane, other: &Plane, frame: &Frame, corners: &[DVec3; 4]) -> Option<(DVec2, DVec2)> {
+    let dir = receiver.normal.cross(other.normal);
+    if dir.length_squared() < 1e-24 {
+        return None;
+    }
+    // The point of the line closest to the rectangle's centre.
+    let centre = corners.iter().copied().sum::<DVec3>() / 4.0;
+    let n = [receiver.normal, other.normal, dir];
+    let c = [receiver.offset, other.offset, dir.dot(centre)];
+    let det = n[0].dot(n[1].cross(n[2]));
+    let p = (n[1].cross(n[2]) * c[0] + n[2].cross(n[0]) * c[1] + n[0].cross(n[1]) * c[2]) / det;
+    let reach = corners[0].distance(corners[2]);
+    let d = dir.normalize() * reach;
+    let (lo, hi) = (frame.to_local(corners[0]).min(frame.to_local(corners[2])), frame.to_local(corners[0]).max(frame.to_local(corners[2])));
+    crate::mesh::clip_to_box(frame.to_local(p - d), frame.to_local(p + d), lo, hi)
 }
 
 /// The part of segment `ab` where `f >= 0` (`f` affine along the segment).

@@ -1,0 +1,222 @@
+//! Traces of the events that do not involve a source *vertex*: EV between a
+//! scene vertex and a scene edge, and EEE with a source edge or three scene
+//! edges. Each is followed by its critical lines, parametrised by a point
+//! moving along one generator edge (CONCEPTS.md section 4): the line through
+//! that point meeting the other generators is intersected with the receiver's
+//! plane. A trace point is kept where its critical line touches every
+//! generator segment (and the source) in the order source, generators,
+//! receiver. EV traces are straight; EEE traces (conic arcs) are discretised
+//! adaptively until no chord is further than `CURVE_TOLERANCE` times the
+//! receiver's diameter from the curve.
+
+use glam::{DVec2, DVec3};
+
+use super::{Event, Receiver, Trace};
+use crate::geometry::polygon2d::winding_number;
+use crate::scene::Scene;
+
+/// Largest distance between an EEE trace and its polyline, relative to the receiver's diameter.
+pub const CURVE_TOLERANCE: f64 = 1e-7;
+/// Uniform samples of the generator parameter before refinement.
+const SAMPLES: usize = 96;
+
+/// Parameter along segment `ab` where the line `x + l d` meets the line of
+/// `ab` (they are coplanar by construction).
+fn meet(x: DVec3, d: DVec3, a: DVec3, b: DVec3) -> Option<(f64, DVec3)> {
+    let ab = b - a;
+    let c = ab.cross(d);
+    let c2 = c.length_squared();
+    if !(c2 > 1e-30 * ab.length_squared() * d.length_squared()) {
+        return None;
+    }
+    let s = (x - a).cross(d).dot(c) / c2;
+    Some((s, a + ab * s))
+}
+
+/// Direction of the line through `x` meeting the lines of `l1` and `l2`.
+fn transversal(x: DVec3, l1: [DVec3; 2], l2: [DVec3; 2]) -> Option<DVec3> {
+    let n1 = (l1[0] - x).cross(l1[1] - x);
+    let n2 = (l2[0] - x).cross(l2[1] - x);
+    let d = n1.cross(n2);
+    (d.length_squared() > 1e-30 * n1.length_squared() * n2.length_squared()).then_some(d)
+}
+
+/// Evaluates the trace point of an event for a generator parameter `t`.
+struct Critical<'a> {
+    scene: &'a Scene,
+    r: &'a Receiver,
+    source_local: Vec<DVec2>,
+    lo: DVec2,
+    hi: DVec2,
+}
+
+impl Critical<'_> {
+    fn edge(&self, e: u32) -> [DVec3; 2] {
+        let t = self.scene.topology();
+        let [a, b] = t.edge(e);
+        [t.vertex(a), t.vertex(b)]
+    }
+
+    /// Receiver point of the critical line from `from` (the generator point
+    /// nearest the source) along `d`, if the line reaches the receiver inside
+    /// its bounding box, with every `between` point strictly between.
+    fn land(&self, from: DVec3, d: DVec3, source_side: DVec3, between: &[DVec3]) -> Option<DVec2> {
+        let plane = &self.r.plane;
+        let light = &self.scene.light().plane;
+        let denom = plane.normal.dot(d);
+        if denom == 0.0 {
+            return None;
+        }
+        let p = from - d * (plane.signed_distance(from) / denom);
+        let top = plane.signed_distance(source_side);
+        for &y in between {
+            let h = plane.signed_distance(y);
+            if !(h > 0.0 && h < top) || light.signed_distance(y) < 0.0 {
+                return None;
+            }
+        }
+        let q = self.r.frame.to_local(p);
+        (q.cmpge(self.lo).all() && q.cmple(self.hi).all()).then_some(q)
+    }
+
+    fn inside_source(&self, w: DVec3) -> bool {
+        let light = self.scene.light();
+        winding_number(&self.source_local, light.frame.to_local(w)) != 0
+    }
+
+    /// The trace point for parameter `t` of the event's first generator.
+    fn point(&self, event: &Event, t: f64) -> Option<DVec2> {
+        let light = &self.scene.light().plane;
+        match *event {
+            Event::SourceEdgeEdgeEdge { source_edge, edges: [e1, e2] } => {
+                let src = &self.r.source.as_ref()?.vertices;
+                let (w0, w1) = (src[source_edge as usize], src[(source_edge as usize + 1) % src.len()]);
+                let x = w0 + (w1 - w0) * t;
+                let (l1, l2) = (self.edge(e1), self.edge(e2));
+                let d = transversal(x, l1, l2)?;
+                let (s1, y1) = meet(x, d, l1[0], l1[1])?;
+                let (s2, y2) = meet(x, d, l2[0], l2[1])?;
+                if !((0.0..=1.0).contains(&s1) && (0.0..=1.0).contains(&s2)) {
+                    return None;
+                }
+                self.land(x, d, x, &[y1, y2])
+            }
+            Event::EdgeEdgeEdge { edges: [e1, e2, e3] } => {
+                let (l1, l2, l3) = (self.edge(e1), self.edge(e2), self.edge(e3));
+                let x = l1[0] + (l1[1] - l1[0]) * t;
+                let d = transversal(x, l2, l3)?;
+                let (s2, y2) = meet(x, d, l2[0], l2[1])?;
+                let (s3, y3) = meet(x, d, l3[0], l3[1])?;
+                if !((0.0..=1.0).contains(&s2) && (0.0..=1.0).contains(&s3)) {
+                    return None;
+                }
+                let denom = light.normal.dot(d);
+                if denom == 0.0 {
+                    return None;
+                }
+                let w = x - d * (light.signed_distance(x) / denom);
+                if !self.inside_source(w) {
+                    return None;
+                }
+                self.land(w, d, w, &[x, y2, y3])
+            }
+            Event::VertexEdge { vertex, edge } => {
+                let v = self.scene.topology().vertex(vertex);
+                let l = self.edge(edge);
+                let x = l[0] + (l[1] - l[0]) * t;
+                let d = v - x;
+                let denom = light.normal.dot(d);
+                if denom == 0.0 {
+                    return None;
+                }
+                let w = x - d * (light.signed_distance(x) / denom);
+                if !self.inside_source(w) {
+                    return None;
+                }
+                self.land(w, d, w, &[x, v])
+            }
+            _ => None,
+        }
+    }
+}
+
+/// The traces on receiver `r` of an EV (vertex, edge) or EEE event, as segments.
+pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
+    let Some(source) = &r.source else { return Vec::new() };
+    let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let pad = (hi - lo).max_element() * 1e-3;
+    let light = scene.light();
+    let c = Critical {
+        scene,
+        r,
+        source_local: source.vertices.iter().map(|&w| light.frame.to_local(w)).collect(),
+        lo: lo - pad,
+        hi: hi + pad,
+    };
+    let tol = CURVE_TOLERANCE * (hi - lo).length();
+    let straight = matches!(event, Event::VertexEdge { .. });
+    let mut out = Vec::new();
+    let ts: Vec<f64> = (0..=SAMPLES).map(|k| k as f64 / SAMPLES as f64).collect();
+    let valid: Vec<bool> = ts.iter().map(|&t| c.point(event, t).is_some()).collect();
+    let mut k = 0;
+    while k <= SAMPLES {
+        if !valid[k] {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while k < SAMPLES && valid[k + 1] {
+            k += 1;
+        }
+        // Refine the ends of the valid run by bisection against invalid neighbours.
+        let refine = |inside: f64, outside: f64| {
+            let (mut a, mut b) = (inside, outside);
+            for _ in 0..40 {
+                let m = 0.5 * (a + b);
+                if c.point(event, m).is_some() {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            a
+        };
+        let t0 = if start > 0 { refine(ts[start], ts[start - 1]) } else { 0.0 };
+        let t1 = if k < SAMPLES { refine(ts[k], ts[k + 1]) } else { 1.0 };
+        k += 1;
+        let (Some(p0), Some(p1)) = (c.point(event, t0), c.point(event, t1)) else { continue };
+        if straight {
+            out.push(Trace { event: *event, a: p0, b: p1 });
+        } else {
+            subdivide(&c, event, (t0, p0), (t1, p1), tol, 0, &mut out);
+        }
+    }
+    out
+}
+
+fn subdivide(
+    c: &Critical,
+    event: &Event,
+    (t0, p0): (f64, DVec2),
+    (t1, p1): (f64, DVec2),
+    tol: f64,
+    depth: u32,
+    out: &mut Vec<Trace>,
+) {
+    let tm = 0.5 * (t0 + t1);
+    if let Some(pm) = c.point(event, tm) {
+        let chord = p1 - p0;
+        let dev = if chord.length_squared() > 0.0 {
+            (pm - p0).perp_dot(chord).abs() / chord.length()
+        } else {
+            pm.distance(p0)
+        };
+        if depth < 16 && (dev > tol || depth < 2) {
+            subdivide(c, event, (t0, p0), (tm, pm), tol, depth + 1, out);
+            subdivide(c, event, (tm, pm), (t1, p1), tol, depth + 1, out);
+            return;
+        }
+    }
+    out.push(Trace { event: *event, a: p0, b: p1 });
+}

@@ -1,0 +1,69 @@
+//! Which EV (vertex, edge) and EEE events can bound a face, read off its
+//! backprojection structure.
+//!
+//! A structure changes where two consecutive vertices of a loop meet: they
+//! share the carrier of the boundary edge between them, and their other
+//! carriers become concurrent with it there. From each pair of consecutive
+//! labels the event follows: `SE(j,a)` next to `SE(j,b)` along source edge `j`
+//! is EEE(`j`, `a`, `b`); `SE(j,a)` next to `EE(a,b)` along `a` is EEE(`j`, `a`,
+//! `b`); `EE(a,c)` next to `EE(c,b)` along `c` is EEE(`a`, `b`, `c`); `V(v)` next
+//! to `EE(e,b)` with `e` at `v` is EV(`v`, `b`). (Pairs involving a source
+//! vertex, or a projected vertex meeting a source edge, are EV events with the
+//! source, traced from the start.) An event that makes a new feature appear is
+//! seen this way on the other side of its trace, where the feature is present.
+
+use super::Event;
+use crate::backprojection::{Label, Structure};
+use crate::topology::Topology;
+
+fn sorted2(a: u32, b: u32) -> [u32; 2] {
+    [a.min(b), a.max(b)]
+}
+
+fn sorted3(a: u32, b: u32, c: u32) -> [u32; 3] {
+    let mut v = [a, b, c];
+    v.sort_unstable();
+    v
+}
+
+/// The event where consecutive loop vertices `a` and `b` meet, if it is one
+/// that is not traced from the source's own features.
+fn collision(topo: &Topology, a: Label, b: Label) -> Option<Event> {
+    use Label::*;
+    let at = |v: u32, e: u32| topo.edge(e).contains(&v);
+    match (a, b) {
+        (SE(j, x), SE(k, y)) if j == k && x != y => Some(Event::SourceEdgeEdgeEdge { source_edge: j, edges: sorted2(x, y) }),
+        (SE(j, x), EE(p, q)) | (EE(p, q), SE(j, x)) if x == p || x == q => {
+            let other = if x == p { q } else { p };
+            Some(Event::SourceEdgeEdgeEdge { source_edge: j, edges: sorted2(x, other) })
+        }
+        (EE(p, q), EE(r, s)) => {
+            let shared = [p, q].into_iter().find(|e| *e == r || *e == s)?;
+            let first = if shared == p { q } else { p };
+            let second = if shared == r { s } else { r };
+            (first != second).then(|| Event::EdgeEdgeEdge { edges: sorted3(first, second, shared) })
+        }
+        (V(v), EE(p, q)) | (EE(p, q), V(v)) => {
+            if at(v, p) && !at(v, q) {
+                Some(Event::VertexEdge { vertex: v, edge: q })
+            } else if at(v, q) && !at(v, p) {
+                Some(Event::VertexEdge { vertex: v, edge: p })
+            } else {
+                None
+            }
+        }
+        _ => None,
+    }
+}
+
+/// Every event that consecutive vertices of the structure's loops can meet in.
+pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Event>) {
+    for lp in structure {
+        let n = lp.len();
+        for k in 0..n {
+            if let Some(e) = collision(topo, lp[k], lp[(k + 1) % n]) {
+                out.push(e);
+            }
+        }
+    }
+}
