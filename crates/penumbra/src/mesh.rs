@@ -123,9 +123,17 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
     let (mut traces, mut counts) = events::source_traces(scene, &receiver);
-    let lo = receiver.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = receiver.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-    let merge = 1e-9 * scene.tolerance().diameter;
+    let lo = receiver
+        .local
+        .iter()
+        .fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = receiver
+        .local
+        .iter()
+        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    // Points closer than this are one node: a tiny fraction of the receiver's
+    // size, far above the round-off of trace crossings.
+    let merge = 1e-10 * (hi - lo).length();
     let mut traced: HashSet<Event> = HashSet::new();
     let (mut t_mesh, mut t_bp) = (0.0, 0.0);
     // Arrange, read the structure of every face, and trace the events those
@@ -133,13 +141,21 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     let (mut arr, inside, instances) = loop {
         let segments: Vec<Segment<Event>> = traces
             .iter()
-            .filter_map(|t| clip_to_box(t.a, t.b, lo, hi).map(|(a, b)| Segment { a, b, tag: t.event }))
+            .flat_map(|t| {
+                match t.event {
+                    Event::Boundary { .. } => vec![(t.a, t.b)],
+                    _ => clip_to_polygon(t.a, t.b, &receiver.local),
+                }
+                .into_iter()
+                .map(|(a, b)| Segment { a, b, tag: t.event })
+            })
             .collect();
         let arr = Arrangement::build(segments, merge);
         t_mesh += start.elapsed().as_secs_f64();
         let start_bp = Instant::now();
-        let inside: Vec<bool> =
-            (0..arr.faces.len()).map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0).collect();
+        let inside: Vec<bool> = (0..arr.faces.len())
+            .map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0)
+            .collect();
         let instances: Vec<Option<Instance>> = (0..arr.faces.len())
             .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
             .collect();
@@ -166,7 +182,10 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         t_mesh += start_tr.elapsed().as_secs_f64();
     };
     let start = Instant::now();
-    let structures: Vec<Option<Structure>> = instances.iter().map(|i| i.as_ref().map(Instance::structure)).collect();
+    let structures: Vec<Option<Structure>> = instances
+        .iter()
+        .map(|i| i.as_ref().map(Instance::structure))
+        .collect();
     let arrangement_faces = inside.iter().filter(|&&i| i).count();
     let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
     let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
@@ -221,6 +240,43 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         t_mesh,
         t_bp,
     }
+}
+
+/// The pieces of segment `ab` inside the polygon (split where it crosses the
+/// boundary, kept where the middle of a piece is inside).
+fn clip_to_polygon(a: DVec2, b: DVec2, poly: &[DVec2]) -> Vec<(DVec2, DVec2)> {
+    use crate::geometry::polygon2d::orient;
+    let n = poly.len();
+    let d = b - a;
+    let mut ts = vec![0.0, 1.0];
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        let (o1, o2) = (orient(a, b, p), orient(a, b, q));
+        let (o3, o4) = (orient(p, q, a), orient(p, q, b));
+        if o1 * o2 <= 0.0 && o3 * o4 < 0.0 && (o1 != 0.0 || o2 != 0.0) {
+            let e = q - p;
+            let denom = d.perp_dot(e);
+            if denom != 0.0 {
+                ts.push(((p - a).perp_dot(e) / denom).clamp(0.0, 1.0));
+            }
+        }
+    }
+    ts.sort_by(|x, y| x.total_cmp(y));
+    let at = |t: f64| {
+        if t <= 0.0 {
+            a
+        } else if t >= 1.0 {
+            b
+        } else if t <= 0.5 {
+            a + d * t
+        } else {
+            b - d * (1.0 - t)
+        }
+    };
+    ts.windows(2)
+        .filter(|w| w[1] > w[0] && winding_number(poly, at(0.5 * (w[0] + w[1]))) != 0)
+        .map(|w| (at(w[0]), at(w[1])))
+        .collect()
 }
 
 /// Liang-Barsky clip of a segment to an axis-aligned box (slightly enlarged).

@@ -88,9 +88,15 @@ impl Critical<'_> {
     fn point(&self, event: &Event, t: f64) -> Option<DVec2> {
         let light = &self.scene.light().plane;
         match *event {
-            Event::SourceEdgeEdgeEdge { source_edge, edges: [e1, e2] } => {
+            Event::SourceEdgeEdgeEdge {
+                source_edge,
+                edges: [e1, e2],
+            } => {
                 let src = &self.r.source.as_ref()?.vertices;
-                let (w0, w1) = (src[source_edge as usize], src[(source_edge as usize + 1) % src.len()]);
+                let (w0, w1) = (
+                    src[source_edge as usize],
+                    src[(source_edge as usize + 1) % src.len()],
+                );
                 let x = w0 + (w1 - w0) * t;
                 let (l1, l2) = (self.edge(e1), self.edge(e2));
                 let d = transversal(x, l1, l2)?;
@@ -101,7 +107,9 @@ impl Critical<'_> {
                 }
                 self.land(x, d, x, &[y1, y2])
             }
-            Event::EdgeEdgeEdge { edges: [e1, e2, e3] } => {
+            Event::EdgeEdgeEdge {
+                edges: [e1, e2, e3],
+            } => {
                 let (l1, l2, l3) = (self.edge(e1), self.edge(e2), self.edge(e3));
                 let x = l1[0] + (l1[1] - l1[0]) * t;
                 let d = transversal(x, l2, l3)?;
@@ -142,7 +150,9 @@ impl Critical<'_> {
 
 /// The traces on receiver `r` of an EV (vertex, edge) or EEE event, as segments.
 pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
-    let Some(source) = &r.source else { return Vec::new() };
+    let Some(source) = &r.source else {
+        return Vec::new();
+    };
     let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     let pad = (hi - lo).max_element() * 1e-3;
@@ -150,7 +160,11 @@ pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
     let c = Critical {
         scene,
         r,
-        source_local: source.vertices.iter().map(|&w| light.frame.to_local(w)).collect(),
+        source_local: source
+            .vertices
+            .iter()
+            .map(|&w| light.frame.to_local(w))
+            .collect(),
         lo: lo - pad,
         hi: hi + pad,
     };
@@ -182,12 +196,26 @@ pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
             }
             a
         };
-        let t0 = if start > 0 { refine(ts[start], ts[start - 1]) } else { 0.0 };
-        let t1 = if k < SAMPLES { refine(ts[k], ts[k + 1]) } else { 1.0 };
+        let t0 = if start > 0 {
+            refine(ts[start], ts[start - 1])
+        } else {
+            0.0
+        };
+        let t1 = if k < SAMPLES {
+            refine(ts[k], ts[k + 1])
+        } else {
+            1.0
+        };
         k += 1;
-        let (Some(p0), Some(p1)) = (c.point(event, t0), c.point(event, t1)) else { continue };
+        let (Some(p0), Some(p1)) = (c.point(event, t0), c.point(event, t1)) else {
+            continue;
+        };
         if straight {
-            out.push(Trace { event: *event, a: p0, b: p1 });
+            out.push(Trace {
+                event: *event,
+                a: p0,
+                b: p1,
+            });
         } else {
             subdivide(&c, event, (t0, p0), (t1, p1), tol, 0, &mut out);
         }
@@ -218,5 +246,9 @@ fn subdivide(
             return;
         }
     }
-    out.push(Trace { event: *event, a: p0, b: p1 });
+    out.push(Trace {
+        event: *event,
+        a: p0,
+        b: p1,
+    });
 }

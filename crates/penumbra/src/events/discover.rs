@@ -32,16 +32,24 @@ fn collision(topo: &Topology, a: Label, b: Label) -> Option<Event> {
     use Label::*;
     let at = |v: u32, e: u32| topo.edge(e).contains(&v);
     match (a, b) {
-        (SE(j, x), SE(k, y)) if j == k && x != y => Some(Event::SourceEdgeEdgeEdge { source_edge: j, edges: sorted2(x, y) }),
+        (SE(j, x), SE(k, y)) if j == k && x != y => Some(Event::SourceEdgeEdgeEdge {
+            source_edge: j,
+            edges: sorted2(x, y),
+        }),
         (SE(j, x), EE(p, q)) | (EE(p, q), SE(j, x)) if x == p || x == q => {
             let other = if x == p { q } else { p };
-            Some(Event::SourceEdgeEdgeEdge { source_edge: j, edges: sorted2(x, other) })
+            Some(Event::SourceEdgeEdgeEdge {
+                source_edge: j,
+                edges: sorted2(x, other),
+            })
         }
         (EE(p, q), EE(r, s)) => {
             let shared = [p, q].into_iter().find(|e| *e == r || *e == s)?;
             let first = if shared == p { q } else { p };
             let second = if shared == r { s } else { r };
-            (first != second).then(|| Event::EdgeEdgeEdge { edges: sorted3(first, second, shared) })
+            (first != second).then(|| Event::EdgeEdgeEdge {
+                edges: sorted3(first, second, shared),
+            })
         }
         (V(v), EE(p, q)) | (EE(p, q), V(v)) => {
             if at(v, p) && !at(v, q) {

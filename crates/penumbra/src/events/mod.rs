@@ -422,11 +422,20 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         counts.enumerated += 1;
         let plane = scene.geometry(p as usize).plane;
         let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
-        let (above, below) = sides.fold((false, false), |(a, b), x| (a || x > tol.weld, b || x < -tol.weld));
-        match (above && below).then(|| plane_line_in_box(&r.plane, &plane, &r.frame, &bbox)).flatten() {
+        let (above, below) = sides.fold((false, false), |(a, b), x| {
+            (a || x > tol.weld, b || x < -tol.weld)
+        });
+        match (above && below)
+            .then(|| plane_line_in_box(&r.plane, &plane, &r.frame, &bbox))
+            .flatten()
+        {
             Some((a, b)) => {
                 counts.traced += 1;
-                traces.push(Trace { event: Event::FacePlane { polygon: p }, a, b });
+                traces.push(Trace {
+                    event: Event::FacePlane { polygon: p },
+                    a,
+                    b,
+                });
             }
             None => counts.culled += 1,
         }
@@ -495,7 +504,12 @@ fn clip_to_cone(
 /// The line where `other` meets the receiver's plane, as a segment (receiver
 /// frame) spanning the receiver's bounding rectangle; `None` if the planes are
 /// parallel or the line misses the rectangle.
-fn plane_line_in_box(receiver: &Plane, other: &Plane, frame: &Frame, corners: &[DVec3; 4]) -> Option<(DVec2, DVec2)> {
+fn plane_line_in_box(
+    receiver: &Plane,
+    other: &Plane,
+    frame: &Frame,
+    corners: &[DVec3; 4],
+) -> Option<(DVec2, DVec2)> {
     let dir = receiver.normal.cross(other.normal);
     if dir.length_squared() < 1e-24 {
         return None;
@@ -508,7 +522,10 @@ fn plane_line_in_box(receiver: &Plane, other: &Plane, frame: &Frame, corners: &[
     let p = (n[1].cross(n[2]) * c[0] + n[2].cross(n[0]) * c[1] + n[0].cross(n[1]) * c[2]) / det;
     let reach = corners[0].distance(corners[2]);
     let d = dir.normalize() * reach;
-    let (lo, hi) = (frame.to_local(corners[0]).min(frame.to_local(corners[2])), frame.to_local(corners[0]).max(frame.to_local(corners[2])));
+    let (lo, hi) = (
+        frame.to_local(corners[0]).min(frame.to_local(corners[2])),
+        frame.to_local(corners[0]).max(frame.to_local(corners[2])),
+    );
     crate::mesh::clip_to_box(frame.to_local(p - d), frame.to_local(p + d), lo, hi)
 }
 
