@@ -53,6 +53,8 @@ pub enum PointMethod {
     Exact,
     /// The stratified Monte Carlo oracle (with standard error).
     Montecarlo,
+    /// Through the discontinuity mesh: the face's stored backprojection, no visibility query.
+    Mesh,
 }
 
 #[derive(Args, Debug)]

@@ -76,6 +76,65 @@ pub struct ReceiverMesh {
     pub counts: EventCounts,
     /// Faces of the arrangement before merging equal structures.
     pub arrangement_faces: usize,
+    /// Spatial index of the faces, for point location.
+    index: FaceIndex,
+}
+
+/// A uniform grid over the receiver: each cell lists the faces whose bounding
+/// boxes overlap it.
+#[derive(Clone, Debug, Default)]
+struct FaceIndex {
+    lo: DVec2,
+    cell: DVec2,
+    n: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+impl FaceIndex {
+    fn new(faces: &[MeshFace]) -> FaceIndex {
+        let boxes: Vec<(DVec2, DVec2)> = faces
+            .iter()
+            .map(|f| {
+                let lo = f.outer.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
+                let hi = f.outer.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+                (lo, hi)
+            })
+            .collect();
+        let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
+        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
+        let n = ((faces.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
+        let cell = ((hi - lo) / n as f64).max(DVec2::splat(1e-300));
+        let mut index = FaceIndex {
+            lo,
+            cell,
+            n,
+            cells: vec![Vec::new(); n * n],
+        };
+        for (f, (a, b)) in boxes.iter().enumerate() {
+            let (x0, y0) = index.cell_of(*a);
+            let (x1, y1) = index.cell_of(*b);
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    index.cells[y * n + x].push(f as u32);
+                }
+            }
+        }
+        index
+    }
+    fn cell_of(&self, p: DVec2) -> (usize, usize) {
+        let q = (p - self.lo) / self.cell;
+        (
+            (q.x.max(0.0) as usize).min(self.n - 1),
+            (q.y.max(0.0) as usize).min(self.n - 1),
+        )
+    }
+    fn candidates(&self, p: DVec2) -> &[u32] {
+        if self.cells.is_empty() {
+            return &[];
+        }
+        let (x, y) = self.cell_of(p);
+        &self.cells[y * self.n + x]
+    }
 }
 
 /// The meshes of all receivers with timings.
@@ -111,6 +170,23 @@ pub fn mesh_scene(scene: &Scene) -> SceneMesh {
         receivers: timed.into_iter().map(|t| t.value).collect(),
         t_mesh,
         t_backprojection: t_bp,
+    }
+}
+
+impl SceneMesh {
+    /// Exact irradiance at a query through the mesh: the face containing the
+    /// point is found by the receiver's index and evaluated from its
+    /// backprojection. Points seen from the receiver's unlit side, or not on
+    /// their receiver's mesh, fall back to the from-point evaluation.
+    pub fn irradiance_value(&self, scene: &Scene, q: &crate::backprojection::Query) -> f64 {
+        if let Some(rm) = q.receiver.map(|id| &self.receivers[id as usize]) {
+            if rm.receiver.plane.normal.dot(q.normal) > 0.0 {
+                if let Some(e) = rm.irradiance_value(scene, rm.receiver.frame.to_local(q.point)) {
+                    return e;
+                }
+            }
+        }
+        irradiance::value_at_point(scene, q)
     }
 }
 
@@ -228,6 +304,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         })
         .collect();
     t_mesh += start.elapsed().as_secs_f64();
+    let faces_for_index = faces.clone();
     Timed {
         value: ReceiverMesh {
             receiver,
@@ -236,6 +313,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             faces,
             counts,
             arrangement_faces,
+            index: FaceIndex::new(&faces_for_index),
         },
         t_mesh,
         t_bp,
@@ -320,11 +398,52 @@ pub fn clip_to_box(a: DVec2, b: DVec2, lo: DVec2, hi: DVec2) -> Option<(DVec2, D
 }
 
 impl ReceiverMesh {
-    /// The face containing local point `p`, if any.
+    /// The face containing local point `p` (receiver frame), if any, through
+    /// the receiver's grid index.
     pub fn locate(&self, p: DVec2) -> Option<usize> {
-        self.faces.iter().position(|f| {
+        let inside = |f: &MeshFace| {
             winding_number(&f.outer, p) != 0 && f.holes.iter().all(|h| winding_number(h, p) == 0)
-        })
+        };
+        self.index
+            .candidates(p)
+            .iter()
+            .map(|&f| f as usize)
+            .find(|&f| inside(&self.faces[f]))
+    }
+
+    /// Irradiance and gradient at local point `p` from the backprojection of its
+    /// face alone (no visibility query); `None` off the receiver.
+    pub fn irradiance(&self, scene: &Scene, p: DVec2) -> Option<(f64, glam::DVec3)> {
+        let f = self.locate(p)?;
+        let Some(source) = &self.receiver.source else {
+            return Some((0.0, glam::DVec3::ZERO));
+        };
+        let q = self.receiver.query(p);
+        let e = irradiance::from_structure(
+            scene,
+            source,
+            &self.faces[f].structure,
+            &crate::irradiance::real::point_variable(q.point),
+            q.normal,
+        );
+        Some((e.v, e.d))
+    }
+
+    /// Irradiance only (the fast path for images).
+    pub fn irradiance_value(&self, scene: &Scene, p: DVec2) -> Option<f64> {
+        let f = self.locate(p)?;
+        let Some(source) = &self.receiver.source else {
+            return Some(0.0);
+        };
+        let q = self.receiver.query(p);
+        let pv = crate::irradiance::real::V3::<f64>::constant(q.point);
+        Some(irradiance::from_structure(
+            scene,
+            source,
+            &self.faces[f].structure,
+            &pv,
+            q.normal,
+        ))
     }
 
     /// Distance from `p` to the nearest mesh edge.

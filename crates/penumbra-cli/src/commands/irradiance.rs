@@ -3,7 +3,8 @@
 use crate::output;
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
-use penumbra::backprojection::{Instance, Query};
+use penumbra::backprojection::{evaluate, Instance, Loop, Query};
+use penumbra::mesh::{self, ReceiverMesh, SceneMesh};
 use penumbra::scene::Scene;
 use penumbra::{irradiance, montecarlo};
 use rayon::prelude::*;
@@ -49,9 +50,30 @@ fn query_for(scene: &Scene, point: DVec3, normal: Option<DVec3>) -> Result<Query
     })
 }
 
-fn evaluate(scene: &Scene, q: &Query, args: &IrradianceArgs) -> Evaluation {
+fn evaluate(
+    scene: &Scene,
+    q: &Query,
+    args: &IrradianceArgs,
+    mesh: Option<&SceneMesh>,
+) -> Evaluation {
+    if let (PointMethod::Mesh, Some(m), Some(id)) = (args.method, mesh, q.receiver) {
+        let rm = &m.receivers[id as usize];
+        if rm.receiver.plane.normal.dot(q.normal) > 0.0 {
+            if let Some((e, g)) = rm.irradiance(scene, rm.receiver.frame.to_local(q.point)) {
+                let f = rm.locate(rm.receiver.frame.to_local(q.point));
+                let instance = f.map(|f| face_instance(scene, rm, f, q));
+                return Evaluation {
+                    irradiance: e,
+                    gradient: Some(g.to_array()),
+                    stderr: None,
+                    instance,
+                    query: Some(*q),
+                };
+            }
+        }
+    }
     match args.method {
-        PointMethod::Exact => {
+        PointMethod::Exact | PointMethod::Mesh => {
             let e = irradiance::at_point(scene, q);
             Evaluation {
                 irradiance: e.irradiance,
@@ -93,7 +115,8 @@ pub fn run(args: &IrradianceArgs) -> Result<()> {
         .map(|n| parse_vec3("--normal", n))
         .transpose()?;
     let q = query_for(&scene, point, normal)?;
-    let eval = evaluate(&scene, &q, args);
+    let mesh = (args.method == PointMethod::Mesh).then(|| mesh::mesh_scene(&scene));
+    let eval = evaluate(&scene, &q, args, mesh.as_ref());
     if args.json {
         output::print(&serde_json::to_string_pretty(&single_json(&scene, &eval))?)?;
     } else {
@@ -116,14 +139,39 @@ fn run_batch(scene: &Scene, path: &std::path::Path, args: &IrradianceArgs) -> Re
                 .with_context(|| format!("{file}: query {k}"))
         })
         .collect::<Result<Vec<_>>>()?;
+    let mesh = (args.method == PointMethod::Mesh).then(|| mesh::mesh_scene(scene));
     let results: Vec<Evaluation> = queries
         .par_iter()
-        .map(|q| evaluate(scene, q, args))
+        .map(|q| evaluate(scene, q, args, mesh.as_ref()))
         .collect();
     output::print(&serde_json::to_string_pretty(
         &serde_json::json!({ "results": results }),
     )?)?;
     Ok(())
+}
+
+/// The instance of a mesh face at a point: its stored labels placed for the point.
+fn face_instance(scene: &Scene, rm: &ReceiverMesh, f: usize, q: &Query) -> Instance {
+    let face = &rm.faces[f];
+    let loops = match &rm.receiver.source {
+        Some(source) => face
+            .structure
+            .iter()
+            .map(|labels| Loop {
+                labels: labels.clone(),
+                positions: labels
+                    .iter()
+                    .map(|l| evaluate::position(scene, source, q.point, l))
+                    .collect(),
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    Instance {
+        loops,
+        class: face.class,
+        degenerate: false,
+    }
 }
 
 fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {

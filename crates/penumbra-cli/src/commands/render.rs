@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
+use penumbra::mesh;
 use penumbra::render::{self, Camera, Method, RenderOptions};
 use penumbra::scene::View;
 use serde::Deserialize;
@@ -54,11 +55,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             bail!("--exposure must be positive and finite, got {x}");
         }
     }
-    let method = match args.method {
-        PointMethod::Exact => Method::Exact,
-        PointMethod::Montecarlo if args.spp >= 2 => Method::MonteCarlo { spp: args.spp },
-        PointMethod::Montecarlo => bail!("--spp must be at least 2"),
-    };
+    if args.method == PointMethod::Montecarlo && args.spp < 2 {
+        bail!("--spp must be at least 2");
+    }
     // Fail before rendering if the output cannot be written.
     let dir = args
         .output
@@ -79,6 +78,20 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         (None, None) => scene.views()[0].clone(),
     };
     let camera = Camera::from_view(&view, args.width, args.height);
+    let mesh_start = Instant::now();
+    let mesh = (args.method == PointMethod::Mesh).then(|| mesh::mesh_scene(&scene));
+    if mesh.is_some() {
+        eprintln!(
+            "meshed {} in {:.3} s",
+            scene.name(),
+            mesh_start.elapsed().as_secs_f64()
+        );
+    }
+    let method = match (args.method, &mesh) {
+        (PointMethod::Montecarlo, _) => Method::MonteCarlo { spp: args.spp },
+        (PointMethod::Mesh, Some(m)) => Method::Mesh(m),
+        _ => Method::Exact,
+    };
     let bar = progress::bar(args.height as u64, "render");
     let start = Instant::now();
     let options = RenderOptions {
@@ -98,6 +111,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         args.height,
         match method {
             Method::Exact => "exact".to_string(),
+            Method::Mesh(_) => "mesh".to_string(),
             Method::MonteCarlo { spp } => format!("montecarlo {spp} spp"),
         },
         view.name,

@@ -33,10 +33,12 @@ use crate::scene::Scene;
 use crate::{irradiance, montecarlo};
 
 /// How irradiance is computed at each visible point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
+#[derive(Clone, Copy, Debug)]
+pub enum Method<'a> {
     /// Exact, from the from-point backprojection.
     Exact,
+    /// Exact, from the backprojections stored in a discontinuity mesh (no visibility query).
+    Mesh(&'a crate::mesh::SceneMesh),
     /// The Monte Carlo oracle with this many shadow rays per shading point.
     MonteCarlo {
         /// Shadow rays per shading point.
@@ -45,17 +47,17 @@ pub enum Method {
 }
 
 /// Rendering options.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RenderOptions {
+#[derive(Clone, Copy, Debug)]
+pub struct RenderOptions<'a> {
     /// Shading method.
-    pub method: Method,
+    pub method: Method<'a>,
     /// Sub-pixel rays per axis (1 = one ray through each pixel centre).
     pub supersample: u32,
 }
 
-impl RenderOptions {
+impl<'a> RenderOptions<'a> {
     /// One ray per pixel with the given method.
-    pub fn new(method: Method) -> Self {
+    pub fn new(method: Method<'a>) -> Self {
         RenderOptions {
             method,
             supersample: 1,
@@ -179,6 +181,7 @@ fn shade(scene: &Scene, o: DVec3, d: DVec3, method: Method, seed: u64) -> Shade 
     };
     let e = match method {
         Method::Exact => irradiance::value_at_point(scene, &q),
+        Method::Mesh(mesh) => mesh.irradiance_value(scene, &q),
         Method::MonteCarlo { spp } => montecarlo::irradiance(scene, &q, spp, seed).mean,
     };
     let rho = scene.polygons()[id as usize].reflectance;
