@@ -121,6 +121,23 @@ pub struct RenderArgs {
 pub enum BenchCommand {
     /// Throughput of exact from-point irradiance at penumbra points, all cores.
     Irradiance(BenchIrradianceArgs),
+    /// Discontinuity mesh construction time and mesh-based irradiance throughput.
+    Mesh(BenchMeshArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchMeshArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Number of timed runs (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
+    /// Number of penumbra points for the mesh-based irradiance throughput.
+    #[arg(long, default_value_t = 20000)]
+    pub points: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]

@@ -10,7 +10,7 @@ use penumbra::scene::{Scene, SurfaceSampler};
 use rand::SeedableRng;
 use rayon::prelude::*;
 
-use crate::args::BenchIrradianceArgs;
+use crate::args::{BenchIrradianceArgs, BenchMeshArgs};
 use crate::scene_arg;
 
 /// Up to `count` random penumbra points (area-uniform over all polygons).
@@ -101,6 +101,55 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
             max,
             rate,
             if args.gradient { " (with gradient)" } else { "" }
+        ))?;
+    }
+    Ok(())
+}
+
+pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
+    if args.runs == 0 || args.points == 0 {
+        bail!("--runs and --points must be positive");
+    }
+    let scene = scene_arg::load(&args.scene)?;
+    let (mut walls, mut t_m, mut t_bp) = (Vec::new(), Vec::new(), Vec::new());
+    let mut mesh = None;
+    for _ in 0..args.runs {
+        let start = Instant::now();
+        let m = penumbra::mesh::mesh_scene(&scene);
+        walls.push(start.elapsed().as_secs_f64());
+        // Per-receiver times are summed over threads: scale them to the wall clock.
+        let busy = m.t_mesh + m.t_backprojection;
+        let wall = *walls.last().expect("pushed");
+        t_m.push(m.t_mesh / busy * wall);
+        t_bp.push(m.t_backprojection / busy * wall);
+        mesh = Some(m);
+    }
+    let mesh = mesh.expect("at least one run");
+    let faces: usize = mesh.receivers.iter().map(|r| r.faces.len()).sum();
+    let points = penumbra_points(&scene, args.points);
+    let mut rates = Vec::new();
+    for _ in 0..args.runs {
+        let start = Instant::now();
+        let sum: f64 = points
+            .par_iter()
+            .map(|q| mesh.irradiance_value(&scene, q))
+            .sum();
+        std::hint::black_box(sum);
+        rates.push(points.len() as f64 / start.elapsed().as_secs_f64());
+    }
+    let (wall, t_m, t_bp, rate) = (median(walls), median(t_m), median(t_bp), median(rates));
+    if args.json {
+        let v = serde_json::json!({
+            "scene": scene.name(), "runs": args.runs, "threads": rayon::current_num_threads(),
+            "t_total_s": wall, "t_m_s": t_m, "t_bp_s": t_bp, "faces": faces,
+            "mesh_points_per_s": rate, "points": points.len(),
+        });
+        output::print(&serde_json::to_string_pretty(&v)?)?;
+    } else {
+        output::print(&format!(
+            "{}: {faces} faces; mesh + backprojections median {wall:.3} s (t_m {t_m:.3} s, t_bp {t_bp:.3} s) over {} runs; mesh irradiance {rate:.0} points/s",
+            scene.name(),
+            args.runs
         ))?;
     }
     Ok(())

@@ -18,5 +18,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => render::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
+        Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),
     }
 }
