@@ -148,6 +148,9 @@ pub struct SceneMesh {
     pub t_backprojection: f64,
 }
 
+/// Rounds of random probing of every face once discovery from face samples stops.
+const PROBE_ROUNDS: usize = 1;
+
 /// Safety bound on events discovered per receiver.
 const MAX_DISCOVERED_EVENTS: usize = 200_000;
 
@@ -211,6 +214,8 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     // size, far above the round-off of trace crossings.
     let merge = 1e-10 * (hi - lo).length();
     let mut traced: HashSet<Event> = HashSet::new();
+    let mut probes = 0;
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(u64::from(id) + 1);
     let (mut t_mesh, mut t_bp) = (0.0, 0.0);
     // Arrange, read the structure of every face, and trace the events those
     // structures can meet in; repeat until no new event turns up.
@@ -241,6 +246,21 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             events::candidate_events(scene.topology(), &inst.structure(), &mut candidates);
         }
         candidates.retain(|e| traced.insert(*e));
+        if candidates.is_empty() && probes < PROBE_ROUNDS {
+            // Nothing new from the faces' own samples: probe every face at a
+            // second, random point, which may fall in a region the first
+            // missed; its structure names the events bounding that region.
+            probes += 1;
+            let start_probe = Instant::now();
+            for f in (0..arr.faces.len()).filter(|&f| inside[f]) {
+                if let Some(p) = random_point_in_face(&arr, f, &mut rng) {
+                    let st = from_point(scene, &receiver.query(p)).structure();
+                    events::candidate_events(scene.topology(), &st, &mut candidates);
+                }
+            }
+            candidates.retain(|e| traced.insert(*e));
+            t_bp += start_probe.elapsed().as_secs_f64();
+        }
         if candidates.is_empty() || traced.len() > MAX_DISCOVERED_EVENTS {
             break (arr, inside, instances);
         }
@@ -303,6 +323,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             ],
         })
         .collect();
+    let edges = merge_collinear_edges(&arr.nodes, edges);
     t_mesh += start.elapsed().as_secs_f64();
     let faces_for_index = faces.clone();
     Timed {
@@ -318,6 +339,77 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         t_mesh,
         t_bp,
     }
+}
+
+/// Join edges meeting at a node of degree two when they are collinear and
+/// separate the same faces: split points of traces that were merged away.
+fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> Vec<MeshEdge> {
+    let mut incident: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+    for (k, e) in edges.iter().enumerate() {
+        incident[e.nodes[0] as usize].push(k);
+        incident[e.nodes[1] as usize].push(k);
+    }
+    let mut alive = vec![true; edges.len()];
+    for n in 0..nodes.len() {
+        let live: Vec<usize> = incident[n].iter().copied().filter(|&k| alive[k]).collect();
+        let [e1, e2] = live[..] else { continue };
+        // Orient e1 into n and e2 out of n.
+        let into = |e: &MeshEdge| {
+            if e.nodes[1] as usize == n {
+                (e.nodes[0], e.faces)
+            } else {
+                (e.nodes[1], [e.faces[1], e.faces[0]])
+            }
+        };
+        let (a, faces_a) = into(&edges[e1]);
+        let (b, faces_b_rev) = into(&edges[e2]);
+        let faces_b = [faces_b_rev[1], faces_b_rev[0]];
+        let (pa, pn, pb) = (nodes[a as usize], nodes[n], nodes[b as usize]);
+        let turn = (pn - pa).perp_dot(pb - pn).abs();
+        let collinear =
+            turn <= 1e-9 * (pn - pa).length() * (pb - pn).length() && (pn - pa).dot(pb - pn) > 0.0;
+        let kinds = |e: &MeshEdge| e.events.iter().any(|ev| ev.kind() == "D0");
+        // Keep nodes where the kind of discontinuity changes (a D0 contact
+        // ending where an EV trace continues along the same line).
+        if a == b || faces_a != faces_b || !collinear || kinds(&edges[e1]) != kinds(&edges[e2]) {
+            continue;
+        }
+        let mut events = edges[e1].events.clone();
+        for ev in &edges[e2].events {
+            if !events.contains(ev) {
+                events.push(*ev);
+            }
+        }
+        edges[e1] = MeshEdge {
+            nodes: [a, b],
+            events,
+            faces: faces_a,
+        };
+        alive[e2] = false;
+        incident[b as usize].retain(|&k| k != e2);
+        incident[b as usize].push(e1);
+    }
+    edges
+        .into_iter()
+        .zip(alive)
+        .filter_map(|(e, keep)| keep.then_some(e))
+        .collect()
+}
+
+/// A uniformly random point of face `f` (rejection in its bounding box), if
+/// one is found in a few tries.
+fn random_point_in_face(
+    arr: &Arrangement<Event>,
+    f: usize,
+    rng: &mut impl rand::Rng,
+) -> Option<DVec2> {
+    use rand::RngExt;
+    let outer = arr.outer_polygon(f);
+    let lo = outer.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = outer.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    (0..8)
+        .map(|_| DVec2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y)))
+        .find(|&p| arr.face_contains(f, p))
 }
 
 /// The pieces of segment `ab` inside the polygon (split where it crosses the

@@ -64,13 +64,51 @@ fn collision(topo: &Topology, a: Label, b: Label) -> Option<Event> {
     }
 }
 
-/// Every event that consecutive vertices of the structure's loops can meet in.
+/// The scene edges a label's vertex lies on (its carriers, source edges aside).
+fn scene_carriers(topo: &Topology, l: Label, out: &mut Vec<u32>) {
+    match l {
+        Label::SE(_, e) | Label::X(e) => out.push(e),
+        Label::EE(a, b) => out.extend([a, b]),
+        Label::V(v) => out.extend(topo.vertex_edges(v)),
+        _ => {}
+    }
+}
+
+/// Every event that vertices of the structure's loops can meet in: with the
+/// next vertex of their loop (see the module documentation), and with any
+/// boundary edge of any loop, which splits or joins loops.
 pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Event>) {
+    let mut carriers = Vec::new();
     for lp in structure {
         let n = lp.len();
         for k in 0..n {
             if let Some(e) = collision(topo, lp[k], lp[(k + 1) % n]) {
                 out.push(e);
+            }
+            scene_carriers(topo, lp[k], &mut carriers);
+        }
+    }
+    carriers.sort_unstable();
+    carriers.dedup();
+    for lp in structure {
+        for &l in lp {
+            let own = {
+                let mut v = Vec::new();
+                scene_carriers(topo, l, &mut v);
+                v
+            };
+            for &c in carriers.iter().filter(|c| !own.contains(c)) {
+                match l {
+                    Label::V(v) => out.push(Event::VertexEdge { vertex: v, edge: c }),
+                    Label::EE(a, b) => out.push(Event::EdgeEdgeEdge {
+                        edges: sorted3(a, b, c),
+                    }),
+                    Label::SE(j, a) => out.push(Event::SourceEdgeEdgeEdge {
+                        source_edge: j,
+                        edges: sorted2(a, c),
+                    }),
+                    _ => {}
+                }
             }
         }
     }

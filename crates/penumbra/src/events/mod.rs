@@ -375,6 +375,39 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             });
         }
     }
+    // A horizon vertex of the effective source lies in the receiver's plane:
+    // its EV events are with edges piercing that plane, traced as the ray from
+    // the piercing point away from the vertex.
+    let reach = (bbox[0] - bbox[2]).length();
+    for (i, (kind, &s_h)) in source.kinds.iter().zip(&source.vertices).enumerate() {
+        if !matches!(kind, SourceVertex::Horizon(_)) {
+            continue;
+        }
+        for &e in &edges {
+            let [va, vb] = topo.edge(e);
+            let (a, b) = (topo.vertex(va), topo.vertex(vb));
+            let (da, db) = (d(a), d(b));
+            counts.enumerated += 1;
+            if !((da > tol.planarity && db < -tol.planarity)
+                || (da < -tol.planarity && db > tol.planarity))
+            {
+                counts.culled += 1;
+                continue;
+            }
+            let z = a + (b - a) * (da / (da - db));
+            let u =
+                (z - s_h).normalize_or_zero() * (reach + z.distance(bbox[0]) + z.distance(bbox[2]));
+            counts.traced += 1;
+            traces.push(Trace {
+                event: Event::SourceVertexEdge {
+                    source_vertex: i as u32,
+                    edge: e,
+                },
+                a: local(z),
+                b: local(z + u),
+            });
+        }
+    }
     let ns = source.vertices.len();
     for &v in &vertices {
         let x = topo.vertex(v);
