@@ -57,6 +57,9 @@ pub struct MeshEdge {
     pub nodes: [u32; 2],
     /// The events whose traces cover it.
     pub events: Vec<Event>,
+    /// Discontinuity order (0, 1, 2; the smallest of its events'), `None` on
+    /// the receiver's boundary or the light's plane.
+    pub order: Option<u8>,
     /// Faces on its two sides (`None`: outside the receiver).
     pub faces: [Option<u32>; 2],
 }
@@ -266,12 +269,13 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         }
         let start_tr = Instant::now();
         for e in &candidates {
-            counts.enumerated += 1;
+            let c = counts.of(e.family());
+            c.enumerated += 1;
             let t = events::trace(scene, &receiver, e);
             if t.is_empty() {
-                counts.culled += 1;
+                c.culled += 1;
             } else {
-                counts.traced += 1;
+                c.traced += 1;
             }
             traces.extend(t);
         }
@@ -316,6 +320,11 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         .iter()
         .map(|e| MeshEdge {
             nodes: e.nodes,
+            order: e
+                .tags
+                .iter()
+                .filter_map(|ev| ev.order(scene, receiver.source.as_ref()))
+                .min(),
             events: e.tags.clone(),
             faces: [
                 e.faces[0].and_then(|f| face_index[f as usize]),
@@ -324,6 +333,13 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         })
         .collect();
     let edges = merge_collinear_edges(&arr.nodes, edges);
+    let mut kept: HashSet<Event> = HashSet::new();
+    for e in &edges {
+        kept.extend(e.events.iter().copied());
+    }
+    for e in kept {
+        counts.of(e.family()).kept += 1;
+    }
     t_mesh += start.elapsed().as_secs_f64();
     let faces_for_index = faces.clone();
     Timed {
@@ -380,10 +396,12 @@ fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> Vec<MeshE
                 events.push(*ev);
             }
         }
+        let order = edges[e1].order.into_iter().chain(edges[e2].order).min();
         edges[e1] = MeshEdge {
             nodes: [a, b],
             events,
             faces: faces_a,
+            order,
         };
         alive[e2] = false;
         incident[b as usize].retain(|&k| k != e2);

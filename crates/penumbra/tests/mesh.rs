@@ -115,6 +115,17 @@ fn square_occluder_parallel_to_the_floor() {
         .unwrap();
     assert_eq!(lit.holes.len(), 1);
     assert!((lit.area - (100.0 - 2.6 * 2.6)).abs() < 1e-9);
+    // Occluder edges parallel to the light's edges: every interior edge is D1.
+    assert!(m
+        .edges
+        .iter()
+        .filter(|e| e.order.is_some())
+        .all(|e| e.order == Some(1)));
+    assert_eq!(
+        m.edges.iter().filter(|e| e.order.is_none()).count(),
+        4,
+        "the floor's boundary"
+    );
     let corner = &m.faces[face_at(&m, &s, DVec3::new(0.8, 0.8, 0.0))];
     assert_eq!(
         corner.backprojection_type,
@@ -270,6 +281,10 @@ fn crossed_bars_need_eee_traces() {
         .filter(|e| e.events.iter().any(|ev| ev.kind() == "EEE"))
         .collect();
     assert!(!eee.is_empty(), "the mesh keeps EEE edges");
+    assert!(
+        eee.iter().all(|e| e.order == Some(2)),
+        "bars rotated against the light: D2"
+    );
     // On both sides of every EEE edge the structures differ, and the edge is
     // where they change: points just off its middle have the two faces' structures.
     for e in &eee {

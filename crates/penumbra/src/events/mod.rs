@@ -89,6 +89,66 @@ pub enum Event {
 }
 
 impl Event {
+    /// The family of the event: its kind and which generators it has.
+    pub fn family(&self) -> &'static str {
+        match self {
+            Event::SourceVertexEdge { .. } => "EV(source vertex, edge)",
+            Event::SourceEdgeVertex { .. } => "EV(source edge, vertex)",
+            Event::VertexEdge { .. } => "EV(vertex, edge)",
+            Event::FacePlane { .. } => "EV(face plane)",
+            Event::SourceEdgeEdgeEdge { .. } => "EEE(source edge, edge, edge)",
+            Event::EdgeEdgeEdge { .. } => "EEE(edge, edge, edge)",
+            Event::Contact { .. } => "D0(contact)",
+            Event::Intersection { .. } => "D0(intersection)",
+            Event::SourcePlane => "source plane",
+            Event::Boundary { .. } => "boundary",
+        }
+    }
+
+    /// Order of the discontinuity of irradiance across this event's trace:
+    /// 0 (value) where an occluder touches or cuts the receiver, 1 (first
+    /// derivative) for EV events between a source feature and a scene edge
+    /// parallel to a source edge there (the visible area then changes
+    /// linearly), 2 for other visual events; `None` for the receiver's
+    /// boundary and the light's plane, which are not visual events.
+    pub fn order(&self, scene: &Scene, source: Option<&EffectiveSource>) -> Option<u8> {
+        let topo = scene.topology();
+        let dir = |e: EdgeId| {
+            let [a, b] = topo.edge(e);
+            topo.vertex(b) - topo.vertex(a)
+        };
+        let parallel = |u: DVec3, v: DVec3| u.cross(v).length() <= 1e-9 * u.length() * v.length();
+        let src_edge = |j: usize| {
+            let s = &source.expect("traced with a source").vertices;
+            s[(j + 1) % s.len()] - s[j]
+        };
+        match *self {
+            Event::Contact { .. } | Event::Intersection { .. } => Some(0),
+            Event::Boundary { .. } | Event::SourcePlane => None,
+            Event::SourceVertexEdge {
+                source_vertex,
+                edge,
+            } if source.is_some() => {
+                let n = source.map_or(1, |s| s.vertices.len());
+                let i = source_vertex as usize;
+                let d1 = parallel(dir(edge), src_edge(i))
+                    || parallel(dir(edge), src_edge((i + n - 1) % n));
+                Some(if d1 { 1 } else { 2 })
+            }
+            Event::SourceEdgeVertex {
+                source_edge,
+                vertex,
+            } if source.is_some() => {
+                let d1 = topo
+                    .vertex_edges(vertex)
+                    .iter()
+                    .any(|&e| parallel(dir(e), src_edge(source_edge as usize)));
+                Some(if d1 { 1 } else { 2 })
+            }
+            _ => Some(2),
+        }
+    }
+
     /// Short name of the event's kind, as in the paper (`EV`, `EEE`, `D0`, ...).
     pub fn kind(&self) -> &'static str {
         match self {
@@ -181,15 +241,39 @@ pub struct Trace {
     pub b: DVec2,
 }
 
-/// Counts of events by stage, for statistics.
+/// Counts of one family of events by stage, for statistics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct EventCounts {
+pub struct KindCounts {
     /// Generator combinations considered (before culling).
     pub enumerated: usize,
-    /// Removed by shaft and silhouette culling.
+    /// Removed by shaft, silhouette or ordering culling (or with no trace on the receiver).
     pub culled: usize,
     /// Traced onto the receiver's plane.
     pub traced: usize,
+    /// Present on an edge of the final mesh.
+    pub kept: usize,
+}
+
+/// Event counts by family ([`Event::family`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(transparent)]
+pub struct EventCounts(pub std::collections::BTreeMap<&'static str, KindCounts>);
+
+impl EventCounts {
+    /// The counts of one family.
+    pub fn of(&mut self, family: &'static str) -> &mut KindCounts {
+        self.0.entry(family).or_default()
+    }
+    /// Add another receiver's counts.
+    pub fn add(&mut self, other: &EventCounts) {
+        for (k, c) in &other.0 {
+            let t = self.of(k);
+            t.enumerated += c.enumerated;
+            t.culled += c.culled;
+            t.traced += c.traced;
+            t.kept += c.kept;
+        }
+    }
 }
 
 /// Centre-projection of `x` from `c` onto the plane (distances `dc`, `dx` from it).
@@ -329,8 +413,8 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         let (a, b) = (topo.vertex(va), topo.vertex(vb));
         let (da, db) = (d(a), d(b));
         if da.abs() <= tol.planarity && db.abs() <= tol.planarity {
-            counts.enumerated += 1;
-            counts.traced += 1;
+            counts.of("D0(contact)").enumerated += 1;
+            counts.of("D0(contact)").traced += 1;
             traces.push(Trace {
                 event: Event::Contact { edge: e },
                 a: local(a),
@@ -342,14 +426,14 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         let Some((a, b)) = clip_segment(a, b, d)
             .and_then(|(a, b)| clip_segment(a, b, |x| light_plane.signed_distance(x)))
         else {
-            counts.enumerated += src.len();
-            counts.culled += src.len();
+            counts.of("EV(source vertex, edge)").enumerated += src.len();
+            counts.of("EV(source vertex, edge)").culled += src.len();
             continue;
         };
         for &(i, w, dw) in &src {
-            counts.enumerated += 1;
+            counts.of("EV(source vertex, edge)").enumerated += 1;
             if !silhouette_from(scene, e, w) {
-                counts.culled += 1;
+                counts.of("EV(source vertex, edge)").culled += 1;
                 continue;
             }
             // Keep the part of the edge strictly between the source vertex and the receiver.
@@ -357,10 +441,10 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             let Some((pa, pb)) =
                 clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
             else {
-                counts.culled += 1;
+                counts.of("EV(source vertex, edge)").culled += 1;
                 continue;
             };
-            counts.traced += 1;
+            counts.of("EV(source vertex, edge)").traced += 1;
             let (qa, qb) = (
                 project_from(w, dw, pa, d(pa)),
                 project_from(w, dw, pb, d(pb)),
@@ -387,17 +471,17 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             let [va, vb] = topo.edge(e);
             let (a, b) = (topo.vertex(va), topo.vertex(vb));
             let (da, db) = (d(a), d(b));
-            counts.enumerated += 1;
+            counts.of("EV(source vertex, edge)").enumerated += 1;
             if !((da > tol.planarity && db < -tol.planarity)
                 || (da < -tol.planarity && db > tol.planarity))
             {
-                counts.culled += 1;
+                counts.of("EV(source vertex, edge)").culled += 1;
                 continue;
             }
             let z = a + (b - a) * (da / (da - db));
             let u =
                 (z - s_h).normalize_or_zero() * (reach + z.distance(bbox[0]) + z.distance(bbox[2]));
-            counts.traced += 1;
+            counts.of("EV(source vertex, edge)").traced += 1;
             traces.push(Trace {
                 event: Event::SourceVertexEdge {
                     source_vertex: i as u32,
@@ -419,12 +503,12 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 .iter()
                 .any(|&e| silhouette_from_some(scene, e, &source.vertices));
         for j in 0..ns {
-            counts.enumerated += 1;
+            counts.of("EV(source edge, vertex)").enumerated += 1;
             let (k0, k1) = (source.kinds[j], source.kinds[(j + 1) % ns]);
             let horizon_edge =
                 matches!(k0, SourceVertex::Horizon(_)) && matches!(k1, SourceVertex::Horizon(_));
             if !relevant || horizon_edge {
-                counts.culled += 1;
+                counts.of("EV(source edge, vertex)").culled += 1;
                 continue;
             }
             let (w0, w1) = (source.vertices[j], source.vertices[(j + 1) % ns]);
@@ -433,10 +517,10 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 clip_segment(w0, w1, |w| d(w) - dx.max(0.0) * (1.0 + 1e-9) - tol.weld)
                     .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true))
             else {
-                counts.culled += 1;
+                counts.of("EV(source edge, vertex)").culled += 1;
                 continue;
             };
-            counts.traced += 1;
+            counts.of("EV(source edge, vertex)").traced += 1;
             let (qa, qb) = (
                 project_from(w0, d(w0), x, dx),
                 project_from(w1, d(w1), x, dx),
@@ -452,7 +536,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         }
     }
     for &p in &polys {
-        counts.enumerated += 1;
+        counts.of("EV(face plane)").enumerated += 1;
         let plane = scene.geometry(p as usize).plane;
         let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
         let (above, below) = sides.fold((false, false), |(a, b), x| {
@@ -463,14 +547,14 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             .flatten()
         {
             Some((a, b)) => {
-                counts.traced += 1;
+                counts.of("EV(face plane)").traced += 1;
                 traces.push(Trace {
                     event: Event::FacePlane { polygon: p },
                     a,
                     b,
                 });
             }
-            None => counts.culled += 1,
+            None => counts.of("EV(face plane)").culled += 1,
         }
         for (a, b) in plane_section(scene, p, &r.plane, tol.planarity) {
             traces.push(Trace {
