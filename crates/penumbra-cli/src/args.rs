@@ -24,6 +24,9 @@ pub enum Command {
     Irradiance(IrradianceArgs),
     /// Ray-cast an image of a scene.
     Render(RenderArgs),
+    /// Build the discontinuity mesh and write it: an SVG per receiver, a glTF
+    /// binary with irradiance as vertex colours, the mesh as JSON, statistics.
+    Mesh(MeshArgs),
     /// Build the discontinuity mesh and check its invariants (purity, spurious
     /// edges, coverage, exactness); exits non-zero if any fails.
     Verify(VerifyArgs),
@@ -171,4 +174,13 @@ pub struct VerifyArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct MeshArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Output directory (created if missing).
+    #[arg(short, long)]
+    pub output: PathBuf,
 }

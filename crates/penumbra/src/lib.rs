@@ -32,6 +32,7 @@ pub mod accel;
 pub mod arrangement;
 pub mod backprojection;
 pub mod events;
+pub mod export;
 pub mod geometry;
 pub mod irradiance;
 pub mod mesh;

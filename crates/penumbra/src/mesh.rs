@@ -294,7 +294,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         _ => false,
     });
     let mut face_index = vec![None; arr.faces.len()];
-    let mut faces = Vec::new();
+    let mut faces: Vec<MeshFace> = Vec::new();
     for (new, old) in witness.iter().enumerate() {
         let Some(old) = old.map(|o| o as usize) else {
             continue;
@@ -333,6 +333,11 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         })
         .collect();
     let edges = merge_collinear_edges(&arr.nodes, edges);
+    let (nodes, edges) = compact_nodes(&arr.nodes, edges);
+    for f in &mut faces {
+        f.outer = drop_collinear(&f.outer);
+        f.holes = f.holes.iter().map(|h| drop_collinear(h)).collect();
+    }
     let mut kept: HashSet<Event> = HashSet::new();
     for e in &edges {
         kept.extend(e.events.iter().copied());
@@ -345,7 +350,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     Timed {
         value: ReceiverMesh {
             receiver,
-            nodes: arr.nodes,
+            nodes,
             edges,
             faces,
             counts,
@@ -412,6 +417,40 @@ fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> Vec<MeshE
         .zip(alive)
         .filter_map(|(e, keep)| keep.then_some(e))
         .collect()
+}
+
+/// Keep only the nodes some edge uses, renumbered in order.
+fn compact_nodes(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<DVec2>, Vec<MeshEdge>) {
+    let mut new_id = vec![u32::MAX; nodes.len()];
+    let mut kept = Vec::new();
+    for e in &mut edges {
+        for n in &mut e.nodes {
+            if new_id[*n as usize] == u32::MAX {
+                new_id[*n as usize] = kept.len() as u32;
+                kept.push(nodes[*n as usize]);
+            }
+            *n = new_id[*n as usize];
+        }
+    }
+    (kept, edges)
+}
+
+/// A ring without its straight-angle vertices (split points of merged edges).
+fn drop_collinear(ring: &[DVec2]) -> Vec<DVec2> {
+    let n = ring.len();
+    let out: Vec<DVec2> = (0..n)
+        .filter(|&k| {
+            let (a, p, b) = (ring[(k + n - 1) % n], ring[k], ring[(k + 1) % n]);
+            let turn = (p - a).perp_dot(b - p).abs();
+            !(turn <= 1e-9 * (p - a).length() * (b - p).length() && (p - a).dot(b - p) > 0.0)
+        })
+        .map(|k| ring[k])
+        .collect();
+    if out.len() >= 3 {
+        out
+    } else {
+        ring.to_vec()
+    }
 }
 
 /// A uniformly random point of face `f` (rejection in its bounding box), if

@@ -2,6 +2,7 @@
 
 mod bench;
 mod irradiance;
+mod mesh;
 mod render;
 mod scenes;
 mod verify;
@@ -16,6 +17,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scenes { json } => scenes::run(json),
         Command::Irradiance(args) => irradiance::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Mesh(args) => mesh::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
         Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),
