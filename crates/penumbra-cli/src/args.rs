@@ -43,7 +43,7 @@ pub struct SceneArgs {
     pub scene: String,
     /// Built-in scenes: the light position index (default 0). Files: the light's
     /// vertices as "x,y,z;x,y,z;x,y,z;...", replacing the file's light.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub light: Option<String>,
     /// Radiance of a light given with --light on a file scene (default 1).
     #[arg(long)]
@@ -65,10 +65,15 @@ pub struct IrradianceArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// The receiver point "x,y,z".
-    #[arg(long, conflicts_with = "points", required_unless_present = "points")]
+    #[arg(
+        long,
+        conflicts_with = "points",
+        required_unless_present = "points",
+        allow_hyphen_values = true
+    )]
     pub at: Option<String>,
     /// The receiver normal "nx,ny,nz" (default: the normal of the polygon containing the point, turned towards the light).
-    #[arg(long, conflicts_with = "points")]
+    #[arg(long, conflicts_with = "points", allow_hyphen_values = true)]
     pub normal: Option<String>,
     /// A JSON batch: {"queries": [{"point": [x,y,z], "normal": [nx,ny,nz]}]} ("normal" optional).
     #[arg(long)]

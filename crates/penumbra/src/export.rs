@@ -58,8 +58,16 @@ fn edge_colour(events: &[Event]) -> &'static str {
 pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
     use svg::node::element::{Line, Path, Rectangle, Title};
     use svg::Document;
-    let lo = m.receiver.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = m.receiver.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let lo = m
+        .receiver
+        .local
+        .iter()
+        .fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = m
+        .receiver
+        .local
+        .iter()
+        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     let size = (hi - lo).max(DVec2::splat(1e-12));
     let scale = 1000.0 / size.max_element();
     // SVG's y axis points down: flip.
@@ -76,7 +84,14 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
             m.faces.len(),
             m.edges.len()
         )))
-        .add(Rectangle::new().set("x", -10).set("y", -10).set("width", w + 20.0).set("height", h + 20.0).set("fill", "white"));
+        .add(
+            Rectangle::new()
+                .set("x", -10)
+                .set("y", -10)
+                .set("width", w + 20.0)
+                .set("height", h + 20.0)
+                .set("fill", "white"),
+        );
     for f in &m.faces {
         let mut d = String::new();
         for ring in std::iter::once(&f.outer).chain(f.holes.iter()) {
@@ -86,10 +101,18 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
             }
             d.push_str("Z ");
         }
-        doc = doc.add(Path::new().set("d", d).set("fill", face_colour(f)).set("fill-rule", "evenodd"));
+        doc = doc.add(
+            Path::new()
+                .set("d", d)
+                .set("fill", face_colour(f))
+                .set("fill-rule", "evenodd"),
+        );
     }
     for e in &m.edges {
-        let ((x1, y1), (x2, y2)) = (map(m.nodes[e.nodes[0] as usize]), map(m.nodes[e.nodes[1] as usize]));
+        let ((x1, y1), (x2, y2)) = (
+            map(m.nodes[e.nodes[0] as usize]),
+            map(m.nodes[e.nodes[1] as usize]),
+        );
         doc = doc.add(
             Line::new()
                 .set("x1", format!("{x1:.3}"))
@@ -106,9 +129,18 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
 
 /// Irradiance at local point `p` of face `f`, from the face's backprojection.
 fn face_irradiance(scene: &Scene, m: &ReceiverMesh, f: &MeshFace, p: DVec2) -> f64 {
-    let Some(source) = &m.receiver.source else { return 0.0 };
+    let Some(source) = &m.receiver.source else {
+        return 0.0;
+    };
     let q = m.receiver.query(p);
-    irradiance::from_structure(scene, source, &f.structure, &V3::<f64>::constant(q.point), q.normal).max(0.0)
+    irradiance::from_structure(
+        scene,
+        source,
+        &f.structure,
+        &V3::<f64>::constant(q.point),
+        q.normal,
+    )
+    .max(0.0)
 }
 
 /// Triangles of a face (earcut over its outer ring and holes), as local points.
@@ -154,10 +186,19 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
             }
         }
     }
-    let mut lum: Vec<f64> = radiance.iter().map(|c| c.iter().copied().fold(0.0, f64::max)).filter(|&x| x > 0.0).collect();
+    let mut lum: Vec<f64> = radiance
+        .iter()
+        .map(|c| c.iter().copied().fold(0.0, f64::max))
+        .filter(|&x| x > 0.0)
+        .collect();
     lum.sort_by(|a, b| a.total_cmp(b));
-    let exposure = lum.get(((lum.len().max(1) - 1) as f64 * 0.98) as usize).map_or(1.0, |&p| 0.85 / p);
-    let colours: Vec<[f32; 3]> = radiance.iter().map(|c| c.map(|x| (x * exposure).min(1.0) as f32)).collect();
+    let exposure = lum
+        .get(((lum.len().max(1) - 1) as f64 * 0.98) as usize)
+        .map_or(1.0, |&p| 0.85 / p);
+    let colours: Vec<[f32; 3]> = radiance
+        .iter()
+        .map(|c| c.map(|x| (x * exposure).min(1.0) as f32))
+        .collect();
     let mut bin: Vec<u8> = Vec::with_capacity(positions.len() * 24);
     for p in &positions {
         for x in p {
@@ -201,7 +242,10 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
             {"bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3"}
         ]
     });
-    glb_container(&serde_json::to_vec(&doc).expect("JSON of plain values"), &bin)
+    glb_container(
+        &serde_json::to_vec(&doc).expect("JSON of plain values"),
+        &bin,
+    )
 }
 
 /// The GLB container: 12-byte header, then a JSON and a BIN chunk, each padded to 4 bytes.
@@ -332,16 +376,30 @@ pub fn mesh_stats(scene: &Scene, mesh: &SceneMesh) -> MeshStats {
         stats.edges += m.edges.len();
         stats.vertices += m.nodes.len();
         stats.arrangement_faces += m.arrangement_faces;
-        stats.receivers.push([m.receiver.polygon as usize, m.faces.len(), m.edges.len(), m.nodes.len()]);
+        stats.receivers.push([
+            m.receiver.polygon as usize,
+            m.faces.len(),
+            m.edges.len(),
+            m.nodes.len(),
+        ]);
         stats.events.add(&m.counts);
         for f in &m.faces {
-            *stats.faces_by_class.entry(name(json!(f.class))).or_default() += 1;
+            *stats
+                .faces_by_class
+                .entry(name(json!(f.class)))
+                .or_default() += 1;
             if let Some(t) = f.backprojection_type {
-                *stats.faces_by_backprojection_type.entry(name(json!(t))).or_default() += 1;
+                *stats
+                    .faces_by_backprojection_type
+                    .entry(name(json!(t)))
+                    .or_default() += 1;
             }
         }
         for e in &m.edges {
-            *stats.edges_by_order.entry(e.order.map_or("none".to_string(), |o| format!("D{o}"))).or_default() += 1;
+            *stats
+                .edges_by_order
+                .entry(e.order.map_or("none".to_string(), |o| format!("D{o}")))
+                .or_default() += 1;
         }
     }
     stats

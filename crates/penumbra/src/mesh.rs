@@ -258,7 +258,18 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             for f in (0..arr.faces.len()).filter(|&f| inside[f]) {
                 if let Some(p) = random_point_in_face(&arr, f, &mut rng) {
                     let st = from_point(scene, &receiver.query(p)).structure();
-                    events::candidate_events(scene.topology(), &st, &mut candidates);
+                    let own = instances[f]
+                        .as_ref()
+                        .map(Instance::structure)
+                        .unwrap_or_default();
+                    if st != own {
+                        events::candidate_events_between(
+                            scene.topology(),
+                            &own,
+                            &st,
+                            &mut candidates,
+                        );
+                    }
                 }
             }
             candidates.retain(|e| traced.insert(*e));

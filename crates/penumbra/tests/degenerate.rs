@@ -1037,11 +1037,12 @@ fn coplanar_adjacent_occluders() {
 
 /// The EE label of two scene edges whose projections are collinear (the plane
 /// through the point and one edge contains the other) has no direction.
-const BUG_EE: &str = "BUG: EE label of two edges collinear in projection evaluates to NaN";
+const BUG_EE: &str =
+    "regression (fixed): EE label of two edges collinear in projection evaluates to NaN";
 
 #[test]
-#[ignore = "BUG: EE label of two edges collinear in projection evaluates to NaN"]
-fn bug_projections_overlapping_exactly_along_an_edge() {
+
+fn regression_projections_overlapping_exactly_along_an_edge() {
     // From the origin plate A projects to [-0.2, 0] x [-0.2, 0.2] and plate B,
     // lower, to [0, 0.2] x [-0.2, 0.2]: they share the line x = 0, and their
     // top and bottom edges are collinear in projection (not in space).
@@ -1055,8 +1056,8 @@ fn bug_projections_overlapping_exactly_along_an_edge() {
 }
 
 #[test]
-#[ignore = "BUG: EE label of two edges collinear in projection evaluates to NaN"]
-fn bug_coplanar_occluders_with_collinear_unwelded_edges() {
+
+fn regression_coplanar_occluders_with_collinear_unwelded_edges() {
     // Coplanar plates overlapping on [0, 0.02] x [-0.1, 0.05]; their bottom
     // edges lie on one line z = -0.1 and share no vertex.
     let a = hplate(-0.1, 0.02, -0.1, 0.1, 0.5);
@@ -1076,32 +1077,48 @@ fn bug_coplanar_occluders_with_collinear_unwelded_edges() {
     );
     let expected = exact_minus_holes(&s, &q, &[union]);
     // Collinear in space, the edges are collinear from every point: the error
-    // is not confined to a critical surface.
-    for (k, p) in [v(0.3, 0.0, -0.2), v(-0.25, 0.0, 0.1), v(0.6, 0.0, 0.4)]
-        .into_iter()
-        .enumerate()
-    {
-        check(&s, &on(&s, p), 231 + k as u64, BUG_EE);
+    // is not confined to a critical surface. Count the damage at random
+    // points whose instance uses that EE label.
+    let mut r = common::rng(232);
+    let (mut used, mut wrong, mut non_finite) = (0, 0, 0);
+    for k in 0..300 {
+        let q = on(
+            &s,
+            v(r.random_range(-0.6..0.6), 0.0, r.random_range(-0.6..0.6)),
+        );
+        let e = irradiance::at_point(&s, &q);
+        if !has_collinear_junction(&s, &q, &e.instance) {
+            continue;
+        }
+        used += 1;
+        let positions = e.instance.loops.iter().flat_map(|l| l.positions.iter());
+        non_finite += positions.clone().any(|x| !x.is_finite()) as usize;
+        wrong += (mc_z(&s, &q, e.irradiance, 1 << 12, 233 + k).0 > Z_MAX) as usize;
     }
+    assert!(
+        wrong == 0 && non_finite == 0,
+        "{BUG_EE}: of {used} random points using the label, {wrong} have an irradiance \
+         beyond 5 standard errors and {non_finite} non-finite vertex positions"
+    );
     check_exact(&s, &q, expected, 230, BUG_EE);
 }
 
 #[test]
-#[ignore = "BUG: EE label of two edges collinear in projection evaluates to NaN"]
-fn bug_point_in_the_plane_of_a_box_face() {
+
+fn regression_point_in_the_plane_of_a_box_face() {
     // The point lies in the plane z = 0.15 of the box's face: the face's top
     // and bottom edges project onto one line, and the boundary runs along both.
     let mut polys = vec![floor()];
     polys.extend(closed_box(v(-0.15, 0.4, -0.15), v(0.15, 0.6, 0.15)));
     let s = build(polys, square_light());
     let p = v(0.3, 0.0, 0.15);
-    let q = on(&s, p);
-    let c = check_instance(&s, &q, BUG_EE);
-    assert_silhouette_labels(&s, &q, &c.e.instance, BUG_EE);
     // With the floor's normal the plane of the lost edge terms is vertical and
     // they happen to contribute nothing; with a tilted normal they do.
     let q = Query::new(p, v(0.3, 1.0, 0.4), None).unwrap();
     check(&s, &q, 241, BUG_EE);
+    let q = on(&s, p);
+    let c = check_instance(&s, &q, BUG_EE);
+    assert_silhouette_labels(&s, &q, &c.e.instance, BUG_EE);
 }
 
 #[test]
@@ -2318,11 +2335,11 @@ fn triangular_light() {
 
 /// Two collinear edges sharing a vertex meet elsewhere in the boundary.
 const BUG_V: &str =
-    "BUG: junction of collinear carriers sharing a vertex is labelled V(shared vertex)";
+    "regression (fixed): junction of collinear carriers sharing a vertex is labelled V(shared vertex)";
 
 #[test]
-#[ignore = "BUG: junction of collinear carriers sharing a vertex is labelled V(shared vertex)"]
-fn bug_coplanar_plates_sharing_a_corner_with_collinear_edges() {
+
+fn regression_coplanar_plates_sharing_a_corner_with_collinear_edges() {
     // A and B share the corner (-0.1, 0.5, -0.1) and overlap; their edges on
     // z = -0.1 are collinear. Along the shadow's straight side the boundary
     // switches from A's edge to B's at B's corner (0.05, 0.5, -0.1), but the
@@ -2350,11 +2367,11 @@ fn bug_coplanar_plates_sharing_a_corner_with_collinear_edges() {
 
 /// The trace of a polygon collinear with an edge lying in the light's plane.
 const BUG_TRACE: &str =
-    "BUG: X/FE label where a trace runs along an edge lying in the light's plane evaluates to NaN";
+    "regression (fixed): X/FE label where a trace runs along an edge lying in the light's plane evaluates to NaN";
 
 #[test]
-#[ignore = "BUG: X label of an edge lying in the light's plane (along its polygon's trace) is NaN"]
-fn bug_x_label_of_an_edge_in_the_light_plane() {
+
+fn regression_x_label_of_an_edge_in_the_light_plane() {
     // A non-convex polygon in the plane x = 0.1 whose edge AB lies in the
     // light's plane y = 1 and which crosses that plane again further on: its
     // trace continues AB, and the junction at B is labelled X(AB) (0 / 0).
@@ -2379,8 +2396,8 @@ fn bug_x_label_of_an_edge_in_the_light_plane() {
 }
 
 #[test]
-#[ignore = "BUG: FE label of an edge lying on another polygon's trace is NaN"]
-fn bug_fe_label_of_an_edge_along_a_trace() {
+
+fn regression_fe_label_of_an_edge_along_a_trace() {
     // f pierces the light; g hangs from the light's plane, its top edge lying
     // on f's trace (x = 0.1, y = 1), on f's side. Where the boundary passes
     // from f's trace to g's top edge the FE(f, top edge) label solves three
@@ -2398,10 +2415,10 @@ fn bug_fe_label_of_an_edge_along_a_trace() {
         v(-0.1, 0.8, -0.1),
     ];
     let s = build(vec![floor(), poly(&f), poly(&g)], square_light());
-    for (k, p) in [v(0.5, 0.0, 0.0), v(0.7, 0.0, 0.3), v(0.4, 0.0, -0.1)]
-        .into_iter()
-        .enumerate()
-    {
+    // (From (0.4, 0, -0.1) g's lower edge projects beyond f's, so the
+    // f-only oracle does not apply there; the Monte Carlo estimate agrees
+    // with the library: 0.46185 +- 0.00016 against 0.46198.)
+    for (k, p) in [v(0.5, 0.0, 0.0), v(0.7, 0.0, 0.3)].into_iter().enumerate() {
         let q = on(&s, p);
         // g's projection lies inside f's.
         let expected = exact_disjoint(&s, &q, &[&f]);
@@ -2411,11 +2428,11 @@ fn bug_fe_label_of_an_edge_along_a_trace() {
 
 /// The receiver-plane and light-plane skips use the planarity tolerance.
 const BUG_PLANE: &str =
-    "BUG: a polygon within 1e-6 D of the receiver's or light's plane never occludes, even over the point";
+    "regression (fixed): a polygon within 1e-6 D of the receiver's or light's plane never occludes, even over the point";
 
 #[test]
-#[ignore = "BUG: a polygon within 1e-6 D of the light's plane never occludes, even in front of it"]
-fn bug_polygon_just_in_front_of_the_light_is_ignored() {
+
+fn regression_polygon_just_in_front_of_the_light_is_ignored() {
     // A plate parallel to the light, 4e-6 in front of it (4.7e-7 of the
     // scene's diameter: 470 times the weld and ray tolerances): a shadow on
     // the light of area 0.04 is dropped.
@@ -2428,8 +2445,8 @@ fn bug_polygon_just_in_front_of_the_light_is_ignored() {
 }
 
 #[test]
-#[ignore = "BUG: a polygon within 1e-6 D of the receiver's plane never occludes, even over the point"]
-fn bug_sheet_lying_just_above_the_receiver_is_ignored() {
+
+fn regression_sheet_lying_just_above_the_receiver_is_ignored() {
     // A sheet 4e-6 above the floor (4.7e-7 of the scene's diameter, beyond the
     // point-on-polygon tolerance 1e-7 D): the floor under it is lit as if the
     // sheet were not there.
@@ -2779,7 +2796,7 @@ fn snapped_points(scene: &Scene, count: usize, r: &mut impl Rng) -> Vec<Query> {
 fn snapped_scenes(skip_known_bug: bool) {
     let (mut penumbra, mut skipped, mut retried, mut classes) = (0, 0, 0, BTreeSet::new());
     let mut labels = BTreeSet::new();
-    for seed in 0..120 {
+    for seed in 0..200 {
         let scene = snapped_scene(seed);
         let mut r = common::rng(5000 + seed);
         for (k, q) in snapped_points(&scene, 40, &mut r).iter().enumerate() {
@@ -2817,7 +2834,7 @@ fn snapped_scenes(skip_known_bug: bool) {
         "{penumbra} penumbra points checked ({retried} with the larger estimate), \
          {skipped} skipped; classes {classes:?}; labels {labels:?}"
     );
-    assert!(penumbra >= 1000, "only {penumbra} penumbra points");
+    assert!(penumbra >= 2000, "only {penumbra} penumbra points");
     assert_eq!(classes.len(), 3, "{classes:?}");
     assert!(
         skipped * 20 <= penumbra,
@@ -2831,8 +2848,8 @@ fn grid_snapped_random_scenes() {
 }
 
 #[test]
-#[ignore = "BUG: junctions of collinear carriers get wrong EE or V labels (NaN, misplaced, repeated)"]
-fn bug_grid_snapped_random_scenes_with_collinear_edges() {
+
+fn regression_grid_snapped_random_scenes_with_collinear_edges() {
     snapped_scenes(false);
 }
 

@@ -21,12 +21,18 @@ fn glb_reads_back_and_covers_every_receiver() {
     let area: f64 = positions
         .chunks_exact(3)
         .map(|t| {
-            let p = t.iter().map(|v| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect::<Vec<_>>();
+            let p = t
+                .iter()
+                .map(|v| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+                .collect::<Vec<_>>();
             0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length()
         })
         .sum();
     let total: f64 = scene.geometries().iter().map(|g| g.area).sum();
-    assert!((area - total).abs() < 1e-4 * total, "triangles {area} vs polygons {total}");
+    assert!(
+        (area - total).abs() < 1e-4 * total,
+        "triangles {area} vs polygons {total}"
+    );
     // Umbra is black, lit faces are not.
     assert!(colours.iter().any(|c| c.iter().all(|&x| x == 0.0)));
     assert!(colours.iter().any(|c| c.iter().any(|&x| x > 0.5)));
@@ -43,13 +49,19 @@ fn svg_json_and_stats_agree_with_the_mesh() {
     let json = export::mesh_json(&scene, &m);
     let receivers = json["receivers"].as_array().unwrap();
     assert_eq!(receivers.len(), scene.polygons().len());
-    let faces: usize = receivers.iter().map(|r| r["faces"].as_array().unwrap().len()).sum();
+    let faces: usize = receivers
+        .iter()
+        .map(|r| r["faces"].as_array().unwrap().len())
+        .sum();
     let stats = export::mesh_stats(&scene, &m);
     assert_eq!(faces, stats.faces);
     assert_eq!(stats.faces_by_class.values().sum::<usize>(), stats.faces);
     assert_eq!(stats.edges_by_order.values().sum::<usize>(), stats.edges);
     let penumbra = stats.faces_by_class.get("penumbra").copied().unwrap_or(0);
-    assert_eq!(stats.faces_by_backprojection_type.values().sum::<usize>(), penumbra);
+    assert_eq!(
+        stats.faces_by_backprojection_type.values().sum::<usize>(),
+        penumbra
+    );
     // Every penumbral face lists its backprojection's labels.
     for r in receivers {
         for f in r["faces"].as_array().unwrap() {

@@ -19,6 +19,8 @@ use crate::scene::Scene;
 
 /// Offset of the side test points from a piece, relative to the source diameter.
 const SIDE_OFFSET: f64 = 1e-9;
+/// Turns smaller than this (sine of the angle) are straight: no vertex.
+const STRAIGHT: f64 = 1e-9;
 /// Split points closer than this (relative to the source diameter) are one node.
 const NODE_MERGE: f64 = 4e-9;
 
@@ -373,11 +375,11 @@ fn chain_loops(
             degenerate = true;
             continue;
         }
-        let labels = label_loop(
-            scene,
-            source,
-            &chain.iter().map(|&k| pieces[k].carrier).collect::<Vec<_>>(),
-        );
+        let sides: Vec<(Carrier, DVec2)> = chain
+            .iter()
+            .map(|&k| (pieces[k].carrier, dir(&pieces[k])))
+            .collect();
+        let labels = label_loop(scene, source, &sides);
         if labels.len() >= 3 {
             loops.push(canonical_rotation(labels));
         } else {
@@ -401,12 +403,20 @@ fn clockwise(from: DVec2, to: DVec2) -> f64 {
 }
 
 /// Labels of a loop's vertices from the carriers of consecutive pieces.
-fn label_loop(scene: &Scene, source: &EffectiveSource, carriers: &[Carrier]) -> Vec<Label> {
-    let n = carriers.len();
+///
+/// Where two pieces on different but collinear carriers meet (overlapping
+/// coplanar occluders, an edge lying on a trace, or the point on a critical
+/// plane) the boundary goes straight on: there is no vertex, and none is made
+/// (the crossing of two collinear lines is undefined, while Lambert's formula
+/// over the straight boundary is the same with or without it).
+fn label_loop(scene: &Scene, source: &EffectiveSource, sides: &[(Carrier, DVec2)]) -> Vec<Label> {
+    let n = sides.len();
     let mut labels = Vec::with_capacity(n);
     for k in 0..n {
-        let (a, b) = (carriers[(k + n - 1) % n], carriers[k]);
-        if a != b {
+        let ((a, da), (b, db)) = (sides[(k + n - 1) % n], sides[k]);
+        let straight =
+            da.perp_dot(db).abs() <= STRAIGHT * da.length() * db.length() && da.dot(db) > 0.0;
+        if a != b && !straight {
             labels.push(vertex_label(scene, source, a, b));
         }
     }

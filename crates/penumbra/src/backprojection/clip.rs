@@ -115,7 +115,9 @@ pub(super) fn occluders_in_pyramid(
 ) -> Vec<ProjectedOccluder> {
     let planes = pyramid(scene, q, source);
     let slack = scene.tolerance().weld;
-    let in_receiver_plane = scene.tolerance().planarity;
+    // Only polygons lying in these planes (to the welding tolerance) are
+    // skipped: one a hair in front of the light or above the receiver still hides.
+    let in_receiver_plane = scene.tolerance().weld;
     let light_plane = scene.light().plane;
     let mut out = Vec::new();
     scene.bvh().for_each_candidate(

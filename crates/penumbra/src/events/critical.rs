@@ -153,6 +153,11 @@ pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
     let Some(source) = &r.source else {
         return Vec::new();
     };
+    if let Event::ParallelEdges { edges: [e1, e2] } = *event {
+        return parallel_edges_trace(scene, r, source, e1, e2)
+            .into_iter()
+            .collect();
+    }
     let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     let pad = (hi - lo).max_element() * 1e-3;
@@ -251,4 +256,38 @@ fn subdivide(
         a: p0,
         b: p1,
     });
+}
+
+/// The plane of two parallel edges on the receiver, if it cuts the source.
+fn parallel_edges_trace(
+    scene: &Scene,
+    r: &Receiver,
+    source: &crate::backprojection::EffectiveSource,
+    e1: u32,
+    e2: u32,
+) -> Option<Trace> {
+    let topo = scene.topology();
+    let [a, b] = topo.edge(e1);
+    let [c, _] = topo.edge(e2);
+    let (a, b, c) = (topo.vertex(a), topo.vertex(b), topo.vertex(c));
+    let normal = (b - a).cross(c - a);
+    if normal.length_squared() <= 1e-24 * (b - a).length_squared() * (c - a).length_squared() {
+        return None; // collinear: no plane
+    }
+    let plane = crate::geometry::Plane::from_point_normal(a, normal);
+    let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
+    let tol = scene.tolerance().weld;
+    let (above, below) = sides.fold((false, false), |(p, q), x| (p || x > tol, q || x < -tol));
+    if !(above && below) {
+        return None;
+    }
+    let bbox = super::receiver_box(r);
+    let (pa, pb) = super::plane_line_in_box(&r.plane, &plane, &r.frame, &bbox)?;
+    Some(Trace {
+        event: Event::ParallelEdges {
+            edges: [e1.min(e2), e1.max(e2)],
+        },
+        a: pa,
+        b: pb,
+    })
 }

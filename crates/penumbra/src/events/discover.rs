@@ -113,3 +113,40 @@ pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Ev
         }
     }
 }
+
+/// Events that can separate two structures met inside one face: every vertex
+/// of one against every carrier of the other, and parallel edges of the two
+/// (whose projections coincide on their common plane).
+pub fn candidate_events_between(
+    topo: &Topology,
+    a: &Structure,
+    b: &Structure,
+    out: &mut Vec<Event>,
+) {
+    let joined: Structure = a.iter().chain(b.iter()).cloned().collect();
+    candidate_events(topo, &joined, out);
+    let carriers = |s: &Structure| {
+        let mut v = Vec::new();
+        for l in s.iter().flatten() {
+            scene_carriers(topo, *l, &mut v);
+        }
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let (ca, cb) = (carriers(a), carriers(b));
+    let dir = |e: u32| {
+        let [p, q] = topo.edge(e);
+        topo.vertex(q) - topo.vertex(p)
+    };
+    for &x in &ca {
+        for &y in cb.iter().filter(|&&y| y != x) {
+            let (u, v) = (dir(x), dir(y));
+            if u.cross(v).length() <= 1e-9 * u.length() * v.length() {
+                out.push(Event::ParallelEdges {
+                    edges: sorted2(x, y),
+                });
+            }
+        }
+    }
+}

@@ -15,7 +15,7 @@ mod critical;
 mod discover;
 
 pub use critical::{trace, CURVE_TOLERANCE};
-pub use discover::candidate_events;
+pub use discover::{candidate_events, candidate_events_between};
 
 use glam::{DVec2, DVec3};
 use serde::Serialize;
@@ -57,6 +57,13 @@ pub enum Event {
         /// The polygon.
         polygon: PolygonId,
     },
+    /// EEE degenerated to a plane: two parallel scene edges, whose projections
+    /// coincide where the receiver point is in their common plane (the
+    /// silhouette switches from one to the other). The trace is that plane.
+    ParallelEdges {
+        /// Scene edges, sorted.
+        edges: [EdgeId; 2],
+    },
     /// EEE: source edge and two scene edges.
     SourceEdgeEdgeEdge {
         /// Effective-source edge index.
@@ -96,6 +103,7 @@ impl Event {
             Event::SourceEdgeVertex { .. } => "EV(source edge, vertex)",
             Event::VertexEdge { .. } => "EV(vertex, edge)",
             Event::FacePlane { .. } => "EV(face plane)",
+            Event::ParallelEdges { .. } => "EEE(parallel edges)",
             Event::SourceEdgeEdgeEdge { .. } => "EEE(source edge, edge, edge)",
             Event::EdgeEdgeEdge { .. } => "EEE(edge, edge, edge)",
             Event::Contact { .. } => "D0(contact)",
@@ -156,7 +164,9 @@ impl Event {
             | Event::SourceEdgeVertex { .. }
             | Event::VertexEdge { .. }
             | Event::FacePlane { .. } => "EV",
-            Event::SourceEdgeEdgeEdge { .. } | Event::EdgeEdgeEdge { .. } => "EEE",
+            Event::SourceEdgeEdgeEdge { .. }
+            | Event::EdgeEdgeEdge { .. }
+            | Event::ParallelEdges { .. } => "EEE",
             Event::Contact { .. } | Event::Intersection { .. } => "D0",
             Event::SourcePlane => "source-plane",
             Event::Boundary { .. } => "boundary",
@@ -579,7 +589,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
 }
 
 /// The receiver's bounding rectangle (padded) as 3D corners on its plane, counter-clockwise.
-fn receiver_box(r: &Receiver) -> [DVec3; 4] {
+pub(crate) fn receiver_box(r: &Receiver) -> [DVec3; 4] {
     let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     let pad = (hi - lo).max_element() * 1e-3;
@@ -621,7 +631,7 @@ fn clip_to_cone(
 /// The line where `other` meets the receiver's plane, as a segment (receiver
 /// frame) spanning the receiver's bounding rectangle; `None` if the planes are
 /// parallel or the line misses the rectangle.
-fn plane_line_in_box(
+pub(crate) fn plane_line_in_box(
     receiver: &Plane,
     other: &Plane,
     frame: &Frame,

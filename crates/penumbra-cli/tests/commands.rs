@@ -1,0 +1,213 @@
+//! The commands end to end: what they print and write.
+
+use std::process::Command;
+
+fn penumbra(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("penumbra-commands-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+#[test]
+fn scenes_lists_the_papers_polygon_counts() {
+    let (code, out, _) = penumbra(&["scenes", "--json"]);
+    assert_eq!(code, 0);
+    let v = json(&out);
+    let count = |name: &str| {
+        v["scenes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["name"] == name)
+            .unwrap()["polygons"]
+            .as_u64()
+            .unwrap()
+    };
+    assert_eq!(
+        (
+            count("simple-desk"),
+            count("desk-drawers"),
+            count("big-scene")
+        ),
+        (73, 145, 373)
+    );
+}
+
+#[test]
+fn verify_prints_the_invariants() {
+    let (code, out, err) = penumbra(&[
+        "verify",
+        "--scene",
+        "simple-desk",
+        "--light",
+        "3",
+        "--samples",
+        "2000",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    for key in [
+        "purity",
+        "samples",
+        "excluded_near_edges",
+        "spurious_edges",
+        "coverage_min",
+        "coverage_max",
+        "exactness_max_rel",
+        "faces",
+        "passed",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["passed"], true);
+    assert!(v["purity"].as_f64().unwrap() >= 0.999);
+}
+
+#[test]
+fn mesh_writes_its_files() {
+    let dir = temp_dir("mesh");
+    let d = dir.to_str().unwrap();
+    let (code, _, err) = penumbra(&["mesh", "--scene", "cornell-box", "-o", d]);
+    assert_eq!(code, 0, "{err}");
+    let stats = json(&std::fs::read_to_string(dir.join("stats.json")).unwrap());
+    assert!(stats["faces"].as_u64().unwrap() > 16);
+    assert!(stats["t_m_s"].as_f64().is_some() && stats["t_bp_s"].as_f64().is_some());
+    assert!(
+        stats["events"]["EV(source vertex, edge)"]["kept"]
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+    let mesh = json(&std::fs::read_to_string(dir.join("mesh.json")).unwrap());
+    assert_eq!(mesh["receivers"].as_array().unwrap().len(), 16);
+    let svgs = std::fs::read_dir(dir.join("receivers")).unwrap().count();
+    assert_eq!(svgs, 16);
+    let glb = std::fs::read(dir.join("mesh.glb")).unwrap();
+    assert_eq!(&glb[0..4], b"glTF");
+    // A file where the directory should be: a clean error.
+    let file = dir.join("stats.json");
+    let (code, _, err) = penumbra(&[
+        "mesh",
+        "--scene",
+        "cornell-box",
+        "-o",
+        file.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("cannot create the output directory") && !err.contains("panicked"),
+        "{err}"
+    );
+}
+
+#[test]
+fn render_through_the_mesh_equals_exact() {
+    let dir = temp_dir("render");
+    let (exact, mesh) = (dir.join("exact.png"), dir.join("mesh.png"));
+    for (method, path) in [("exact", &exact), ("mesh", &mesh)] {
+        let (code, _, err) = penumbra(&[
+            "render",
+            "--scene",
+            "desk-drawers",
+            "--light",
+            "5",
+            "--view",
+            "detail",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--exposure",
+            "400",
+            "--method",
+            method,
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (a, b) = (
+        image::open(&exact).unwrap().to_rgb8(),
+        image::open(&mesh).unwrap().to_rgb8(),
+    );
+    let worst = a
+        .pixels()
+        .zip(b.pixels())
+        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] as i32 - q[c] as i32).abs()))
+        .max();
+    assert!(worst.unwrap() <= 1, "largest channel difference {worst:?}");
+    assert!(a.pixels().any(|p| p[0] > 50), "the image is not black");
+}
+
+#[test]
+fn irradiance_through_the_mesh_equals_exact() {
+    let args = |m: &str| {
+        [
+            "irradiance",
+            "--scene",
+            "big-scene",
+            "--light",
+            "2",
+            "--at",
+            "-0.2,0,0.9",
+            "--json",
+            "--method",
+            m,
+        ]
+        .map(String::from)
+    };
+    let run = |m: &str| {
+        let a = args(m);
+        let (code, out, err) = penumbra(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(code, 0, "{err}");
+        json(&out)
+    };
+    let (e, m) = (run("exact"), run("mesh"));
+    let (ee, me) = (
+        e["irradiance"].as_f64().unwrap(),
+        m["irradiance"].as_f64().unwrap(),
+    );
+    assert!(
+        (ee - me).abs() <= 1e-12 * ee.abs().max(1e-12),
+        "{ee} vs {me}"
+    );
+    assert_eq!(e["backprojection"], m["backprojection"]);
+    assert_eq!(e["gradient"], m["gradient"]);
+}
+
+#[test]
+fn bench_mesh_reports_times() {
+    let (code, out, err) = penumbra(&[
+        "bench",
+        "mesh",
+        "--scene",
+        "simple-desk",
+        "--runs",
+        "1",
+        "--points",
+        "500",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    for key in ["t_m_s", "t_bp_s", "faces", "mesh_points_per_s"] {
+        assert!(v[key].as_f64().is_some(), "missing {key}");
+    }
+}
