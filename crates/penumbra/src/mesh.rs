@@ -151,9 +151,6 @@ pub struct SceneMesh {
     pub t_backprojection: f64,
 }
 
-/// Rounds of random probing of every face once discovery from face samples stops.
-const PROBE_ROUNDS: usize = 1;
-
 /// Safety bound on events discovered per receiver.
 const MAX_DISCOVERED_EVENTS: usize = 200_000;
 
@@ -217,8 +214,6 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     // size, far above the round-off of trace crossings.
     let merge = 1e-10 * (hi - lo).length();
     let mut traced: HashSet<Event> = HashSet::new();
-    let mut probes = 0;
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(u64::from(id) + 1);
     let (mut t_mesh, mut t_bp) = (0.0, 0.0);
     // Arrange, read the structure of every face, and trace the events those
     // structures can meet in; repeat until no new event turns up.
@@ -241,48 +236,42 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             .map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0)
             .collect();
         let instances: Vec<Option<Instance>> = (0..arr.faces.len())
+            .into_par_iter()
             .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
             .collect();
         t_bp += start_bp.elapsed().as_secs_f64();
-        let mut candidates = Vec::new();
-        for inst in instances.iter().flatten() {
-            events::candidate_events(scene.topology(), &inst.structure(), &mut candidates);
-        }
+        // Every event a face's boundary can meet: with its own features, and
+        // with the hidden edges whose projections reach the source.
+        let mut candidates: Vec<Event> = instances
+            .par_iter()
+            .flatten()
+            .flat_map_iter(|inst| {
+                let st = inst.structure();
+                let mut out = Vec::new();
+                events::candidate_events(scene.topology(), &st, &mut out);
+                events::candidate_events_with_carriers(
+                    scene.topology(),
+                    &st,
+                    &inst.carriers,
+                    &mut out,
+                );
+                out
+            })
+            .collect();
+        candidates.sort_unstable();
+        candidates.dedup();
         candidates.retain(|e| traced.insert(*e));
-        if candidates.is_empty() && probes < PROBE_ROUNDS {
-            // Nothing new from the faces' own samples: probe every face at a
-            // second, random point, which may fall in a region the first
-            // missed; its structure names the events bounding that region.
-            probes += 1;
-            let start_probe = Instant::now();
-            for f in (0..arr.faces.len()).filter(|&f| inside[f]) {
-                if let Some(p) = random_point_in_face(&arr, f, &mut rng) {
-                    let st = from_point(scene, &receiver.query(p)).structure();
-                    let own = instances[f]
-                        .as_ref()
-                        .map(Instance::structure)
-                        .unwrap_or_default();
-                    if st != own {
-                        events::candidate_events_between(
-                            scene.topology(),
-                            &own,
-                            &st,
-                            &mut candidates,
-                        );
-                    }
-                }
-            }
-            candidates.retain(|e| traced.insert(*e));
-            t_bp += start_probe.elapsed().as_secs_f64();
-        }
         if candidates.is_empty() || traced.len() > MAX_DISCOVERED_EVENTS {
             break (arr, inside, instances);
         }
         let start_tr = Instant::now();
-        for e in &candidates {
+        let new: Vec<Vec<events::Trace>> = candidates
+            .par_iter()
+            .map(|e| events::trace(scene, &receiver, e))
+            .collect();
+        for (e, t) in candidates.iter().zip(new) {
             let c = counts.of(e.family());
             c.enumerated += 1;
-            let t = events::trace(scene, &receiver, e);
             if t.is_empty() {
                 c.culled += 1;
             } else {
@@ -462,22 +451,6 @@ fn drop_collinear(ring: &[DVec2]) -> Vec<DVec2> {
     } else {
         ring.to_vec()
     }
-}
-
-/// A uniformly random point of face `f` (rejection in its bounding box), if
-/// one is found in a few tries.
-fn random_point_in_face(
-    arr: &Arrangement<Event>,
-    f: usize,
-    rng: &mut impl rand::Rng,
-) -> Option<DVec2> {
-    use rand::RngExt;
-    let outer = arr.outer_polygon(f);
-    let lo = outer.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = outer.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-    (0..8)
-        .map(|_| DVec2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y)))
-        .find(|&p| arr.face_contains(f, p))
 }
 
 /// The pieces of segment `ab` inside the polygon (split where it crosses the

@@ -877,6 +877,7 @@ fn kinds_of(l: &penumbra::backprojection::Loop) -> BTreeSet<&'static str> {
         loops: vec![l.clone()],
         class: FaceClass::Penumbra,
         degenerate: false,
+        carriers: Vec::new(),
     })
 }
 

@@ -171,6 +171,7 @@ fn face_instance(scene: &Scene, rm: &ReceiverMesh, f: usize, q: &Query) -> Insta
         loops,
         class: face.class,
         degenerate: false,
+        carriers: Vec::new(),
     }
 }
 

@@ -28,6 +28,8 @@ const NODE_MERGE: f64 = 4e-9;
 pub(super) struct Extracted {
     pub loops: Vec<Vec<Label>>,
     pub degenerate: bool,
+    /// Scene edges whose projections reach the source (visible or not).
+    pub carriers: Vec<crate::topology::EdgeId>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -148,6 +150,15 @@ pub(super) fn visible_loops(
     };
     let mut segments = carrier_segments(source, occluders, &edges, merge, &mut nodes);
     split_segments(&mut segments, &mut nodes, merge);
+    let mut carriers: Vec<crate::topology::EdgeId> = segments
+        .iter()
+        .filter_map(|s| match s.carrier {
+            Carrier::Edge(e) => Some(e),
+            _ => None,
+        })
+        .collect();
+    carriers.sort_unstable();
+    carriers.dedup();
 
     let covered = |x: DVec2| {
         !edges.inside(x)
@@ -192,7 +203,9 @@ pub(super) fn visible_loops(
             }
         }
     }
-    chain_loops(scene, source, pieces, &mut nodes)
+    let mut extracted = chain_loops(scene, source, pieces, &mut nodes);
+    extracted.carriers = carriers;
+    extracted
 }
 
 /// The source's edges and the projected occluder edges that may touch the
@@ -387,7 +400,11 @@ fn chain_loops(
         }
     }
     loops.sort();
-    Extracted { loops, degenerate }
+    Extracted {
+        loops,
+        degenerate,
+        carriers: Vec::new(),
+    }
 }
 
 /// Clockwise angle in `(0, 2 pi]` from `from` to `to`.

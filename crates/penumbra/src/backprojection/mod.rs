@@ -87,6 +87,10 @@ pub struct Instance {
     /// Whether boundary extraction met a configuration it could not close into
     /// loops (a feature below the geometric tolerance); the loops found are kept.
     pub degenerate: bool,
+    /// Every scene edge whose projection reaches the source, on the boundary
+    /// or hidden: the features a nearby change of structure can involve.
+    #[serde(skip)]
+    pub carriers: Vec<crate::topology::EdgeId>,
 }
 
 impl Instance {
@@ -140,6 +144,7 @@ pub fn from_point(scene: &Scene, query: &Query) -> Instance {
             loops: Vec::new(),
             class: FaceClass::Umbra,
             degenerate: false,
+            carriers: Vec::new(),
         };
     };
     let occluders = clip::occluders_in_pyramid(scene, query, &source);
@@ -169,5 +174,6 @@ pub fn from_point(scene: &Scene, query: &Query) -> Instance {
         loops,
         class,
         degenerate: extracted.degenerate,
+        carriers: extracted.carriers,
     }
 }

@@ -114,37 +114,59 @@ pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Ev
     }
 }
 
-/// Events that can separate two structures met inside one face: every vertex
-/// of one against every carrier of the other, and parallel edges of the two
-/// (whose projections coincide on their common plane).
-pub fn candidate_events_between(
+/// Events between the boundary of a structure and every edge whose projection
+/// reaches the source (`carriers`, hidden ones included): a hidden edge
+/// appears on the boundary by sweeping over one of its vertices (EV or EEE
+/// with that vertex's carriers), by a projected vertex of it crossing a
+/// boundary edge (EV), or, parallel to a boundary edge, by sliding over it.
+pub fn candidate_events_with_carriers(
     topo: &Topology,
-    a: &Structure,
-    b: &Structure,
+    structure: &Structure,
+    carriers: &[u32],
     out: &mut Vec<Event>,
 ) {
-    let joined: Structure = a.iter().chain(b.iter()).cloned().collect();
-    candidate_events(topo, &joined, out);
-    let carriers = |s: &Structure| {
-        let mut v = Vec::new();
-        for l in s.iter().flatten() {
-            scene_carriers(topo, *l, &mut v);
-        }
-        v.sort_unstable();
-        v.dedup();
-        v
-    };
-    let (ca, cb) = (carriers(a), carriers(b));
     let dir = |e: u32| {
         let [p, q] = topo.edge(e);
         topo.vertex(q) - topo.vertex(p)
     };
-    for &x in &ca {
-        for &y in cb.iter().filter(|&&y| y != x) {
-            let (u, v) = (dir(x), dir(y));
-            if u.cross(v).length() <= 1e-9 * u.length() * v.length() {
+    let mut boundary = Vec::new();
+    for l in structure.iter().flatten() {
+        scene_carriers(topo, *l, &mut boundary);
+    }
+    boundary.sort_unstable();
+    boundary.dedup();
+    for lp in structure {
+        for &l in lp {
+            for &c in carriers {
+                match l {
+                    Label::V(v) if !topo.edge(c).contains(&v) => {
+                        out.push(Event::VertexEdge { vertex: v, edge: c })
+                    }
+                    Label::EE(a, b) if c != a && c != b => out.push(Event::EdgeEdgeEdge {
+                        edges: sorted3(a, b, c),
+                    }),
+                    Label::SE(j, a) if c != a => out.push(Event::SourceEdgeEdgeEdge {
+                        source_edge: j,
+                        edges: sorted2(a, c),
+                    }),
+                    _ => {}
+                }
+            }
+        }
+    }
+    for &b in &boundary {
+        let db = dir(b);
+        for &c in carriers.iter().filter(|&&c| c != b) {
+            let [c0, c1] = topo.edge(c);
+            for v in [c0, c1] {
+                if !topo.edge(b).contains(&v) {
+                    out.push(Event::VertexEdge { vertex: v, edge: b });
+                }
+            }
+            let dc = dir(c);
+            if db.cross(dc).length() <= 1e-9 * db.length() * dc.length() {
                 out.push(Event::ParallelEdges {
-                    edges: sorted2(x, y),
+                    edges: sorted2(b, c),
                 });
             }
         }
