@@ -2,6 +2,7 @@
 
 mod args;
 mod commands;
+mod meshing;
 mod output;
 mod progress;
 mod scene_arg;

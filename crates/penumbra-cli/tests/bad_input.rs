@@ -342,3 +342,35 @@ fn unwritable_output_leaves_nothing() {
         "only the directory itself: {leftovers:?}"
     );
 }
+
+#[test]
+fn a_numerical_failure_names_the_receiver_and_event_and_keeps_the_rest() {
+    let dir = temp_dir("fault");
+    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+        .args([
+            "mesh",
+            "--scene",
+            "simple-desk",
+            "-o",
+            dir.to_str().unwrap(),
+        ])
+        .env("PENUMBRA_FAULT_RECEIVER", "0")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(0));
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        stderr.contains("receiver polygon 0: event EV")
+            || stderr.contains("receiver polygon 0: event EEE"),
+        "{stderr}"
+    );
+    // Every receiver still has its picture and the statistics are written.
+    assert_eq!(
+        std::fs::read_dir(dir.join("receivers")).unwrap().count(),
+        73
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
+    assert!(stats["faces"].as_u64().unwrap() > 73);
+}

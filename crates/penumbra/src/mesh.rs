@@ -143,12 +143,59 @@ impl FaceIndex {
 /// The meshes of all receivers with timings.
 #[derive(Clone, Debug)]
 pub struct SceneMesh {
-    /// One mesh per polygon, in polygon order.
+    /// One mesh per polygon, in polygon order (empty for failed receivers).
     pub receivers: Vec<ReceiverMesh>,
+    /// Receivers whose meshing met a numerical failure; every other receiver's
+    /// mesh is complete.
+    pub failures: Vec<MeshFailure>,
     /// Seconds spent building arrangements (`t_m`, Table VIII).
     pub t_mesh: f64,
     /// Seconds spent computing backprojections of faces (`t_bp`).
     pub t_backprojection: f64,
+}
+
+/// A numerical failure while meshing one receiver.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MeshFailure {
+    /// The receiver polygon.
+    pub polygon: PolygonId,
+    /// The event being traced when it failed, if it was tracing one.
+    pub event: Option<Event>,
+    /// What went wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for MeshFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "receiver polygon {}: ", self.polygon)?;
+        if let Some(e) = &self.event {
+            write!(
+                f,
+                "event {} {}: ",
+                e.family(),
+                serde_json::to_string(e).unwrap_or_default()
+            )?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "internal error".into())
+}
+
+/// Polygon whose meshing fails on purpose (`PENUMBRA_FAULT_RECEIVER`), so
+/// that the reporting of numerical failures can be tested end to end.
+fn injected_fault() -> Option<PolygonId> {
+    static FAULT: std::sync::OnceLock<Option<PolygonId>> = std::sync::OnceLock::new();
+    *FAULT.get_or_init(|| {
+        std::env::var("PENUMBRA_FAULT_RECEIVER")
+            .ok()
+            .and_then(|v| v.parse().ok())
+    })
 }
 
 /// Safety bound on events discovered per receiver.
@@ -162,18 +209,65 @@ struct Timed<T> {
 
 /// Mesh every polygon of the scene (in parallel).
 pub fn mesh_scene(scene: &Scene) -> SceneMesh {
-    let timed: Vec<Timed<ReceiverMesh>> = (0..scene.polygons().len() as PolygonId)
+    let timed: Vec<(Timed<ReceiverMesh>, Vec<MeshFailure>)> = (0..scene.polygons().len()
+        as PolygonId)
         .into_par_iter()
-        .map(|id| mesh_receiver_timed(scene, id))
+        .map(|id| {
+            match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                mesh_receiver_checked(scene, id)
+            })) {
+                Ok(result) => result,
+                Err(p) => {
+                    let failure = MeshFailure {
+                        polygon: id,
+                        event: None,
+                        message: panic_message(p.as_ref()),
+                    };
+                    (
+                        Timed {
+                            value: ReceiverMesh::empty(scene, id),
+                            t_mesh: 0.0,
+                            t_bp: 0.0,
+                        },
+                        vec![failure],
+                    )
+                }
+            }
+        })
         .collect();
     let (t_mesh, t_bp) = timed
         .iter()
-        .fold((0.0, 0.0), |acc, t| (acc.0 + t.t_mesh, acc.1 + t.t_bp));
+        .fold((0.0, 0.0), |acc, t| (acc.0 + t.0.t_mesh, acc.1 + t.0.t_bp));
+    let mut failures = Vec::new();
+    let mut receivers = Vec::with_capacity(timed.len());
+    for (t, f) in timed {
+        receivers.push(t.value);
+        failures.extend(f);
+    }
     SceneMesh {
-        receivers: timed.into_iter().map(|t| t.value).collect(),
+        receivers,
+        failures,
         t_mesh,
         t_backprojection: t_bp,
     }
+}
+
+/// Mesh one receiver and check that its faces cover it.
+fn mesh_receiver_checked(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+    let (timed, mut failures) = mesh_receiver_reporting(scene, id);
+    let area = scene.geometry(id as usize).area;
+    let covered: f64 = timed.value.faces.iter().map(|f| f.area).sum();
+    if !((covered / area - 1.0).abs() <= 1e-6) {
+        failures.push(MeshFailure {
+            polygon: id,
+            event: None,
+            message: format!(
+                "the mesh faces cover {:.9} of the receiver's area",
+                covered / area
+            ),
+        });
+    }
+    (timed, failures)
 }
 
 impl SceneMesh {
@@ -193,12 +287,16 @@ impl SceneMesh {
     }
 }
 
-/// Mesh one receiver polygon.
+/// Mesh one receiver polygon (events whose tracing fails numerically are left out).
 pub fn mesh_receiver(scene: &Scene, id: PolygonId) -> ReceiverMesh {
-    mesh_receiver_timed(scene, id).value
+    mesh_receiver_reporting(scene, id).0.value
 }
 
-fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
+fn mesh_receiver_reporting(
+    scene: &Scene,
+    id: PolygonId,
+) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+    let mut failures = Vec::new();
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
     let (mut traces, mut counts) = events::source_traces(scene, &receiver);
@@ -265,11 +363,29 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
             break (arr, inside, instances);
         }
         let start_tr = Instant::now();
-        let new: Vec<Vec<events::Trace>> = candidates
+        let fault = injected_fault() == Some(id);
+        let new: Vec<Result<Vec<events::Trace>, String>> = candidates
             .par_iter()
-            .map(|e| events::trace(scene, &receiver, e))
+            .enumerate()
+            .map(|(k, e)| {
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    if fault && k == 0 {
+                        panic!("injected numerical failure (PENUMBRA_FAULT_RECEIVER)");
+                    }
+                    events::trace(scene, &receiver, e)
+                }))
+                .map_err(|p| panic_message(p.as_ref()))
+            })
             .collect();
         for (e, t) in candidates.iter().zip(new) {
+            let t = t.unwrap_or_else(|message| {
+                failures.push(MeshFailure {
+                    polygon: id,
+                    event: Some(*e),
+                    message,
+                });
+                Vec::new()
+            });
             let c = counts.of(e.family());
             c.enumerated += 1;
             if t.is_empty() {
@@ -347,7 +463,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
     }
     t_mesh += start.elapsed().as_secs_f64();
     let faces_for_index = faces.clone();
-    Timed {
+    let timed = Timed {
         value: ReceiverMesh {
             receiver,
             nodes,
@@ -359,7 +475,8 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> Timed<ReceiverMesh> {
         },
         t_mesh,
         t_bp,
-    }
+    };
+    (timed, failures)
 }
 
 /// Join edges meeting at a node of degree two when they are collinear and
@@ -531,6 +648,19 @@ pub fn clip_to_box(a: DVec2, b: DVec2, lo: DVec2, hi: DVec2) -> Option<(DVec2, D
 }
 
 impl ReceiverMesh {
+    /// The mesh of a receiver that could not be meshed: no faces.
+    fn empty(scene: &Scene, id: PolygonId) -> ReceiverMesh {
+        ReceiverMesh {
+            receiver: Receiver::new(scene, id),
+            nodes: Vec::new(),
+            edges: Vec::new(),
+            faces: Vec::new(),
+            counts: EventCounts::default(),
+            arrangement_faces: 0,
+            index: FaceIndex::default(),
+        }
+    }
+
     /// The face containing local point `p` (receiver frame), if any, through
     /// the receiver's grid index.
     pub fn locate(&self, p: DVec2) -> Option<usize> {

@@ -115,7 +115,7 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
     let mut mesh = None;
     for _ in 0..args.runs {
         let start = Instant::now();
-        let m = penumbra::mesh::mesh_scene(&scene);
+        let m = crate::meshing::build(&scene);
         walls.push(start.elapsed().as_secs_f64());
         // Per-receiver times are summed over threads: scale them to the wall clock.
         let busy = m.t_mesh + m.t_backprojection;

@@ -4,13 +4,14 @@ use crate::output;
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
 use penumbra::backprojection::{evaluate, Instance, Loop, Query};
-use penumbra::mesh::{self, ReceiverMesh, SceneMesh};
+use penumbra::mesh::{ReceiverMesh, SceneMesh};
 use penumbra::scene::Scene;
 use penumbra::{irradiance, montecarlo};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::args::{IrradianceArgs, PointMethod};
+use crate::meshing;
 use crate::scene_arg::{self, parse_vec3};
 
 #[derive(Deserialize)]
@@ -115,12 +116,15 @@ pub fn run(args: &IrradianceArgs) -> Result<()> {
         .map(|n| parse_vec3("--normal", n))
         .transpose()?;
     let q = query_for(&scene, point, normal)?;
-    let mesh = (args.method == PointMethod::Mesh).then(|| mesh::mesh_scene(&scene));
+    let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(&scene));
     let eval = evaluate(&scene, &q, args, mesh.as_ref());
     if args.json {
         output::print(&serde_json::to_string_pretty(&single_json(&scene, &eval))?)?;
     } else {
         output::print(&text_report(&scene, &eval))?;
+    }
+    if let Some(m) = &mesh {
+        meshing::check(&scene, m)?;
     }
     Ok(())
 }
@@ -139,7 +143,7 @@ fn run_batch(scene: &Scene, path: &std::path::Path, args: &IrradianceArgs) -> Re
                 .with_context(|| format!("{file}: query {k}"))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mesh = (args.method == PointMethod::Mesh).then(|| mesh::mesh_scene(scene));
+    let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(scene));
     let results: Vec<Evaluation> = queries
         .par_iter()
         .map(|q| evaluate(scene, q, args, mesh.as_ref()))

@@ -3,10 +3,10 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use penumbra::{export, mesh};
+use penumbra::export;
 
 use crate::args::MeshArgs;
-use crate::{output, scene_arg};
+use crate::{meshing, output, scene_arg};
 
 pub fn run(args: &MeshArgs) -> Result<()> {
     let scene = scene_arg::load(&args.scene)?;
@@ -15,7 +15,7 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     std::fs::create_dir_all(&svg_dir)
         .with_context(|| format!("{}: cannot create the output directory", svg_dir.display()))?;
     let start = Instant::now();
-    let m = mesh::mesh_scene(&scene);
+    let m = meshing::build(&scene);
     let t_total = start.elapsed().as_secs_f64();
     for rm in &m.receivers {
         let path = svg_dir.join(format!("receiver-{:04}.svg", rm.receiver.polygon));
@@ -43,5 +43,5 @@ pub fn run(args: &MeshArgs) -> Result<()> {
         t_total,
         dir.display()
     );
-    Ok(())
+    meshing::check(&scene, &m)
 }

@@ -4,13 +4,12 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
-use penumbra::mesh;
 use penumbra::render::{self, Camera, Method, RenderOptions};
 use penumbra::scene::View;
 use serde::Deserialize;
 
 use crate::args::{PointMethod, RenderArgs};
-use crate::{output, progress, scene_arg};
+use crate::{meshing, output, progress, scene_arg};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,7 +78,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let camera = Camera::from_view(&view, args.width, args.height);
     let mesh_start = Instant::now();
-    let mesh = (args.method == PointMethod::Mesh).then(|| mesh::mesh_scene(&scene));
+    let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(&scene));
     if mesh.is_some() {
         eprintln!(
             "meshed {} in {:.3} s",
@@ -118,5 +117,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         seconds,
         exposure
     );
+    if let Some(m) = &mesh {
+        meshing::check(&scene, m)?;
+    }
     Ok(())
 }

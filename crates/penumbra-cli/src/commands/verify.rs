@@ -6,7 +6,7 @@ use anyhow::{bail, Result};
 use penumbra::mesh;
 
 use crate::args::VerifyArgs;
-use crate::{output, scene_arg};
+use crate::{meshing, output, scene_arg};
 
 pub fn run(args: &VerifyArgs) -> Result<()> {
     if args.samples == 0 {
@@ -14,7 +14,7 @@ pub fn run(args: &VerifyArgs) -> Result<()> {
     }
     let scene = scene_arg::load(&args.scene)?;
     let start = Instant::now();
-    let m = mesh::mesh_scene(&scene);
+    let m = meshing::build(&scene);
     let t_build = start.elapsed().as_secs_f64();
     let v = mesh::verify(&scene, &m, args.samples, args.seed);
     if args.json {
@@ -37,6 +37,7 @@ pub fn run(args: &VerifyArgs) -> Result<()> {
             if v.passed { "passed" } else { "FAILED" }
         ))?;
     }
+    meshing::check(&scene, &m)?;
     if !v.passed {
         bail!(
             "{}: the mesh fails its invariants (see above)",
