@@ -11,6 +11,10 @@
 //! * [`accel`]: the BVH used by every visibility query.
 //! * [`backprojection`]: the labelled visible part of the light from a point (Sec. II-B).
 //! * [`irradiance`]: Lambert's formula over a backprojection, and its gradient (Sec. II-C).
+//! * [`events`]: visual events (EV, EEE) and their traces on receivers (Sec. II-B).
+//! * [`arrangement`]: planar arrangements of traces, robust to near-coincidences.
+//! * [`mesh`]: the complete discontinuity mesh with a backprojection per face; `verify`.
+//! * [`export`]: SVG, glTF, JSON and statistics of a mesh.
 //! * [`montecarlo`]: an independent stratified estimate, the oracle of the tests.
 //! * [`render`]: ray-cast images.
 //!

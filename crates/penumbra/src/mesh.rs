@@ -9,11 +9,17 @@
 //! keeps its structure, from which irradiance and its gradient anywhere in it
 //! follow without any visibility query ([`crate::irradiance::from_structure`]).
 //!
-//! **Status.** The events traced so far are those involving the source (EV
-//! with a source vertex or edge) and the degenerate contact, intersection and
-//! source-plane traces; EV events between two scene features and EEE events are
-//! not traced yet, so faces whose structure changes through those are not yet
-//! split (`verify` measures how often).
+//! **Which events.** Traced from the start: EV events with a source vertex
+//! or a source edge (culled to the shaft and to silhouettes), face planes
+//! that cut the source, contact (D0), intersection and source-plane traces.
+//! The others (EV between a scene vertex and edge, EEE with a source edge or
+//! three scene edges, parallel-edge planes) are *discovered*: every face's
+//! structure names the events its boundary can meet, with its own features
+//! and with the hidden edges whose projections reach the source
+//! ([`crate::events::candidate_events`]); those are traced exactly and the
+//! arrangement rebuilt until no new event turns up. Occluded parts of traces
+//! need no separate trimming: they separate equal structures and are merged
+//! away.
 
 use std::collections::HashSet;
 use std::time::Instant;
