@@ -27,6 +27,9 @@ pub enum Command {
     /// Build the discontinuity mesh and write it: an SVG per receiver, a glTF
     /// binary with irradiance as vertex colours, the mesh as JSON, statistics.
     Mesh(MeshArgs),
+    /// The empirical study of penumbral irradiance: monotonicity along mesh
+    /// edges and face diagonals (Tables I and II of the paper).
+    Study(StudyArgs),
     /// Build the discontinuity mesh and check its invariants (purity, spurious
     /// edges, coverage, exactness); exits non-zero if any fails.
     Verify(VerifyArgs),
@@ -186,6 +189,25 @@ pub struct MeshArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Output directory (created if missing).
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct StudyArgs {
+    /// Run the paper's protocol on the built-in scenes (Tables I and II).
+    #[arg(long, value_parser = ["paper"], conflicts_with = "scene")]
+    pub suite: Option<String>,
+    /// A scene to study instead (built-in name or file).
+    #[arg(long)]
+    pub scene: Option<String>,
+    /// Light position index (built-in) or vertices (files).
+    #[arg(long, allow_hyphen_values = true)]
+    pub light: Option<String>,
+    /// Radiance of a light given with --light on a file scene.
+    #[arg(long)]
+    pub radiance: Option<f64>,
+    /// Directory for table1.md, table1.csv, table2.md, table2.csv.
     #[arg(short, long)]
     pub output: PathBuf,
 }

@@ -43,4 +43,5 @@ pub mod mesh;
 pub mod montecarlo;
 pub mod render;
 pub mod scene;
+pub mod study;
 pub mod topology;

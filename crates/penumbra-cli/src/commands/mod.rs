@@ -5,6 +5,7 @@ mod irradiance;
 mod mesh;
 mod render;
 mod scenes;
+mod study;
 mod verify;
 
 use anyhow::Result;
@@ -18,6 +19,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Irradiance(args) => irradiance::run(&args),
         Command::Render(args) => render::run(&args),
         Command::Mesh(args) => mesh::run(&args),
+        Command::Study(args) => study::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
         Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),
