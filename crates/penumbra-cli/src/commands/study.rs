@@ -65,7 +65,13 @@ fn cell(ours: f64, paper: Option<f64>) -> String {
     }
 }
 
-fn tables(rows: &[(String, usize, Study, Option<([f64; 6], [f64; 5])>)]) -> [String; 4] {
+/// The paper's Table I and Table II values for a row.
+type PaperValues = ([f64; 6], [f64; 5]);
+
+/// A table row: label, number of runs averaged, our study, the paper's values.
+type TableRow = (String, usize, Study, Option<PaperValues>);
+
+fn tables(rows: &[TableRow]) -> [String; 4] {
     let mut t1 = String::from("# Table I: mesh edge monotonicity of partially occluded faces\n\n\
         Ours, with the paper's value in parentheses. `e_p`: edges next to a penumbral face; `e_nm`: non-monotonic by the endpoint test; \
         `f_l`, `f_d`, `f_conc`: of those, next to a light face, else to a disconnected, else to a concave backprojection; \
