@@ -235,18 +235,24 @@ pub fn study_receiver(scene: &Scene, m: &ReceiverMesh) -> Study {
             category(m, &faces),
         );
     }
-    // Mesh vertices are the nodes where three or more edges meet; the other
-    // ring points are subdivision points of curved (EEE) edges.
-    let mut degree = vec![0u32; m.nodes.len()];
-    for e in &m.edges {
-        degree[e.nodes[0] as usize] += 1;
-        degree[e.nodes[1] as usize] += 1;
+    // Mesh vertices are the nodes where edges of different traces meet; the
+    // other ring points subdivide one curved (EEE) trace.
+    let mut incident: Vec<Vec<usize>> = vec![Vec::new(); m.nodes.len()];
+    for (k, e) in m.edges.iter().enumerate() {
+        incident[e.nodes[0] as usize].push(k);
+        incident[e.nodes[1] as usize].push(k);
     }
     let corner: std::collections::HashSet<(u64, u64)> = m
         .nodes
         .iter()
-        .zip(&degree)
-        .filter(|(_, &d)| d >= 3)
+        .zip(&incident)
+        .filter(|(_, inc)| match inc[..] {
+            [a, b] => !m.edges[a]
+                .events
+                .iter()
+                .any(|ev| m.edges[b].events.contains(ev)),
+            _ => true,
+        })
         .map(|(p, _)| (p.x.to_bits(), p.y.to_bits()))
         .collect();
     for (f, face) in m.faces.iter().enumerate() {
