@@ -30,6 +30,8 @@ pub enum Command {
     /// The empirical study of penumbral irradiance: monotonicity along mesh
     /// edges and face diagonals (Tables I and II of the paper).
     Study(StudyArgs),
+    /// Irradiance and its derivatives along segments on a receiver (Figs. 4-6, 12).
+    PlotLine(PlotLineArgs),
     /// Build the discontinuity mesh and check its invariants (purity, spurious
     /// edges, coverage, exactness); exits non-zero if any fails.
     Verify(VerifyArgs),
@@ -210,4 +212,32 @@ pub struct StudyArgs {
     /// Directory for table1.md, table1.csv, table2.md, table2.csv.
     #[arg(short, long)]
     pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct PlotLineArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Start "x,y,z" of a segment on a receiver (repeat with --to for several segments).
+    #[arg(long, required = true, allow_hyphen_values = true)]
+    pub from: Vec<String>,
+    /// End "x,y,z" of a segment (one per --from).
+    #[arg(long, required = true, allow_hyphen_values = true)]
+    pub to: Vec<String>,
+    /// Samples along each segment.
+    #[arg(long, default_value_t = 400)]
+    pub samples: usize,
+    /// Where along the first segment (0..1) the backprojection is drawn on the render.
+    #[arg(long, default_value_t = 0.5)]
+    pub at_t: f64,
+    /// Plot file (.png or .svg).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also a ray-cast render (PNG) with the segments drawn on the receiver and
+    /// the backprojection instance drawn on the light.
+    #[arg(long)]
+    pub render: Option<PathBuf>,
+    /// View of the render.
+    #[arg(long)]
+    pub view: Option<String>,
 }

@@ -312,6 +312,7 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
                 "name": scene.polygons()[m.receiver.polygon as usize].name,
                 "normal": m.receiver.plane.normal.to_array(),
                 "vertices": m.nodes.iter().map(|&p| world(m, p)).collect::<Vec<_>>(),
+                "singular_vertices": m.singular_vertices(),
                 "edges": edges,
                 "faces": faces,
             })

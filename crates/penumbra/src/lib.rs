@@ -41,6 +41,7 @@ pub mod geometry;
 pub mod irradiance;
 pub mod mesh;
 pub mod montecarlo;
+pub mod plot;
 pub mod render;
 pub mod scene;
 pub mod study;

@@ -715,6 +715,31 @@ impl ReceiverMesh {
         ))
     }
 
+    /// Singular vertices (Sec. III, Fig. 4): nodes on a D0 edge (where surfaces
+    /// touch) around which umbra, penumbra and light faces meet, so that
+    /// irradiance there is multi-valued (a limit depending on the direction).
+    pub fn singular_vertices(&self) -> Vec<u32> {
+        let mut classes: Vec<[bool; 3]> = vec![[false; 3]; self.nodes.len()];
+        let mut contact = vec![false; self.nodes.len()];
+        for e in &self.edges {
+            let d0 = e.order == Some(0);
+            for &n in &e.nodes {
+                contact[n as usize] |= d0;
+                for f in e.faces.iter().flatten() {
+                    let k = match self.faces[*f as usize].class {
+                        FaceClass::Umbra => 0,
+                        FaceClass::Penumbra => 1,
+                        FaceClass::Light => 2,
+                    };
+                    classes[n as usize][k] = true;
+                }
+            }
+        }
+        (0..self.nodes.len() as u32)
+            .filter(|&n| contact[n as usize] && classes[n as usize] == [true; 3])
+            .collect()
+    }
+
     /// Distance from `p` to the nearest mesh edge.
     pub fn distance_to_edges(&self, p: DVec2) -> f64 {
         self.edges

@@ -3,6 +3,7 @@
 mod bench;
 mod irradiance;
 mod mesh;
+mod plot_line;
 mod render;
 mod scenes;
 mod study;
@@ -20,6 +21,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => render::run(&args),
         Command::Mesh(args) => mesh::run(&args),
         Command::Study(args) => study::run(&args),
+        Command::PlotLine(args) => plot_line::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
         Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),

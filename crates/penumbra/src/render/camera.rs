@@ -38,6 +38,22 @@ impl Camera {
         }
     }
 
+    /// Image position (pixels) of a 3D point in front of the camera.
+    pub fn project(&self, p: DVec3) -> Option<(f64, f64)> {
+        let d = p - self.eye;
+        let z = d.dot(self.forward);
+        if !(z > 0.0) {
+            return None;
+        }
+        let aspect = self.width as f64 / self.height as f64;
+        let sx = d.dot(self.right) / (z * self.tan_half_fov * aspect);
+        let sy = d.dot(self.up) / (z * self.tan_half_fov);
+        Some((
+            (sx + 1.0) * 0.5 * self.width as f64,
+            (1.0 - sy) * 0.5 * self.height as f64,
+        ))
+    }
+
     /// The ray through image position `(px, py)` (pixels, origin at the top left).
     pub fn ray(&self, px: f64, py: f64) -> (DVec3, DVec3) {
         let aspect = self.width as f64 / self.height as f64;

@@ -1,0 +1,306 @@
+//! Irradiance along lines on a receiver, and its plots (paper Sec. III,
+//! Figs. 4-6 and 12): irradiance, its analytic first derivative and
+//! numerically differentiated second and third derivatives, with the
+//! crossings of mesh edges marked.
+
+use glam::{DVec2, DVec3};
+use plotters::prelude::*;
+
+use crate::backprojection::{containing_polygon, Query};
+use crate::irradiance;
+use crate::mesh::ReceiverMesh;
+use crate::render::Camera;
+use crate::scene::Scene;
+use crate::topology::PolygonId;
+
+/// One sample along a line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineSample {
+    /// Distance from the line's start.
+    pub s: f64,
+    /// Irradiance.
+    pub irradiance: f64,
+    /// First derivative along the line (analytic).
+    pub d1: f64,
+    /// Second derivative (central differences of `d1`).
+    pub d2: f64,
+    /// Third derivative (central differences of `d2`).
+    pub d3: f64,
+}
+
+/// Irradiance along a segment of one receiver.
+#[derive(Clone, Debug)]
+pub struct LineProfile {
+    /// The receiver polygon.
+    pub receiver: PolygonId,
+    /// Start.
+    pub from: DVec3,
+    /// End.
+    pub to: DVec3,
+    /// Samples, evenly spaced.
+    pub samples: Vec<LineSample>,
+    /// Distances along the line where it crosses mesh edges.
+    pub crossings: Vec<f64>,
+}
+
+/// Central differences of `y` over evenly spaced samples `h` apart (one-sided at the ends).
+fn differentiate(y: &[f64], h: f64) -> Vec<f64> {
+    let n = y.len();
+    (0..n)
+        .map(|i| match i {
+            0 => (y[1] - y[0]) / h,
+            _ if i == n - 1 => (y[n - 1] - y[n - 2]) / h,
+            _ => (y[i + 1] - y[i - 1]) / (2.0 * h),
+        })
+        .collect()
+}
+
+/// Sample irradiance along `from -> to` (both on one receiver polygon) at `n`
+/// points, and find where the segment crosses the receiver's mesh edges.
+pub fn line_profile(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    from: DVec3,
+    to: DVec3,
+    n: usize,
+) -> LineProfile {
+    let id = mesh.receiver.polygon;
+    let len = from.distance(to);
+    let dir = (to - from) / len.max(f64::MIN_POSITIVE);
+    let n = n.max(3);
+    let h = len / (n - 1) as f64;
+    let (mut e, mut d1) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for k in 0..n {
+        let p = from + dir * (h * k as f64);
+        let q = Query {
+            point: p,
+            normal: mesh.receiver.plane.normal,
+            receiver: Some(id),
+        };
+        let r = irradiance::at_point(scene, &q);
+        e.push(r.irradiance);
+        d1.push(r.gradient.dot(dir));
+    }
+    let d2 = differentiate(&d1, h);
+    let d3 = differentiate(&d2, h);
+    let samples = (0..n)
+        .map(|k| LineSample {
+            s: h * k as f64,
+            irradiance: e[k],
+            d1: d1[k],
+            d2: d2[k],
+            d3: d3[k],
+        })
+        .collect();
+    let (a, b) = (
+        mesh.receiver.frame.to_local(from),
+        mesh.receiver.frame.to_local(to),
+    );
+    let mut crossings: Vec<f64> = mesh
+        .edges
+        .iter()
+        .filter_map(|edge| {
+            let (p, q) = (
+                mesh.nodes[edge.nodes[0] as usize],
+                mesh.nodes[edge.nodes[1] as usize],
+            );
+            crossing(a, b, p, q).map(|t| t * len)
+        })
+        .collect();
+    crossings.sort_by(|x, y| x.total_cmp(y));
+    crossings.dedup_by(|x, y| (*x - *y).abs() <= 1e-9 * len);
+    LineProfile {
+        receiver: id,
+        from,
+        to,
+        samples,
+        crossings,
+    }
+}
+
+/// Parameter along `ab` where it crosses segment `pq`, if it does.
+fn crossing(a: DVec2, b: DVec2, p: DVec2, q: DVec2) -> Option<f64> {
+    let (d, e) = (b - a, q - p);
+    let den = d.perp_dot(e);
+    if den == 0.0 {
+        return None;
+    }
+    let t = (p - a).perp_dot(e) / den;
+    let u = (p - a).perp_dot(d) / den;
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some(t)
+}
+
+/// The receiver polygon holding both ends of a segment, or an error naming the end.
+pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<PolygonId, String> {
+    let a = containing_polygon(scene, from)
+        .ok_or_else(|| format!("--from {from} lies on no polygon"))?;
+    let b = containing_polygon(scene, to).ok_or_else(|| format!("--to {to} lies on no polygon"))?;
+    if a != b {
+        return Err(format!(
+            "the segment {from} -> {to} starts on {} and ends on {}: give both ends on one receiver",
+            scene.polygon_label(a as usize),
+            scene.polygon_label(b as usize)
+        ));
+    }
+    Ok(a)
+}
+
+fn register_font() {
+    static FONT: std::sync::Once = std::sync::Once::new();
+    FONT.call_once(|| {
+        // DejaVu Sans ships with the crate, so no system font library is needed.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            include_bytes!("../assets/fonts/DejaVuSans.ttf"),
+        );
+    });
+}
+
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 96, 196),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+/// Draw the four panels (E, E', E'', E''') of the profiles on a drawing area.
+fn draw<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    profiles: &[LineProfile],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let panels = area.split_evenly((4, 1));
+    let quantities: [(&str, fn(&LineSample) -> f64); 4] = [
+        ("irradiance E", |s| s.irradiance),
+        ("dE/ds (analytic)", |s| s.d1),
+        ("d2E/ds2 (numerical)", |s| s.d2),
+        ("d3E/ds3 (numerical)", |s| s.d3),
+    ];
+    let s_max = profiles
+        .iter()
+        .flat_map(|p| p.samples.last())
+        .map(|s| s.s)
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    for (panel, (name, get)) in panels.iter().zip(quantities) {
+        let values: Vec<f64> = profiles
+            .iter()
+            .flat_map(|p| p.samples.iter().map(get))
+            .filter(|v| v.is_finite())
+            .collect();
+        let (mut lo, mut hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        if !(hi > lo) {
+            (lo, hi) = (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
+        }
+        let pad = 0.05 * (hi - lo);
+        let mut chart = ChartBuilder::on(panel)
+            .caption(name, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..s_max, (lo - pad)..(hi + pad))
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("distance along the segment")
+            .y_desc(name.split(' ').next().unwrap_or(name))
+            .label_style(("sans-serif", 11))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (k, p) in profiles.iter().enumerate() {
+            let colour = COLOURS[k % COLOURS.len()];
+            for &c in &p.crossings {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(c, lo - pad), (c, hi + pad)],
+                        colour.mix(0.25),
+                    ))
+                    .map_err(|e| e.to_string())?;
+            }
+            let series = chart
+                .draw_series(LineSeries::new(
+                    p.samples.iter().map(|s| (s.s, get(s))),
+                    colour.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?;
+            series
+                .label(format!("segment {} (receiver {})", k + 1, p.receiver))
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 11))
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    area.present().map_err(|e| e.to_string())
+}
+
+/// The plot as SVG text.
+pub fn plot_svg(profiles: &[LineProfile], width: u32, height: u32) -> Result<String, String> {
+    register_font();
+    let mut out = String::new();
+    draw(
+        SVGBackend::with_string(&mut out, (width, height)).into_drawing_area(),
+        profiles,
+    )?;
+    Ok(out)
+}
+
+/// The plot as PNG bytes.
+pub fn plot_png(profiles: &[LineProfile], width: u32, height: u32) -> Result<Vec<u8>, String> {
+    register_font();
+    let mut buf = vec![0u8; (width * height * 3) as usize];
+    draw(
+        BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area(),
+        profiles,
+    )?;
+    let img = image::RgbImage::from_raw(width, height, buf).ok_or("image size")?;
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| e.to_string())?;
+    Ok(png)
+}
+
+/// Draw 3D polylines (closed when `closed`) over a rendered image through its camera.
+pub fn overlay(
+    image: &mut image::RgbImage,
+    camera: &Camera,
+    lines: &[(Vec<DVec3>, bool, [u8; 3])],
+) -> Result<(), String> {
+    let (w, h) = image.dimensions();
+    {
+        let area = BitMapBackend::with_buffer(image.as_mut(), (w, h)).into_drawing_area();
+        for (points, closed, rgb) in lines {
+            let mut px: Vec<(i32, i32)> = points
+                .iter()
+                .filter_map(|&p| camera.project(p))
+                .map(|(x, y)| (x.round() as i32, y.round() as i32))
+                .collect();
+            if *closed && !px.is_empty() {
+                px.push(px[0]);
+            }
+            area.draw(&PathElement::new(
+                px,
+                RGBColor(rgb[0], rgb[1], rgb[2]).stroke_width(3),
+            ))
+            .map_err(|e| e.to_string())?;
+        }
+        area.present().map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
