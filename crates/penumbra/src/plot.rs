@@ -157,6 +157,9 @@ fn register_font() {
     });
 }
 
+/// A plotted quantity: its name and how to read it off a sample.
+type Quantity = (&'static str, fn(&LineSample) -> f64);
+
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 96, 196),
     RGBColor(214, 39, 40),
@@ -176,7 +179,7 @@ where
 {
     area.fill(&WHITE).map_err(|e| e.to_string())?;
     let panels = area.split_evenly((4, 1));
-    let quantities: [(&str, fn(&LineSample) -> f64); 4] = [
+    let quantities: [Quantity; 4] = [
         ("irradiance E", |s| s.irradiance),
         ("dE/ds (analytic)", |s| s.d1),
         ("d2E/ds2 (numerical)", |s| s.d2),
