@@ -211,3 +211,67 @@ fn bench_mesh_reports_times() {
         assert!(v[key].as_f64().is_some(), "missing {key}");
     }
 }
+
+#[test]
+fn plot_line_draws_plots_and_a_render() {
+    let dir = temp_dir("plot");
+    let (png, svg, render) = (dir.join("p.png"), dir.join("p.svg"), dir.join("r.png"));
+    let args = |out: &std::path::Path| {
+        vec![
+            "plot-line".to_string(),
+            "--scene".into(),
+            "desk-drawers".into(),
+            "--light".into(),
+            "4".into(),
+            "--from".into(),
+            "0.0,0,0.9".into(),
+            "--to".into(),
+            "1.4,0,0.9".into(),
+            "--from".into(),
+            "0.4,0,0.3".into(),
+            "--to".into(),
+            "0.4,0,1.4".into(),
+            "--samples".into(),
+            "120".into(),
+            "-o".into(),
+            out.to_str().unwrap().into(),
+        ]
+    };
+    let mut a = args(&png);
+    a.extend(["--render".to_string(), render.to_str().unwrap().to_string()]);
+    let (code, _, err) = penumbra(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let plot = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(plot.dimensions(), (900, 1100));
+    // Both segments' colours are on the plot.
+    assert!(
+        plot.pixels().any(|p| p.0 == [31, 96, 196]) && plot.pixels().any(|p| p.0 == [214, 39, 40])
+    );
+    let r = image::open(&render).unwrap().to_rgb8();
+    assert!(
+        r.pixels().any(|p| p.0 == [255, 255, 255]),
+        "the segments are drawn"
+    );
+    let a = args(&svg);
+    let (code, _, err) = penumbra(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("irradiance E") && text.contains("d3E/ds3"));
+    // A segment leaving its receiver is refused.
+    let (code, _, err) = penumbra(&[
+        "plot-line",
+        "--scene",
+        "desk-drawers",
+        "--from",
+        "0,0,0",
+        "--to",
+        "0,1,-2",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("lies on no polygon") || err.contains("one receiver"),
+        "{err}"
+    );
+}

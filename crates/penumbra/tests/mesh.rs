@@ -216,6 +216,23 @@ fn box_standing_on_the_floor_has_d0_edges_bounding_umbra() {
         };
         assert_eq!(classes[1], expect, "D0 edge {a} - {b}");
     }
+    // Where the D0 edge next to the light face meets the lateral ones, umbra,
+    // penumbra and light touch: the two near corners of the footprint are singular.
+    let singular: Vec<DVec3> = m
+        .singular_vertices()
+        .iter()
+        .map(|&n| m.receiver.frame.to_world(m.nodes[n as usize]))
+        .collect();
+    for corner in [DVec3::new(1.0, -0.3, 0.0), DVec3::new(1.0, 0.3, 0.0)] {
+        assert!(
+            singular.iter().any(|p| p.distance(corner) < 1e-9),
+            "{corner} in {singular:?}"
+        );
+    }
+    assert!(
+        singular.iter().all(|p| (p.x - 1.0).abs() < 1e-9),
+        "{singular:?}"
+    );
     let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, 3);
     assert!(v.passed, "{v:?}");
 }
