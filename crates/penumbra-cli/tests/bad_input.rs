@@ -1,27 +1,11 @@
 //! Every kind of bad input gets a one-line error naming the file, line, polygon
 //! or parameter and the problem, a non-zero exit status, no panic, and no output.
 
-use std::path::PathBuf;
+mod common;
+
+use common::{penumbra, temp_dir};
+
 use std::process::Command;
-
-fn penumbra(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("penumbra-bad-input-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn write(name: &str, file: &str, text: &str) -> String {
     let path = temp_dir(name).join(file);

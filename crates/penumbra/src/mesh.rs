@@ -596,17 +596,7 @@ fn clip_to_polygon(a: DVec2, b: DVec2, poly: &[DVec2]) -> Vec<(DVec2, DVec2)> {
         }
     }
     ts.sort_by(|x, y| x.total_cmp(y));
-    let at = |t: f64| {
-        if t <= 0.0 {
-            a
-        } else if t >= 1.0 {
-            b
-        } else if t <= 0.5 {
-            a + d * t
-        } else {
-            b - d * (1.0 - t)
-        }
-    };
+    let at = |t: f64| crate::geometry::point_on_segment(a, b, t);
     ts.windows(2)
         .filter(|w| w[1] > w[0] && winding_number(poly, at(0.5 * (w[0] + w[1]))) != 0)
         .map(|w| (at(w[0]), at(w[1])))
@@ -638,18 +628,7 @@ pub fn clip_to_box(a: DVec2, b: DVec2, lo: DVec2, hi: DVec2) -> Option<(DVec2, D
             }
         }
     }
-    // Unclipped ends stay bitwise; clipped ones are computed from the nearer end.
-    let at = |t: f64| {
-        if t <= 0.0 {
-            a
-        } else if t >= 1.0 {
-            b
-        } else if t <= 0.5 {
-            a + d * t
-        } else {
-            b - d * (1.0 - t)
-        }
-    };
+    let at = |t: f64| crate::geometry::point_on_segment(a, b, t);
     (t0 < t1).then(|| (at(t0), at(t1)))
 }
 

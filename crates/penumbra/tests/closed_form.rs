@@ -1,5 +1,8 @@
 //! Closed-form checks of exact irradiance (CONCEPTS.md section 5).
 
+mod common;
+
+use common::quad;
 use glam::DVec3;
 use penumbra::backprojection::{FaceClass, Label};
 use penumbra::irradiance::{self, Query};
@@ -16,15 +19,6 @@ fn square_light(h: f64) -> Light {
         ],
         1.0,
     )
-}
-
-fn quad(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Polygon {
-    Polygon::new(vec![
-        DVec3::new(x0, y0, z),
-        DVec3::new(x1, y0, z),
-        DVec3::new(x1, y1, z),
-        DVec3::new(x0, y1, z),
-    ])
 }
 
 fn scene(polygons: Vec<Polygon>, light: Light) -> Scene {

@@ -3,6 +3,7 @@
 
 mod common;
 
+use common::quad;
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::{from_point, BackprojectionType, FaceClass};
 use penumbra::events::Event;
@@ -34,15 +35,6 @@ fn light(side: f64, h: f64) -> Light {
         ],
         1.0,
     )
-}
-
-fn quad(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Polygon {
-    Polygon::new(vec![
-        DVec3::new(x0, y0, z),
-        DVec3::new(x1, y0, z),
-        DVec3::new(x1, y1, z),
-        DVec3::new(x0, y1, z),
-    ])
 }
 
 fn floor_mesh(scene: &Scene) -> ReceiverMesh {

@@ -1,5 +1,8 @@
 //! The study's monotonicity tests on configurations whose answer is known.
 
+mod common;
+
+use common::quad;
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::{BackprojectionType, FaceClass};
 use penumbra::mesh::{self, ReceiverMesh};
@@ -26,15 +29,6 @@ fn scene(polygons: Vec<Polygon>) -> Scene {
         "study",
     )
     .unwrap()
-}
-
-fn quad(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Polygon {
-    Polygon::new(vec![
-        DVec3::new(x0, y0, z),
-        DVec3::new(x1, y0, z),
-        DVec3::new(x1, y1, z),
-        DVec3::new(x0, y1, z),
-    ])
 }
 
 fn floor() -> Polygon {

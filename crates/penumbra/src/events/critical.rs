@@ -79,14 +79,19 @@ impl Critical<'_> {
         (q.cmpge(self.lo).all() && q.cmple(self.hi).all()).then_some(q)
     }
 
-    fn inside_source(&self, w: DVec3) -> bool {
+    /// Where the line through `x` along `d` meets the light's plane, if inside the effective source.
+    fn through_source(&self, x: DVec3, d: DVec3) -> Option<DVec3> {
         let light = self.scene.light();
-        winding_number(&self.source_local, light.frame.to_local(w)) != 0
+        let denom = light.plane.normal.dot(d);
+        if denom == 0.0 {
+            return None;
+        }
+        let w = x - d * (light.plane.signed_distance(x) / denom);
+        (winding_number(&self.source_local, light.frame.to_local(w)) != 0).then_some(w)
     }
 
     /// The trace point for parameter `t` of the event's first generator.
     fn point(&self, event: &Event, t: f64) -> Option<DVec2> {
-        let light = &self.scene.light().plane;
         match *event {
             Event::SourceEdgeEdgeEdge {
                 source_edge,
@@ -118,14 +123,7 @@ impl Critical<'_> {
                 if !((0.0..=1.0).contains(&s2) && (0.0..=1.0).contains(&s3)) {
                     return None;
                 }
-                let denom = light.normal.dot(d);
-                if denom == 0.0 {
-                    return None;
-                }
-                let w = x - d * (light.signed_distance(x) / denom);
-                if !self.inside_source(w) {
-                    return None;
-                }
+                let w = self.through_source(x, d)?;
                 self.land(w, d, w, &[x, y2, y3])
             }
             Event::VertexEdge { vertex, edge } => {
@@ -133,14 +131,7 @@ impl Critical<'_> {
                 let l = self.edge(edge);
                 let x = l[0] + (l[1] - l[0]) * t;
                 let d = v - x;
-                let denom = light.normal.dot(d);
-                if denom == 0.0 {
-                    return None;
-                }
-                let w = x - d * (light.signed_distance(x) / denom);
-                if !self.inside_source(w) {
-                    return None;
-                }
+                let w = self.through_source(x, d)?;
                 self.land(w, d, w, &[x, v])
             }
             _ => None,

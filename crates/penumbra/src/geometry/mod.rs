@@ -37,3 +37,24 @@ pub fn newell_normal(vertices: &[glam::DVec3]) -> glam::DVec3 {
 pub fn vertex_centroid(vertices: &[glam::DVec3]) -> glam::DVec3 {
     vertices.iter().copied().sum::<glam::DVec3>() / vertices.len() as f64
 }
+
+/// The point at parameter `t` of segment `ab`, computed from the nearer end
+/// (less cancellation on long segments); the ends themselves are returned bitwise.
+///
+/// ```
+/// use glam::DVec2;
+/// let (a, b) = (DVec2::new(1e9, 0.0), DVec2::new(1.0, 1.0));
+/// assert_eq!(penumbra::geometry::point_on_segment(a, b, 1.0), b);
+/// ```
+#[inline]
+pub fn point_on_segment(a: glam::DVec2, b: glam::DVec2, t: f64) -> glam::DVec2 {
+    if t <= 0.0 {
+        a
+    } else if t >= 1.0 {
+        b
+    } else if t <= 0.5 {
+        a + (b - a) * t
+    } else {
+        b - (b - a) * (1.0 - t)
+    }
+}

@@ -11,6 +11,16 @@ pub fn rng(seed: u64) -> Pcg64 {
     Pcg64::seed_from_u64(seed)
 }
 
+/// An axis-aligned quad at height `z` (z up), counter-clockwise seen from above.
+pub fn quad(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Polygon {
+    Polygon::new(vec![
+        DVec3::new(x0, y0, z),
+        DVec3::new(x1, y0, z),
+        DVec3::new(x1, y1, z),
+        DVec3::new(x0, y1, z),
+    ])
+}
+
 /// Faces of an axis-aligned box, outward, without the bottom when it rests on y = 0.
 pub fn boxed(lo: DVec3, hi: DVec3) -> Vec<Polygon> {
     let c = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
