@@ -173,6 +173,7 @@ pub struct BenchIrradianceArgs {
 
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
+    /// `--scene all` checks every built-in scene at every light position.
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Random sample points over all receivers.

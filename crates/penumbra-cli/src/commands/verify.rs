@@ -4,13 +4,55 @@ use std::time::Instant;
 
 use anyhow::{bail, Result};
 use penumbra::mesh;
+use penumbra::scene::builtin;
 
 use crate::args::VerifyArgs;
 use crate::{meshing, output, scene_arg};
 
+/// `--scene all`: every built-in scene at every light position, one line each.
+fn run_all(args: &VerifyArgs) -> Result<()> {
+    let mut rows = Vec::new();
+    let mut failed = Vec::new();
+    for info in builtin::list() {
+        for k in 0..info.light_positions {
+            let scene = builtin::load(info.name, k)?;
+            let start = Instant::now();
+            let m = meshing::build(&scene);
+            let t = start.elapsed().as_secs_f64();
+            let v = mesh::verify(&scene, &m, args.samples, args.seed);
+            if !v.passed || !m.failures.is_empty() {
+                failed.push(format!("{} light {k}", info.name));
+            }
+            if !args.json {
+                output::print(&format!(
+                    "{:<20} light {k}: {:>5} faces in {t:.3} s, purity {:.6} ({} points, {} near edges), spurious {}, coverage {:.15}..{:.15}, exactness {:.1e}: {}",
+                    info.name, v.faces, v.purity, v.samples - v.excluded_near_edges, v.excluded_near_edges, v.spurious_edges,
+                    v.coverage_min, v.coverage_max, v.exactness_max_rel, if v.passed { "passed" } else { "FAILED" }
+                ))?;
+            }
+            let mut row = serde_json::to_value(&v)?;
+            row["scene"] = serde_json::json!(info.name);
+            row["light"] = serde_json::json!(k);
+            rows.push(row);
+        }
+    }
+    if args.json {
+        output::print(&serde_json::to_string_pretty(
+            &serde_json::json!({ "results": rows }),
+        )?)?;
+    }
+    if !failed.is_empty() {
+        bail!("the mesh fails its invariants on: {}", failed.join(", "));
+    }
+    Ok(())
+}
+
 pub fn run(args: &VerifyArgs) -> Result<()> {
     if args.samples == 0 {
         bail!("--samples must be positive");
+    }
+    if args.scene.scene == "all" {
+        return run_all(args);
     }
     let scene = scene_arg::load(&args.scene)?;
     let start = Instant::now();
