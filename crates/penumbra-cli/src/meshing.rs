@@ -28,3 +28,23 @@ pub fn check(scene: &Scene, m: &SceneMesh) -> Result<()> {
     }
     Ok(())
 }
+
+/// Mesh one receiver, with failures reported as for a whole scene; fails if any.
+pub fn receiver(scene: &Scene, id: u32) -> Result<mesh::ReceiverMesh> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(|| mesh::mesh_receiver_reporting(scene, id));
+    std::panic::set_hook(hook);
+    let (m, failures) = result
+        .map_err(|_| anyhow::anyhow!("{}: meshing receiver polygon {id} failed", scene.name()))?;
+    for f in &failures {
+        eprintln!("error: {}: {f}", scene.name());
+    }
+    if !failures.is_empty() {
+        bail!(
+            "{}: meshing failed on receiver polygon {id} (listed above)",
+            scene.name()
+        );
+    }
+    Ok(m)
+}

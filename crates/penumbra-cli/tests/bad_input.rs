@@ -358,3 +358,66 @@ fn a_numerical_failure_names_the_receiver_and_event_and_keeps_the_rest() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
     assert!(stats["faces"].as_u64().unwrap() > 73);
 }
+
+#[test]
+fn study_and_plot_line_report_numerical_failures() {
+    let dir = temp_dir("fault-study");
+    let cases: [Vec<String>; 2] = [
+        [
+            "study",
+            "--scene",
+            "simple-desk",
+            "-o",
+            dir.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec(),
+        [
+            "plot-line",
+            "--scene",
+            "simple-desk",
+            "--from",
+            "0.5,0,0.9",
+            "--to",
+            "1,0,0.9",
+            "-o",
+            dir.join("p.png").to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec(),
+    ];
+    for args in cases {
+        let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+            .args(&args)
+            .env("PENUMBRA_FAULT_RECEIVER", "0")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_ne!(out.status.code(), Some(0), "{args:?}");
+        assert!(
+            !stderr.contains("panicked") && stderr.contains("receiver polygon 0"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(!dir.join("p.png").exists(), "no plot after a failure");
+    // A bad view is found before anything is written.
+    let svg = dir.join("q.svg");
+    let (code, _, err) = penumbra(&[
+        "plot-line",
+        "--scene",
+        "simple-desk",
+        "--from",
+        "0.5,0,0.9",
+        "--to",
+        "1,0,0.9",
+        "-o",
+        svg.to_str().unwrap(),
+        "--render",
+        dir.join("r.png").to_str().unwrap(),
+        "--view",
+        "nosuch",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("no view named 'nosuch'"), "{err}");
+    assert!(!svg.exists());
+}

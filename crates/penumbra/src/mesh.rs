@@ -260,7 +260,7 @@ pub fn mesh_scene(scene: &Scene) -> SceneMesh {
 
 /// Mesh one receiver and check that its faces cover it.
 fn mesh_receiver_checked(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
-    let (timed, mut failures) = mesh_receiver_reporting(scene, id);
+    let (timed, mut failures) = mesh_receiver_timed(scene, id);
     let area = scene.geometry(id as usize).area;
     let covered: f64 = timed.value.faces.iter().map(|f| f.area).sum();
     if !((covered / area - 1.0).abs() <= 1e-6) {
@@ -295,13 +295,17 @@ impl SceneMesh {
 
 /// Mesh one receiver polygon (events whose tracing fails numerically are left out).
 pub fn mesh_receiver(scene: &Scene, id: PolygonId) -> ReceiverMesh {
-    mesh_receiver_reporting(scene, id).0.value
+    mesh_receiver_timed(scene, id).0.value
 }
 
-fn mesh_receiver_reporting(
-    scene: &Scene,
-    id: PolygonId,
-) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+/// Mesh one receiver polygon with the numerical failures met on the way
+/// (events whose tracing failed are left out of the mesh).
+pub fn mesh_receiver_reporting(scene: &Scene, id: PolygonId) -> (ReceiverMesh, Vec<MeshFailure>) {
+    let (t, f) = mesh_receiver_timed(scene, id);
+    (t.value, f)
+}
+
+fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
     let mut failures = Vec::new();
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
@@ -321,6 +325,7 @@ fn mesh_receiver_reporting(
     let (mut t_mesh, mut t_bp) = (0.0, 0.0);
     // Arrange, read the structure of every face, and trace the events those
     // structures can meet in; repeat until no new event turns up.
+    let mut start_arr = start;
     let (mut arr, inside, instances) = loop {
         let segments: Vec<Segment<Event>> = traces
             .iter()
@@ -334,7 +339,7 @@ fn mesh_receiver_reporting(
             })
             .collect();
         let arr = Arrangement::build(segments, merge);
-        t_mesh += start.elapsed().as_secs_f64();
+        t_mesh += start_arr.elapsed().as_secs_f64();
         let start_bp = Instant::now();
         let inside: Vec<bool> = (0..arr.faces.len())
             .map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0)
@@ -365,7 +370,17 @@ fn mesh_receiver_reporting(
         candidates.sort_unstable();
         candidates.dedup();
         candidates.retain(|e| traced.insert(*e));
-        if candidates.is_empty() || traced.len() > MAX_DISCOVERED_EVENTS {
+        if candidates.is_empty() {
+            break (arr, inside, instances);
+        }
+        if traced.len() > MAX_DISCOVERED_EVENTS {
+            failures.push(MeshFailure {
+                polygon: id,
+                event: None,
+                message: format!(
+                    "more than {MAX_DISCOVERED_EVENTS} events discovered; the mesh may miss some"
+                ),
+            });
             break (arr, inside, instances);
         }
         let start_tr = Instant::now();
@@ -402,6 +417,7 @@ fn mesh_receiver_reporting(
             traces.extend(t);
         }
         t_mesh += start_tr.elapsed().as_secs_f64();
+        start_arr = Instant::now();
     };
     let start = Instant::now();
     let structures: Vec<Option<Structure>> = instances

@@ -380,3 +380,29 @@ fn random_scenes_verify() {
     }
     assert!(failures.is_empty(), "{failures:?}");
 }
+
+#[test]
+fn horizon_vertices_with_an_object_standing_on_the_receiver() {
+    // The light stands upright across the floor's plane: the effective source
+    // has horizon vertices on the floor's plane, and a slanted post standing on
+    // the floor sweeps over them (EV events of a horizon vertex and an edge
+    // touching the receiver).
+    let text = r#"{"polygons": [
+        {"vertices": [[-3,-3,0],[3,-3,0],[3,0.5,0],[-3,0.5,0]]},
+        {"vertices": [[0,-1.2,0],[0,-0.8,0],[0.15,-1.0,0.3]]}],
+      "light": {"vertices": [[0.5,0,-0.3],[0.5,0,0.7],[-0.5,0,0.7],[-0.5,0,-0.3]], "radiance": 1}}"#;
+    let s = Scene::build(
+        penumbra::scene::json::parse(text, "horizon.json").unwrap(),
+        "horizon.json",
+    )
+    .unwrap();
+    let m = mesh::mesh_scene(&s);
+    let horizon = m.receivers[0].edges.iter().any(|e| {
+        e.events
+            .iter()
+            .any(|ev| matches!(ev, Event::SourceVertexEdge { .. }))
+    });
+    assert!(horizon);
+    let v = mesh::verify(&s, &m, 40_000, 17);
+    assert!(v.passed && v.purity == 1.0, "{v:?}");
+}

@@ -2,13 +2,12 @@
 
 use anyhow::{anyhow, bail, Context, Result};
 use penumbra::backprojection::{from_point, Query};
-use penumbra::mesh;
 use penumbra::plot;
 use penumbra::render::{self, Camera, Method, RenderOptions};
 
 use crate::args::PlotLineArgs;
 use crate::scene_arg::{self, parse_vec3};
-use crate::{output, progress};
+use crate::{meshing, output, progress};
 
 pub fn run(args: &PlotLineArgs) -> Result<()> {
     if args.from.len() != args.to.len() {
@@ -29,7 +28,20 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
             args.output.display()
         ),
     };
+    if let Some(path) = &args.render {
+        if path.extension().and_then(|e| e.to_str()) != Some("png") {
+            bail!("{}: the render must be a .png file", path.display());
+        }
+    }
     let scene = scene_arg::load(&args.scene)?;
+    // Resolve the view before any output is written.
+    let view = match &args.view {
+        Some(v) => scene.view(v)?.clone(),
+        None => scene.views()[0].clone(),
+    };
+    if args.samples < 3 {
+        bail!("--samples must be at least 3");
+    }
     let mut profiles = Vec::new();
     for (f, t) in args.from.iter().zip(&args.to) {
         let (a, b) = (parse_vec3("--from", f)?, parse_vec3("--to", t)?);
@@ -37,7 +49,7 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
             bail!("--from {f} and --to {t} are the same point");
         }
         let id = plot::segment_receiver(&scene, a, b).map_err(|e| anyhow!(e))?;
-        let m = mesh::mesh_receiver(&scene, id);
+        let m = meshing::receiver(&scene, id)?;
         profiles.push(plot::line_profile(&scene, &m, a, b, args.samples));
     }
     let bytes = if svg {
@@ -50,10 +62,6 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
     output::write_atomic(&args.output, &bytes)?;
     eprintln!("wrote {}", args.output.display());
     if let Some(path) = &args.render {
-        let view = match &args.view {
-            Some(v) => scene.view(v)?.clone(),
-            None => scene.views()[0].clone(),
-        };
         let camera = Camera::from_view(&view, 800, 600);
         let bar = progress::bar(600, "render");
         let image = render::render(&scene, &camera, &RenderOptions::new(Method::Exact), &|n| {

@@ -53,9 +53,10 @@ fn paper_suite() -> Vec<Group> {
     ]
 }
 
-fn study_of(scene: &Scene) -> Study {
+fn study_of(scene: &Scene) -> Result<Study> {
     let m = meshing::build(scene);
-    study::study_scene(scene, &m)
+    meshing::check(scene, &m)?;
+    Ok(study::study_scene(scene, &m))
 }
 
 fn cell(ours: f64, paper: Option<f64>) -> String {
@@ -146,6 +147,9 @@ fn tables(rows: &[TableRow]) -> [String; 4] {
 }
 
 pub fn run(args: &StudyArgs) -> Result<()> {
+    if args.suite.is_some() && (args.light.is_some() || args.radiance.is_some()) {
+        bail!("--light and --radiance apply with --scene, not with --suite paper (which uses the paper's light positions)");
+    }
     std::fs::create_dir_all(&args.output).with_context(|| {
         format!(
             "{}: cannot create the output directory",
@@ -161,7 +165,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
                 let mut studies = Vec::new();
                 for (name, k) in &g.runs {
                     let scene = penumbra::scene::builtin::load(name, *k)?;
-                    studies.push(study_of(&scene));
+                    studies.push(study_of(&scene)?);
                     bar.inc(1);
                 }
                 let mean =
@@ -185,7 +189,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
                 light: args.light.clone(),
                 radiance: args.radiance,
             })?;
-            rows.push((scene.name().to_string(), 1, study_of(&scene), None));
+            rows.push((scene.name().to_string(), 1, study_of(&scene)?, None));
         }
         (None, None) => bail!("give --suite paper or --scene NAME"),
     }

@@ -482,13 +482,21 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             let (a, b) = (topo.vertex(va), topo.vertex(vb));
             let (da, db) = (d(a), d(b));
             counts.of("EV(source vertex, edge)").enumerated += 1;
-            if !((da > tol.planarity && db < -tol.planarity)
-                || (da < -tol.planarity && db > tol.planarity))
-            {
+            // The edge meets the receiver's plane at `z`: crossing it, or
+            // touching it with one end (an object standing on the receiver).
+            let touching = |x: f64, y: f64| x.abs() <= tol.planarity && y > tol.planarity;
+            let crossing = (da > tol.planarity && db < -tol.planarity)
+                || (da < -tol.planarity && db > tol.planarity);
+            let z = if crossing {
+                a + (b - a) * (da / (da - db))
+            } else if touching(da, db) {
+                a
+            } else if touching(db, da) {
+                b
+            } else {
                 counts.of("EV(source vertex, edge)").culled += 1;
                 continue;
-            }
-            let z = a + (b - a) * (da / (da - db));
+            };
             let u =
                 (z - s_h).normalize_or_zero() * (reach + z.distance(bbox[0]) + z.distance(bbox[2]));
             counts.of("EV(source vertex, edge)").traced += 1;
