@@ -406,3 +406,33 @@ fn horizon_vertices_with_an_object_standing_on_the_receiver() {
     let v = mesh::verify(&s, &m, 40_000, 17);
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }
+
+#[test]
+fn a_polygon_piercing_the_light() {
+    // A blade passes through the light: its trace is a fixed segment on the
+    // light (labels ST, FE), whose ends and pieces generate events like the
+    // light's own vertices and edges do.
+    let text = r#"{"polygons": [
+        {"vertices": [[-3,-3,0],[3,-3,0],[3,3,0],[-3,3,0]]},
+        {"vertices": [[-0.1,-0.6,0.8],[0.1,0.6,0.8],[0.1,0.6,1.3],[-0.1,-0.6,1.3]]},
+        {"vertices": [[-0.3,-0.25,0.5],[0.35,-0.3,0.5],[0.3,0.3,0.5],[-0.3,0.25,0.5]]}],
+      "light": {"vertices": [[-0.5,-0.5,1],[-0.5,0.5,1],[0.5,0.5,1],[0.5,-0.5,1]], "radiance": 1}}"#;
+    let s = Scene::build(
+        penumbra::scene::json::parse(text, "pierce.json").unwrap(),
+        "pierce.json",
+    )
+    .unwrap();
+    let m = mesh::mesh_scene(&s);
+    let trace_events = m.receivers[0]
+        .edges
+        .iter()
+        .flat_map(|e| &e.events)
+        .filter(|ev| ev.family().contains("trace"))
+        .count();
+    assert!(
+        trace_events > 0,
+        "the trace's events are on the floor's mesh"
+    );
+    let v = mesh::verify(&s, &m, 40_000, 19);
+    assert!(v.passed && v.purity == 1.0, "{v:?}");
+}

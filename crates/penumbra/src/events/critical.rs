@@ -48,6 +48,9 @@ struct Critical<'a> {
     source_local: Vec<DVec2>,
     lo: DVec2,
     hi: DVec2,
+    /// The light segment the critical lines start from, for EEE events with a
+    /// source edge or a piercing polygon's trace.
+    segment: Option<(DVec3, DVec3)>,
 }
 
 impl Critical<'_> {
@@ -94,14 +97,12 @@ impl Critical<'_> {
     fn point(&self, event: &Event, t: f64) -> Option<DVec2> {
         match *event {
             Event::SourceEdgeEdgeEdge {
-                source_edge,
-                edges: [e1, e2],
+                edges: [e1, e2], ..
+            }
+            | Event::TraceEdgeEdge {
+                edges: [e1, e2], ..
             } => {
-                let src = &self.r.source.as_ref()?.vertices;
-                let (w0, w1) = (
-                    src[source_edge as usize],
-                    src[(source_edge as usize + 1) % src.len()],
-                );
+                let (w0, w1) = self.segment?;
                 let x = w0 + (w1 - w0) * t;
                 let (l1, l2) = (self.edge(e1), self.edge(e2));
                 let d = transversal(x, l1, l2)?;
@@ -163,8 +164,37 @@ pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
             .collect(),
         lo: lo - pad,
         hi: hi + pad,
+        segment: None,
     };
     let tol = CURVE_TOLERANCE * (hi - lo).length();
+    match *event {
+        Event::SourceEdgeEdgeEdge { source_edge, .. } => {
+            let src = &source.vertices;
+            let j = source_edge as usize;
+            let segment = Some((src[j % src.len()], src[(j + 1) % src.len()]));
+            sweep(&Critical { segment, ..c }, event, tol)
+        }
+        Event::TraceEdgeEdge { polygon, .. } => super::trace_pieces(scene, source, polygon)
+            .into_iter()
+            .flat_map(|piece| {
+                sweep(
+                    &Critical {
+                        segment: Some(piece),
+                        source_local: c.source_local.clone(),
+                        ..c
+                    },
+                    event,
+                    tol,
+                )
+            })
+            .collect(),
+        _ => sweep(&c, event, tol),
+    }
+}
+
+/// Follow the event's critical lines along its generator parameter: find the
+/// runs where they are valid, refine their ends, and cut them into segments.
+fn sweep(c: &Critical, event: &Event, tol: f64) -> Vec<Trace> {
     let straight = matches!(event, Event::VertexEdge { .. });
     let mut out = Vec::new();
     let ts: Vec<f64> = (0..=SAMPLES).map(|k| k as f64 / SAMPLES as f64).collect();
@@ -213,7 +243,7 @@ pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
                 b: p1,
             });
         } else {
-            subdivide(&c, event, (t0, p0), (t1, p1), tol, 0, &mut out);
+            subdivide(c, event, (t0, p0), (t1, p1), tol, 0, &mut out);
         }
     }
     out

@@ -51,6 +51,17 @@ fn collision(topo: &Topology, a: Label, b: Label) -> Option<Event> {
                 edges: sorted3(first, second, shared),
             })
         }
+        (FE(f, x), FE(g, y)) if f == g && x != y => Some(Event::TraceEdgeEdge {
+            polygon: f,
+            edges: sorted2(x, y),
+        }),
+        (FE(f, x), EE(p, q)) | (EE(p, q), FE(f, x)) if x == p || x == q => {
+            let other = if x == p { q } else { p };
+            Some(Event::TraceEdgeEdge {
+                polygon: f,
+                edges: sorted2(x, other),
+            })
+        }
         (V(v), EE(p, q)) | (EE(p, q), V(v)) => {
             if at(v, p) && !at(v, q) {
                 Some(Event::VertexEdge { vertex: v, edge: q })
@@ -67,7 +78,7 @@ fn collision(topo: &Topology, a: Label, b: Label) -> Option<Event> {
 /// The scene edges a label's vertex lies on (its carriers, source edges aside).
 fn scene_carriers(topo: &Topology, l: Label, out: &mut Vec<u32>) {
     match l {
-        Label::SE(_, e) | Label::X(e) => out.push(e),
+        Label::SE(_, e) | Label::X(e) | Label::FE(_, e) => out.push(e),
         Label::EE(a, b) => out.extend([a, b]),
         Label::V(v) => out.extend(topo.vertex_edges(v)),
         _ => {}

@@ -57,6 +57,33 @@ pub enum Event {
         /// The polygon.
         polygon: PolygonId,
     },
+    /// EV: an end of the trace of a polygon piercing the light (a fixed point
+    /// inside the light, like a source vertex) and a scene edge.
+    TracePointEdge {
+        /// The piercing polygon.
+        polygon: PolygonId,
+        /// Which end of which trace piece (`2 k` or `2 k + 1`).
+        point: u32,
+        /// Scene edge.
+        edge: EdgeId,
+    },
+    /// EV: a piece of the trace of a polygon piercing the light (a fixed
+    /// segment inside the light, like a source edge) and a scene vertex.
+    TraceEdgeVertex {
+        /// The piercing polygon.
+        polygon: PolygonId,
+        /// Which trace piece.
+        segment: u32,
+        /// Scene vertex.
+        vertex: VertexId,
+    },
+    /// EEE: the trace of a polygon piercing the light and two scene edges.
+    TraceEdgeEdge {
+        /// The piercing polygon.
+        polygon: PolygonId,
+        /// Scene edges, sorted.
+        edges: [EdgeId; 2],
+    },
     /// EEE degenerated to a plane: two parallel scene edges, whose projections
     /// coincide where the receiver point is in their common plane (the
     /// silhouette switches from one to the other). The trace is that plane.
@@ -104,6 +131,9 @@ impl Event {
             Event::VertexEdge { .. } => "EV(vertex, edge)",
             Event::FacePlane { .. } => "EV(face plane)",
             Event::ParallelEdges { .. } => "EEE(parallel edges)",
+            Event::TracePointEdge { .. } => "EV(trace point, edge)",
+            Event::TraceEdgeVertex { .. } => "EV(trace, vertex)",
+            Event::TraceEdgeEdge { .. } => "EEE(trace, edge, edge)",
             Event::SourceEdgeEdgeEdge { .. } => "EEE(source edge, edge, edge)",
             Event::EdgeEdgeEdge { .. } => "EEE(edge, edge, edge)",
             Event::Contact { .. } => "D0(contact)",
@@ -163,10 +193,13 @@ impl Event {
             Event::SourceVertexEdge { .. }
             | Event::SourceEdgeVertex { .. }
             | Event::VertexEdge { .. }
-            | Event::FacePlane { .. } => "EV",
+            | Event::FacePlane { .. }
+            | Event::TracePointEdge { .. }
+            | Event::TraceEdgeVertex { .. } => "EV",
             Event::SourceEdgeEdgeEdge { .. }
             | Event::EdgeEdgeEdge { .. }
-            | Event::ParallelEdges { .. } => "EEE",
+            | Event::ParallelEdges { .. }
+            | Event::TraceEdgeEdge { .. } => "EEE",
             Event::Contact { .. } | Event::Intersection { .. } => "D0",
             Event::SourcePlane => "source-plane",
             Event::Boundary { .. } => "boundary",
@@ -282,6 +315,37 @@ impl EventCounts {
             t.culled += c.culled;
             t.traced += c.traced;
             t.kept += c.kept;
+        }
+    }
+}
+
+/// A fixed point of the light that edges can sweep over.
+#[derive(Clone, Copy)]
+enum LightFeature {
+    /// Vertex of the effective source.
+    Vertex(u32),
+    /// End `point` of the trace of a piercing polygon.
+    TracePoint(PolygonId, u32),
+}
+
+impl LightFeature {
+    fn family(self) -> &'static str {
+        match self {
+            LightFeature::Vertex(_) => "EV(source vertex, edge)",
+            LightFeature::TracePoint(..) => "EV(trace point, edge)",
+        }
+    }
+    fn with_edge(self, edge: EdgeId) -> Event {
+        match self {
+            LightFeature::Vertex(i) => Event::SourceVertexEdge {
+                source_vertex: i,
+                edge,
+            },
+            LightFeature::TracePoint(polygon, point) => Event::TracePointEdge {
+                polygon,
+                point,
+                edge,
+            },
         }
     }
 }
@@ -410,14 +474,31 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     let local = |x: DVec3| r.frame.to_local(x);
     let bbox = receiver_box(r);
     // Source vertices strictly above the receiver (horizon vertices lie on it).
-    let src: Vec<(u32, DVec3, f64)> = source
+    // Fixed points of the light that edges can sweep over: the effective
+    // source's vertices above the receiver (horizon vertices lie on it), and
+    // the ends of the traces of polygons piercing the light.
+    let pierced: Vec<(PolygonId, Vec<(DVec3, DVec3)>)> = polys
+        .iter()
+        .map(|&f| (f, trace_pieces(scene, source, f)))
+        .filter(|(_, pieces)| !pieces.is_empty())
+        .collect();
+    let mut src: Vec<(LightFeature, DVec3, f64)> = source
         .kinds
         .iter()
         .zip(&source.vertices)
         .enumerate()
         .filter(|(_, (k, _))| matches!(k, SourceVertex::Light(_)))
-        .map(|(i, (_, &w))| (i as u32, w, d(w)))
+        .map(|(i, (_, &w))| (LightFeature::Vertex(i as u32), w, d(w)))
         .collect();
+    for (f, pieces) in &pierced {
+        for (k, (a, b)) in pieces.iter().enumerate() {
+            for (end, w) in [(0, *a), (1, *b)] {
+                if d(w) > tol.planarity {
+                    src.push((LightFeature::TracePoint(*f, 2 * k as u32 + end), w, d(w)));
+                }
+            }
+        }
+    }
     for &e in &edges {
         let [va, vb] = topo.edge(e);
         let (a, b) = (topo.vertex(va), topo.vertex(vb));
@@ -440,30 +521,28 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             counts.of("EV(source vertex, edge)").culled += src.len();
             continue;
         };
-        for &(i, w, dw) in &src {
-            counts.of("EV(source vertex, edge)").enumerated += 1;
+        for &(feature, w, dw) in &src {
+            let family = feature.family();
+            counts.of(family).enumerated += 1;
             if !silhouette_from(scene, e, w) {
-                counts.of("EV(source vertex, edge)").culled += 1;
+                counts.of(family).culled += 1;
                 continue;
             }
-            // Keep the part of the edge strictly between the source vertex and the receiver.
+            // Keep the part of the edge strictly between the source point and the receiver.
             let below = |x: DVec3| dw * (1.0 - 1e-9) - d(x);
             let Some((pa, pb)) =
                 clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
             else {
-                counts.of("EV(source vertex, edge)").culled += 1;
+                counts.of(family).culled += 1;
                 continue;
             };
-            counts.of("EV(source vertex, edge)").traced += 1;
+            counts.of(family).traced += 1;
             let (qa, qb) = (
                 project_from(w, dw, pa, d(pa)),
                 project_from(w, dw, pb, d(pb)),
             );
             traces.push(Trace {
-                event: Event::SourceVertexEdge {
-                    source_vertex: i,
-                    edge: e,
-                },
+                event: feature.with_edge(e),
                 a: local(qa),
                 b: local(qb),
             });
@@ -553,6 +632,38 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             });
         }
     }
+    for (f, pieces) in &pierced {
+        for (k, &(w0, w1)) in pieces.iter().enumerate() {
+            for &v in &vertices {
+                let x = topo.vertex(v);
+                let dx = d(x);
+                let c = counts.of("EV(trace, vertex)");
+                c.enumerated += 1;
+                let piece = clip_segment(w0, w1, |w| d(w) - dx.max(0.0) * (1.0 + 1e-9) - tol.weld)
+                    .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
+                let Some((w0, w1)) =
+                    piece.filter(|_| dx >= -tol.planarity && light_plane.signed_distance(x) >= 0.0)
+                else {
+                    c.culled += 1;
+                    continue;
+                };
+                c.traced += 1;
+                let (qa, qb) = (
+                    project_from(w0, d(w0), x, dx),
+                    project_from(w1, d(w1), x, dx),
+                );
+                traces.push(Trace {
+                    event: Event::TraceEdgeVertex {
+                        polygon: *f,
+                        segment: k as u32,
+                        vertex: v,
+                    },
+                    a: local(qa),
+                    b: local(qb),
+                });
+            }
+        }
+    }
     for &p in &polys {
         counts.of("EV(face plane)").enumerated += 1;
         let plane = scene.geometry(p as usize).plane;
@@ -594,6 +705,39 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         });
     }
     (traces, counts)
+}
+
+/// The pieces, inside the effective source, of the trace of polygon `f` on
+/// the light's plane (empty unless `f` pierces the light).
+pub fn trace_pieces(scene: &Scene, source: &EffectiveSource, f: PolygonId) -> Vec<(DVec3, DVec3)> {
+    let light = scene.light();
+    let tol = scene.tolerance().planarity;
+    let sections = plane_section(scene, f, &light.plane, tol);
+    let n = source.local.len();
+    let mut out = Vec::new();
+    for (a, b) in sections {
+        let (pa, pb) = (light.frame.to_local(a), light.frame.to_local(b));
+        // Cyrus-Beck against the convex effective source (counter-clockwise).
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for j in 0..n {
+            let (w0, w1) = (source.local[j], source.local[(j + 1) % n]);
+            let inward = (w1 - w0).perp();
+            let (fa, fb) = ((pa - w0).dot(inward), (pb - w0).dot(inward));
+            if fa < 0.0 && fb < 0.0 {
+                t1 = -1.0;
+                break;
+            }
+            if fa < 0.0 {
+                t0 = t0.max(fa / (fa - fb));
+            } else if fb < 0.0 {
+                t1 = t1.min(fa / (fa - fb));
+            }
+        }
+        if t1 > t0 {
+            out.push((a + (b - a) * t0, a + (b - a) * t1));
+        }
+    }
+    out
 }
 
 /// The receiver's bounding rectangle (padded) as 3D corners on its plane, counter-clockwise.
