@@ -421,3 +421,30 @@ fn study_and_plot_line_report_numerical_failures() {
     assert!(err.contains("no view named 'nosuch'"), "{err}");
     assert!(!svg.exists());
 }
+
+#[test]
+fn plot_line_segment_leaving_a_non_convex_receiver() {
+    // An L-shaped floor: both ends on it, the middle outside the notch.
+    let scene = write(
+        "l-floor",
+        "scene.json",
+        r#"{"polygons": [{"vertices": [[0,0,0],[2,0,0],[2,1,0],[1,1,0],[1,2,0],[0,2,0]], "name": "L"}],
+            "light": {"vertices": [[0,0,3],[0,1,3],[1,1,3],[1,0,3]], "radiance": 1}}"#,
+    );
+    let out = temp_dir("l-floor").join("p.png");
+    fails_with(
+        &[
+            "plot-line",
+            "--scene",
+            &scene,
+            "--from",
+            "1.8,0.5,0",
+            "--to",
+            "0.5,1.8,0",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        &["leaves polygon 0 (\"L\")"],
+    );
+    assert!(!out.exists());
+}

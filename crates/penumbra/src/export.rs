@@ -218,10 +218,16 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
             hi[k] = hi[k].max(p[k]);
         }
     }
-    if positions.is_empty() {
-        (lo, hi) = ([0.0; 3], [0.0; 3]);
-    }
     let n = positions.len();
+    if n == 0 {
+        // glTF forbids empty accessors and buffers: a scene without a mesh.
+        let doc = json!({"asset": {"version": "2.0", "generator": "penumbra"}, "scene": 0,
+                         "scenes": [{"nodes": [], "name": scene.name()}]});
+        return glb_container(
+            &serde_json::to_vec(&doc).expect("JSON of plain values"),
+            &[],
+        );
+    }
     let doc = json!({
         "asset": {"version": "2.0", "generator": "penumbra"},
         "extensionsUsed": ["KHR_materials_unlit"],
@@ -248,11 +254,17 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
     )
 }
 
-/// The GLB container: 12-byte header, then a JSON and a BIN chunk, each padded to 4 bytes.
+/// The GLB container: 12-byte header, then a JSON and (if not empty) a BIN
+/// chunk, each padded to 4 bytes.
 fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
     let pad = |len: usize| (4 - len % 4) % 4;
     let (jpad, bpad) = (pad(json.len()), pad(bin.len()));
-    let total = 12 + 8 + json.len() + jpad + 8 + bin.len() + bpad;
+    let bin_chunk = if bin.is_empty() {
+        0
+    } else {
+        8 + bin.len() + bpad
+    };
+    let total = 12 + 8 + json.len() + jpad + bin_chunk;
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());
@@ -261,10 +273,12 @@ fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
     out.extend_from_slice(b"JSON");
     out.extend_from_slice(json);
     out.extend(std::iter::repeat_n(b' ', jpad));
-    out.extend_from_slice(&((bin.len() + bpad) as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(bin);
-    out.extend(std::iter::repeat_n(0u8, bpad));
+    if !bin.is_empty() {
+        out.extend_from_slice(&((bin.len() + bpad) as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(bin);
+        out.extend(std::iter::repeat_n(0u8, bpad));
+    }
     out
 }
 

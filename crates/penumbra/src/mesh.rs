@@ -781,13 +781,14 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
     let sampler = crate::scene::SurfaceSampler::new(scene);
     let tol = scene.tolerance().point_on_polygon;
     let chunks = 64usize;
-    let per = samples.div_ceil(chunks);
     let results: Vec<(usize, usize, usize, f64)> = (0..chunks)
         .into_par_iter()
         .map(|c| {
             let mut rng =
                 rand_pcg::Pcg64::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(c as u64));
             let (mut n, mut pure, mut excluded, mut worst) = (0, 0, 0, 0.0f64);
+            // Exactly `samples` points in all, spread over the chunks.
+            let per = samples / chunks + usize::from(c < samples % chunks);
             for _ in 0..per {
                 let (id, p) = sampler.sample(&mut rng);
                 let rm = &mesh.receivers[id as usize];

@@ -142,7 +142,36 @@ pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<Polygon
             scene.polygon_label(b as usize)
         ));
     }
+    // A non-convex receiver may not hold the segment's middle.
+    let g = scene.geometry(a as usize);
+    let (la, lb) = (g.frame.to_local(from), g.frame.to_local(to));
+    let tol = scene.tolerance().point_on_polygon;
+    let off = (1..64)
+        .map(|k| la + (lb - la) * (k as f64 / 64.0))
+        .find(|&p| {
+            crate::geometry::polygon2d::winding_number(&g.local, p) == 0
+                && boundary_distance(&g.local, p) > tol
+        });
+    if let Some(p) = off {
+        return Err(format!(
+            "the segment {from} -> {to} leaves {} (at {}): keep it on one receiver",
+            scene.polygon_label(a as usize),
+            g.frame.to_world(p)
+        ));
+    }
     Ok(a)
+}
+
+fn boundary_distance(poly: &[DVec2], p: DVec2) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+            (a + ab * t).distance(p)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn register_font() {

@@ -847,7 +847,8 @@ fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, D
     if pts.len() < 2 {
         return Vec::new();
     }
-    let dir = (pts[1] - pts[0]).normalize_or_zero();
+    // Order the crossings along the line where the polygon's plane meets `plane`.
+    let dir = plane.normal.cross(crate::geometry::newell_normal(vs));
     pts.sort_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)));
     pts.chunks_exact(2).map(|c| (c[0], c[1])).collect()
 }
