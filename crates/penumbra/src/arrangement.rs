@@ -33,7 +33,7 @@ use std::collections::HashMap;
 
 use glam::DVec2;
 
-use crate::geometry::polygon2d::{orient, signed_area, winding_number};
+use crate::geometry::polygon2d::{orient, project_on_segment, signed_area, winding_number};
 
 /// An input segment with a payload.
 #[derive(Clone, Debug, PartialEq)]
@@ -147,17 +147,6 @@ impl Grid {
             (q.y.max(0.0) as usize).min(self.ny - 1),
         )
     }
-}
-
-fn project_on_segment(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
-    let ab = b - a;
-    let l2 = ab.length_squared();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (t, (a + ab * t).distance(p))
 }
 
 impl<T: Clone + PartialEq> Arrangement<T> {

@@ -32,7 +32,7 @@ use serde::Serialize;
 use crate::arrangement::{Arrangement, Segment};
 use crate::backprojection::{from_point, BackprojectionType, FaceClass, Instance, Structure};
 use crate::events::{self, Event, EventCounts, Receiver};
-use crate::geometry::polygon2d::winding_number;
+use crate::geometry::polygon2d::{project_on_segment, winding_number};
 use crate::irradiance;
 use crate::scene::Scene;
 use crate::topology::PolygonId;
@@ -740,13 +740,12 @@ impl ReceiverMesh {
         self.edges
             .iter()
             .map(|e| {
-                let (a, b) = (
+                project_on_segment(
+                    p,
                     self.nodes[e.nodes[0] as usize],
                     self.nodes[e.nodes[1] as usize],
-                );
-                let ab = b - a;
-                let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-                (a + ab * t).distance(p)
+                )
+                .1
             })
             .fold(f64::INFINITY, f64::min)
     }

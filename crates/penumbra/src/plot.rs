@@ -150,7 +150,7 @@ pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<Polygon
         .map(|k| la + (lb - la) * (k as f64 / 64.0))
         .find(|&p| {
             crate::geometry::polygon2d::winding_number(&g.local, p) == 0
-                && boundary_distance(&g.local, p) > tol
+                && crate::geometry::polygon2d::distance_to_boundary(&g.local, p) > tol
         });
     if let Some(p) = off {
         return Err(format!(
@@ -160,18 +160,6 @@ pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<Polygon
         ));
     }
     Ok(a)
-}
-
-fn boundary_distance(poly: &[DVec2], p: DVec2) -> f64 {
-    let n = poly.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % n]);
-            let ab = b - a;
-            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-            (a + ab * t).distance(p)
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 fn register_font() {

@@ -14,7 +14,7 @@ use glam::DVec2;
 
 use super::clip::{Carrier, EndKey, ProjectedOccluder};
 use super::{EffectiveSource, Label};
-use crate::geometry::polygon2d::{orient, winding_number};
+use crate::geometry::polygon2d::{orient, project_on_segment, winding_number};
 use crate::scene::Scene;
 
 /// Offset of the side test points from a piece, relative to the source diameter.
@@ -262,14 +262,6 @@ fn carrier_segments(
         }
     }
     segments
-}
-
-/// Closest-point parameter and distance from `p` to segment `ab`.
-#[inline]
-fn project_on_segment(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
-    let ab = b - a;
-    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-    (t, (a + ab * t).distance(p))
 }
 
 /// Record, on every segment, where the others cross or touch it.

@@ -120,25 +120,13 @@ pub fn containing_polygon(scene: &Scene, p: DVec3) -> Option<PolygonId> {
             }
             let local = g.frame.to_local(p);
             if polygon2d::winding_number(&g.local, local) != 0
-                || distance_to_boundary(&g.local, local) <= tol
+                || polygon2d::distance_to_boundary(&g.local, local) <= tol
             {
                 best = Some((d, id));
             }
         },
     );
     best.map(|b| b.1)
-}
-
-fn distance_to_boundary(poly: &[glam::DVec2], p: glam::DVec2) -> f64 {
-    let n = poly.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % n]);
-            let ab = b - a;
-            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-            (a + ab * t).distance(p)
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// Brute-force nearest polygon (only for error messages).
@@ -150,7 +138,7 @@ fn nearest_polygon(scene: &Scene, p: DVec3) -> Option<(PolygonId, f64)> {
             let in_plane = if polygon2d::winding_number(&g.local, local) != 0 {
                 0.0
             } else {
-                distance_to_boundary(&g.local, local)
+                polygon2d::distance_to_boundary(&g.local, local)
             };
             let d = g.plane.signed_distance(p);
             (i as PolygonId, (d * d + in_plane * in_plane).sqrt())

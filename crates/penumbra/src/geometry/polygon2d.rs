@@ -24,6 +24,34 @@ pub fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     robust::orient2d(coord(a), coord(b), coord(c))
 }
 
+/// Closest-point parameter on segment `ab` (clamped to `[0, 1]`) and the
+/// distance from `p` to the segment; a zero-length segment is its point.
+///
+/// ```
+/// use glam::DVec2;
+/// let (t, d) = penumbra::geometry::polygon2d::project_on_segment(DVec2::new(0.5, 2.0), DVec2::ZERO, DVec2::X);
+/// assert_eq!((t, d), (0.5, 2.0));
+/// ```
+#[inline]
+pub fn project_on_segment(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (t, (a + ab * t).distance(p))
+}
+
+/// Distance from `p` to the boundary of the closed polygon.
+pub fn distance_to_boundary(points: &[DVec2], p: DVec2) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| project_on_segment(p, points[i], points[(i + 1) % n]).1)
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Signed area (positive for counter-clockwise vertex order), shoelace formula.
 pub fn signed_area(points: &[DVec2]) -> f64 {
     let n = points.len();
