@@ -358,7 +358,7 @@ fn check_instance_within(scene: &Scene, q: &Query, inside_tol: f64, what: &str) 
     for l in &structure {
         assert_eq!(l[0], *l.iter().min().unwrap(), "rotation; {}", ctx());
     }
-    let Some(source) = EffectiveSource::new(scene.light(), q) else {
+    let Some(source) = EffectiveSource::new(scene.light(), q, scene.tolerance()) else {
         assert!(inst.loops.is_empty() && e.irradiance == 0.0, "{}", ctx());
         assert_eq!(inst.class, FaceClass::Umbra, "{}", ctx());
         return Checked {
@@ -2074,7 +2074,7 @@ fn horizon_through_light_vertices() {
         .enumerate()
     {
         let q = Query::on_polygon(&s, 1, p);
-        let source = EffectiveSource::new(s.light(), &q).unwrap();
+        let source = EffectiveSource::new(s.light(), &q, s.tolerance()).unwrap();
         assert_eq!(
             source.vertices.len(),
             3,
@@ -2277,7 +2277,8 @@ fn horizon_leaving_a_thin_strip_of_the_light() {
     for (k, t) in [0.3, 1e-3, 1e-6].into_iter().enumerate() {
         let normal = v(1.0, -(0.5 - t), 0.0).normalize();
         let q = Query::new(DVec3::ZERO, normal, None).unwrap();
-        let source = EffectiveSource::new(s.light(), &q).expect("a strip above the horizon");
+        let source =
+            EffectiveSource::new(s.light(), &q, s.tolerance()).expect("a strip above the horizon");
         assert!((source.area - t).abs() < 1e-12, "{}", source.area);
         let expected = exact_disjoint(&s, &q, &[&plate.vertices]);
         let what = "thin strip above the horizon";

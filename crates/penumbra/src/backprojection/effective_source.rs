@@ -1,7 +1,7 @@
 use glam::{DVec2, DVec3};
 
 use super::Query;
-use crate::geometry::polygon2d;
+use crate::geometry::{polygon2d, Tolerance};
 use crate::scene::LightGeometry;
 
 /// Where a vertex of the effective source comes from.
@@ -33,15 +33,34 @@ impl EffectiveSource {
     /// The effective source for a query point, or `None` when no light reaches
     /// it: the point is not strictly on the lit side of the light, or the light
     /// lies entirely below the receiver's horizon.
-    pub fn new(light: &LightGeometry, q: &Query) -> Option<EffectiveSource> {
+    ///
+    /// A light vertex within `tol.horizon` of the receiver's plane counts as
+    /// lying *in* it (the horizon passes through it). Without this, rounding
+    /// would put such a vertex above the plane at some points of a receiver and
+    /// below it at others, and the effective source would not be the one
+    /// constant polygon per receiver that the labels of its faces index; a
+    /// receiver whose plane holds the whole light within the tolerance gets no
+    /// light anywhere (the light grazes it).
+    pub fn new(light: &LightGeometry, q: &Query, tol: &Tolerance) -> Option<EffectiveSource> {
         let height = light.plane.signed_distance(q.point);
         if !(height > 0.0) {
             return None;
         }
-        let above = |w: DVec3| (w - q.point).dot(q.normal);
+        let above = |w: DVec3| {
+            let d = (w - q.point).dot(q.normal);
+            if d.abs() <= tol.horizon {
+                0.0
+            } else {
+                d
+            }
+        };
         let n = light.vertices.len();
         let mut vertices = Vec::with_capacity(n + 2);
         let mut kinds = Vec::with_capacity(n + 2);
+        // The light's part above the plane: its vertices there, and the
+        // horizon points where its edges leave or enter the plane. A vertex in
+        // the plane is its own horizon point, counted once where the light only
+        // touches the plane there.
         for i in 0..n {
             let (a, b) = (light.vertices[i], light.vertices[(i + 1) % n]);
             let (da, db) = (above(a), above(b));
@@ -49,10 +68,20 @@ impl EffectiveSource {
                 vertices.push(a);
                 kinds.push(SourceVertex::Light(i as u32));
             }
-            if (da > 0.0) != (db > 0.0) && da != db {
-                vertices.push(horizon_point(a, b, q.point, q.normal));
+            let before = above(light.vertices[(i + n - 1) % n]);
+            let touching = da == 0.0 && db > 0.0 && before > 0.0;
+            if (da > 0.0) != (db > 0.0) && da != db && !touching {
+                let w = match (da == 0.0, db == 0.0) {
+                    (true, _) => a,
+                    (_, true) => b,
+                    _ => horizon_point(a, b, q.point, q.normal),
+                };
+                vertices.push(w);
                 kinds.push(SourceVertex::Horizon(i as u32));
             }
+        }
+        if !light.vertices.iter().any(|&w| above(w) > 0.0) {
+            return None;
         }
         if vertices.len() < 3 {
             return None;

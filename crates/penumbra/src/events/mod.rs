@@ -253,7 +253,7 @@ impl Receiver {
                 })
                 .unwrap_or(q.point)
         };
-        let source = EffectiveSource::new(light, &Query { point: probe, ..q });
+        let source = EffectiveSource::new(light, &Query { point: probe, ..q }, scene.tolerance());
         Receiver {
             polygon: id,
             plane,
@@ -359,19 +359,33 @@ fn project_from(c: DVec3, dc: f64, x: DVec3, dx: f64) -> DVec3 {
 /// Whether scene edge `e` is a silhouette (its two polygons project on the same
 /// side of it) seen from `w`; edges of one polygon, or of more than two, always are.
 fn silhouette_from(scene: &Scene, e: EdgeId, w: DVec3) -> bool {
-    match side_planes(scene, e) {
-        None => true,
-        Some((a, n1, n2)) => ((w - a).dot(n1) > 0.0) != ((w - a).dot(n2) > 0.0),
+    match edge_sides(scene, e) {
+        EdgeSides::Free => true,
+        EdgeSides::FlatSeam => false,
+        EdgeSides::Fold(a, n1, n2) => ((w - a).dot(n1) > 0.0) != ((w - a).dot(n2) > 0.0),
     }
 }
 
-/// For an edge shared by exactly two non-coplanar polygons: a point of the
-/// edge and each polygon's normal oriented towards the other polygon.
-fn side_planes(scene: &Scene, e: EdgeId) -> Option<(DVec3, DVec3, DVec3)> {
+/// How the polygons around a scene edge lie, for silhouette culling.
+enum EdgeSides {
+    /// One polygon, more than two, or two coplanar ones on the same side of the
+    /// edge (a duplicated or overlapping polygon): the edge bounds what they
+    /// hide from every point, so it is a silhouette from everywhere.
+    Free,
+    /// Two coplanar polygons on opposite sides: the edge is inside their union
+    /// seen from everywhere, never a silhouette.
+    FlatSeam,
+    /// Two polygons at an angle: a point of the edge and each polygon's normal
+    /// oriented towards the other polygon.
+    Fold(DVec3, DVec3, DVec3),
+}
+
+/// Classify the polygons around edge `e` ([`EdgeSides`]).
+fn edge_sides(scene: &Scene, e: EdgeId) -> EdgeSides {
     let topo = scene.topology();
     let polys = topo.edge_polygons(e);
     if polys.len() != 2 {
-        return None;
+        return EdgeSides::Free;
     }
     let a = topo.vertex(topo.edge(e)[0]);
     let (g1, g2) = (
@@ -379,14 +393,37 @@ fn side_planes(scene: &Scene, e: EdgeId) -> Option<(DVec3, DVec3, DVec3)> {
         scene.geometry(polys[1] as usize),
     );
     let (c1, c2) = (g1.frame.origin, g2.frame.origin);
+    let planarity = scene.tolerance().planarity;
+    if g1.plane.signed_distance(c2).abs() <= planarity
+        && g2.plane.signed_distance(c1).abs() <= planarity
+    {
+        // Coplanar: which side of the edge each polygon lies on follows from
+        // its vertex order (its interior is left of its edges about its normal).
+        let inward = |p: PolygonId| {
+            let (vs, es) = (topo.polygon_vertices(p), topo.polygon_edges(p));
+            let k = es
+                .iter()
+                .position(|&x| x == e)
+                .expect("the edge is the polygon's");
+            let (from, to) = (topo.vertex(vs[k]), topo.vertex(vs[(k + 1) % vs.len()]));
+            scene.geometry(p as usize).plane.normal.cross(to - from)
+        };
+        return if inward(polys[0]).dot(inward(polys[1])) > 0.0 {
+            EdgeSides::Free
+        } else {
+            EdgeSides::FlatSeam
+        };
+    }
     let orient = |n: DVec3, towards: DVec3| if n.dot(towards - a) >= 0.0 { n } else { -n };
-    Some((a, orient(g1.plane.normal, c2), orient(g2.plane.normal, c1)))
+    EdgeSides::Fold(a, orient(g1.plane.normal, c2), orient(g2.plane.normal, c1))
 }
 
 /// Whether edge `e` is a silhouette from some point of the convex polygon `ws`.
 fn silhouette_from_some(scene: &Scene, e: EdgeId, ws: &[DVec3]) -> bool {
-    let Some((a, n1, n2)) = side_planes(scene, e) else {
-        return true;
+    let (a, n1, n2) = match edge_sides(scene, e) {
+        EdgeSides::Free => return true,
+        EdgeSides::FlatSeam => return false,
+        EdgeSides::Fold(a, n1, n2) => (a, n1, n2),
     };
     let (mut both_front, mut both_back) = (false, false);
     for &w in ws {

@@ -12,6 +12,7 @@ use serde::Serialize;
 /// | `planarity` | `1e-6 D` | largest allowed distance of a polygon vertex from its plane |
 /// | `point_on_polygon` | `1e-7 D` | a query point is "on" a polygon within this distance |
 /// | `ray_epsilon` | `1e-9 D` | shadow and camera rays ignore hits closer than this |
+/// | `horizon` | `1e-12 D` | a light vertex this close to a receiver's plane lies in it |
 ///
 /// Orientation questions (which side of a line or plane) are never answered with a
 /// tolerance: they use the adaptive exact predicates of the `robust` crate.
@@ -32,6 +33,8 @@ pub struct Tolerance {
     pub point_on_polygon: f64,
     /// Minimum hit distance along rays.
     pub ray_epsilon: f64,
+    /// Distance within which a light vertex lies in a receiver's plane (on its horizon).
+    pub horizon: f64,
 }
 
 impl Tolerance {
@@ -48,6 +51,7 @@ impl Tolerance {
             planarity: 1e-6 * d,
             point_on_polygon: 1e-7 * d,
             ray_epsilon: 1e-9 * d,
+            horizon: 1e-12 * d,
         }
     }
 }

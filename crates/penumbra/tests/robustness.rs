@@ -1,0 +1,169 @@
+//! Inputs that once broke the mesher, each against an oracle: the mesh of the
+//! same scene without the defect, the from-point evaluation, the invariants.
+
+mod common;
+
+use common::quad;
+use glam::DVec3;
+use penumbra::backprojection::Query;
+use penumbra::irradiance;
+use penumbra::mesh::{self, ReceiverMesh};
+use penumbra::scene::{Light, Polygon, Scene, SceneDescription};
+
+fn scene(polygons: Vec<Polygon>, light: Light) -> Scene {
+    Scene::build(
+        SceneDescription {
+            name: "test".into(),
+            polygons,
+            light,
+            views: vec![],
+        },
+        "test",
+    )
+    .unwrap()
+}
+
+/// A square light of side `side` centred above the origin at height `h` (z up), facing down.
+fn light(side: f64, h: f64) -> Light {
+    let s = 0.5 * side;
+    Light::new(
+        vec![
+            DVec3::new(-s, -s, h),
+            DVec3::new(-s, s, h),
+            DVec3::new(s, s, h),
+            DVec3::new(s, -s, h),
+        ],
+        1.0,
+    )
+}
+
+fn reversed(mut p: Polygon) -> Polygon {
+    p.vertices.reverse();
+    p
+}
+
+/// Floor mesh and the irradiance through it against the from-point value at a
+/// grid of floor points.
+fn assert_mesh_matches_exact(s: &Scene, m: &ReceiverMesh) {
+    for i in -12..=12 {
+        for j in -12..=12 {
+            let p = DVec3::new(0.11 * i as f64, 0.11 * j as f64, 0.0);
+            let exact = irradiance::value_at_point(s, &Query::on_scene(s, p).unwrap());
+            let through = m
+                .irradiance_value(s, m.receiver.frame.to_local(p))
+                .expect("point on the floor");
+            assert!(
+                (exact - through).abs() <= 1e-12 * exact.abs().max(1e-3),
+                "at {p}: mesh {through}, exact {exact}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_duplicated_occluder_meshes_like_a_single_one() {
+    // The same polygon twice (welded to the same vertices and edges, as OBJ
+    // exports often have) once made every edge look like a flat seam between
+    // coplanar neighbours, culled every event, and left the floor one umbra face.
+    let plate = quad(-0.4, 0.4, -0.4, 0.4, 1.0);
+    let single = scene(
+        vec![quad(-5.0, 5.0, -5.0, 5.0, 0.0), plate.clone()],
+        light(1.0, 2.0),
+    );
+    let reference = mesh::mesh_receiver(&single, 0);
+    assert_eq!(reference.faces.len(), 10);
+    for twin in [plate.clone(), reversed(plate.clone())] {
+        let s = scene(
+            vec![quad(-5.0, 5.0, -5.0, 5.0, 0.0), plate.clone(), twin],
+            light(1.0, 2.0),
+        );
+        let m = mesh::mesh_receiver(&s, 0);
+        assert_eq!(m.faces.len(), reference.faces.len());
+        let area = |m: &ReceiverMesh, c| -> f64 {
+            m.faces
+                .iter()
+                .filter(|f| f.class == c)
+                .map(|f| f.area)
+                .sum()
+        };
+        for c in [
+            penumbra::backprojection::FaceClass::Umbra,
+            penumbra::backprojection::FaceClass::Penumbra,
+            penumbra::backprojection::FaceClass::Light,
+        ] {
+            assert!((area(&m, c) - area(&reference, c)).abs() < 1e-9);
+        }
+        assert_mesh_matches_exact(&s, &m);
+        let v = mesh::verify(&s, &mesh::mesh_scene(&s), 3000, 7);
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+#[test]
+fn a_flat_seam_between_coplanar_halves_casts_no_event() {
+    // Two coplanar halves of the plate on opposite sides of a shared edge: the
+    // shared edge is inside their union from every point and casts nothing.
+    // (Faces still differ where the halves' collinear outer edges take over
+    // from each other in the labels: their structures name different edges.)
+    let halves = vec![
+        quad(-5.0, 5.0, -5.0, 5.0, 0.0),
+        quad(-0.4, 0.0, -0.4, 0.4, 1.0),
+        quad(0.0, 0.4, -0.4, 0.4, 1.0),
+    ];
+    let s = scene(halves, light(1.0, 2.0));
+    let m = mesh::mesh_receiver(&s, 0);
+    assert_mesh_matches_exact(&s, &m);
+    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 3000, 7);
+    assert!(v.passed, "{v:?}");
+}
+
+#[test]
+fn receivers_within_rounding_of_the_light_plane_get_one_rule() {
+    // A receiver through the light's plane within rounding (once an index out
+    // of bounds: the effective source had a different number of vertices at
+    // different points of the receiver). Rule: light vertices within the
+    // horizon tolerance of a receiver's plane lie in it, so such a receiver
+    // gets no light, at every point and through the mesh alike.
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+    for case in 0..24 {
+        let tilt = rng.random_range(-0.3..0.3);
+        let lift = |x: f64, _y: f64| 2.0 + tilt * x;
+        let light = Light::new(
+            vec![
+                DVec3::new(-0.5, -0.5, lift(-0.5, -0.5)),
+                DVec3::new(-0.5, 0.5, lift(-0.5, 0.5)),
+                DVec3::new(0.5, 0.5, lift(0.5, 0.5)),
+                DVec3::new(0.5, -0.5, lift(0.5, -0.5)),
+            ],
+            1.0,
+        );
+        let jitter = |rng: &mut rand_pcg::Pcg64| rng.random_range(-4e-16..4e-16) * 2.0;
+        let mut sheet: Vec<DVec3> = [(-5.0, -5.0), (5.0, -5.0), (5.0, 5.0), (-5.0, 5.0)]
+            .iter()
+            .map(|&(x, y)| DVec3::new(x, y, lift(x, y) + jitter(&mut rng)))
+            .collect();
+        if case % 2 == 1 {
+            sheet.reverse();
+        }
+        let s = scene(
+            vec![
+                Polygon::new(sheet),
+                quad(-5.0, 5.0, -5.0, 5.0, 0.0),
+                quad(-0.1, 0.1, -1.0, 1.0, 1.0),
+            ],
+            light,
+        );
+        let m = mesh::mesh_scene(&s);
+        assert!(m.failures.is_empty(), "case {case}: {:?}", m.failures);
+        for f in &m.receivers[0].faces {
+            assert_eq!(
+                f.class,
+                penumbra::backprojection::FaceClass::Umbra,
+                "case {case}"
+            );
+        }
+        let v = mesh::verify(&s, &m, 2000, case);
+        assert!(v.passed, "case {case}: {v:?}");
+    }
+}
