@@ -186,13 +186,6 @@ impl std::fmt::Display for MeshFailure {
     }
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "internal error".into())
-}
-
 /// Polygon whose meshing fails on purpose (`PENUMBRA_FAULT_RECEIVER`), so
 /// that the reporting of numerical failures can be tested end to end.
 fn injected_fault() -> Option<PolygonId> {
@@ -201,6 +194,16 @@ fn injected_fault() -> Option<PolygonId> {
         std::env::var("PENUMBRA_FAULT_RECEIVER")
             .ok()
             .and_then(|v| v.parse().ok())
+    })
+}
+
+/// Whether every source label of a structure indexes a vertex of an effective
+/// source with `n` vertices (the one per receiver that its faces are evaluated with).
+fn fits_source(structure: &Structure, n: usize) -> bool {
+    use crate::backprojection::Label;
+    structure.iter().flatten().all(|l| match *l {
+        Label::S(i) | Label::SE(i, _) | Label::ST(i, _) => (i as usize) < n,
+        _ => true,
     })
 }
 
@@ -218,28 +221,7 @@ pub fn mesh_scene(scene: &Scene) -> SceneMesh {
     let timed: Vec<(Timed<ReceiverMesh>, Vec<MeshFailure>)> = (0..scene.polygons().len()
         as PolygonId)
         .into_par_iter()
-        .map(|id| {
-            match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                mesh_receiver_checked(scene, id)
-            })) {
-                Ok(result) => result,
-                Err(p) => {
-                    let failure = MeshFailure {
-                        polygon: id,
-                        event: None,
-                        message: panic_message(p.as_ref()),
-                    };
-                    (
-                        Timed {
-                            value: ReceiverMesh::empty(scene, id),
-                            t_mesh: 0.0,
-                            t_bp: 0.0,
-                        },
-                        vec![failure],
-                    )
-                }
-            }
-        })
+        .map(|id| mesh_receiver_checked(scene, id))
         .collect();
     let (t_mesh, t_bp) = timed
         .iter()
@@ -310,6 +292,17 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
     let (mut traces, mut counts) = events::source_traces(scene, &receiver);
+    traces.retain(|t| {
+        let finite = t.a.is_finite() && t.b.is_finite();
+        if !finite {
+            failures.push(MeshFailure {
+                polygon: id,
+                event: Some(t.event),
+                message: "a point of its trace is not finite".into(),
+            });
+        }
+        finite
+    });
     let lo = receiver
         .local
         .iter()
@@ -349,6 +342,30 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
             .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
             .collect();
         t_bp += start_bp.elapsed().as_secs_f64();
+        let source_len = receiver.source.as_ref().map_or(0, |s| s.vertices.len());
+        if let Some(f) = (0..arr.faces.len()).find(|&f| {
+            instances[f]
+                .as_ref()
+                .is_some_and(|inst| !fits_source(&inst.structure(), source_len))
+        }) {
+            failures.push(MeshFailure {
+                polygon: id,
+                event: None,
+                message: format!(
+                    "the backprojection at {} names a source vertex the receiver's \
+                     effective source ({source_len} vertices) lacks",
+                    arr.interior_point(f)
+                ),
+            });
+            return (
+                Timed {
+                    value: ReceiverMesh::empty(scene, id),
+                    t_mesh,
+                    t_bp,
+                },
+                failures,
+            );
+        }
         // Every event a face's boundary can meet: with its own features, and
         // with the hidden edges whose projections reach the source.
         let mut candidates: Vec<Event> = instances
@@ -389,13 +406,10 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
             .par_iter()
             .enumerate()
             .map(|(k, e)| {
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    if fault && k == 0 {
-                        panic!("injected numerical failure (PENUMBRA_FAULT_RECEIVER)");
-                    }
-                    events::trace(scene, &receiver, e)
-                }))
-                .map_err(|p| panic_message(p.as_ref()))
+                if fault && k == 0 {
+                    return Err("injected numerical failure (PENUMBRA_FAULT_RECEIVER)".into());
+                }
+                events::trace(scene, &receiver, e).map_err(|err| err.to_string())
             })
             .collect();
         for (e, t) in candidates.iter().zip(new) {

@@ -140,8 +140,30 @@ impl Critical<'_> {
     }
 }
 
+/// Why an event could not be traced on a receiver.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TraceError {
+    /// A trace point came out NaN or infinite (a degenerate solve).
+    #[error("a point of its trace is not finite ({0})")]
+    NonFinite(String),
+}
+
 /// The traces on receiver `r` of an EV (vertex, edge) or EEE event, as segments.
-pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
+///
+/// Fails, instead of returning unusable geometry, when a trace point is not
+/// finite.
+pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Result<Vec<Trace>, TraceError> {
+    let traces = trace_pieces_of(scene, r, event);
+    match traces
+        .iter()
+        .find(|t| !(t.a.is_finite() && t.b.is_finite()))
+    {
+        Some(t) => Err(TraceError::NonFinite(format!("{} to {}", t.a, t.b))),
+        None => Ok(traces),
+    }
+}
+
+fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
     let Some(source) = &r.source else {
         return Vec::new();
     };

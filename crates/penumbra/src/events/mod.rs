@@ -14,7 +14,7 @@
 mod critical;
 mod discover;
 
-pub use critical::{trace, CURVE_TOLERANCE};
+pub use critical::{trace, TraceError, CURVE_TOLERANCE};
 pub use discover::{candidate_events, candidate_events_with_carriers};
 
 use glam::{DVec2, DVec3};
