@@ -305,7 +305,7 @@ fn unwritable_output_leaves_nothing() {
         ],
         &["/nonexistent/dir/out.png", "cannot write"],
     );
-    // The target is a directory: the rename fails after rendering; no temporary file remains.
+    // The target is a directory: refused before rendering; no temporary file remains.
     let dir = temp_dir("out-dir");
     let target = dir.join("taken.png");
     std::fs::create_dir_all(&target).unwrap();

@@ -58,18 +58,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bail!("--spp must be at least 2");
     }
     // Fail before rendering if the output cannot be written.
-    let dir = args
-        .output
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    if !dir.is_dir() {
-        bail!(
-            "{}: cannot write: directory '{}' does not exist",
-            args.output.display(),
-            dir.display()
-        );
-    }
+    output::check_writable(&args.output)?;
     let scene = scene_arg::load(&args.scene)?;
     let view = match (&args.camera, &args.view) {
         (Some(path), _) => camera_view(path)?,
