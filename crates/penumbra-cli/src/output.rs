@@ -1,9 +1,11 @@
 //! Atomic output, so a failure never leaves a half-written result.
 //!
-//! [`write_atomic`] writes one file: to a temporary file beside the target,
-//! then renamed over it. A symlink is followed (its target is replaced, the
-//! link stays); a device, FIFO or other non-regular, non-directory file is
-//! written through (opened and written directly: `-o /dev/null` discards).
+//! * [`write_atomic`] writes one file: to a temporary file beside the target,
+//!   then renamed over it. A symlink is followed (its target is replaced, the
+//!   link stays); a device, FIFO or other non-regular, non-directory file is
+//!   written through (opened and written directly: `-o /dev/null` discards).
+//! * [`AtomicDir`] writes a directory of files: into a temporary directory
+//!   beside the target, renamed into place on [`AtomicDir::commit`].
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -119,6 +121,167 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         bail!("{}: cannot write: {e}", path.display());
     }
     Ok(())
+}
+
+/// A directory of outputs written atomically: files go into a temporary
+/// directory `.<name>.tmp-<pid>` beside the target; [`AtomicDir::commit`]
+/// moves an existing target aside, renames the temporary directory into place
+/// and removes the old one. Dropped without a commit (an error or a panic),
+/// the temporary directory is removed and the target is left as it was.
+///
+/// An existing target directory is replaced only if it is empty or holds
+/// nothing but what the command itself writes (`owned` says which relative
+/// paths those are), so re-running a command replaces its earlier output and
+/// a directory of other files is never deleted. A symlink target is followed
+/// (the directory it names is replaced, the link stays); a target that is a
+/// file is refused.
+pub struct AtomicDir {
+    target: PathBuf,
+    real: PathBuf,
+    tmp: PathBuf,
+    /// The first missing ancestor created for the target, removed on failure.
+    created: Option<PathBuf>,
+    committed: bool,
+}
+
+impl AtomicDir {
+    /// Prepare to write the directory `target` (its missing parents are
+    /// created). `owned` tells whether a path relative to the target is one the
+    /// command writes.
+    pub fn create(target: &Path, owned: &dyn Fn(&Path) -> bool) -> Result<AtomicDir> {
+        let cannot = |why: String| {
+            anyhow::anyhow!(
+                "{}: cannot create the output directory: {why}",
+                target.display()
+            )
+        };
+        let real = follow_links(target)?;
+        match std::fs::metadata(&real) {
+            Ok(m) if m.is_dir() => {
+                if let Some(other) = foreign_entry(&real, Path::new(""), owned)
+                    .map_err(|e| cannot(format!("cannot list it: {e}")))?
+                {
+                    return Err(cannot(format!(
+                        "it exists and holds '{}', which this command does not write; remove it or choose another directory",
+                        other.display()
+                    )));
+                }
+            }
+            Ok(_) => return Err(cannot("a file of that name exists".into())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(cannot(e.to_string())),
+        }
+        let parent = parent_of(&real).to_path_buf();
+        let mut created = None;
+        if !parent.exists() {
+            let mut first = parent.clone();
+            while let Some(p) = first.parent().filter(|p| !p.as_os_str().is_empty()) {
+                if p.exists() {
+                    break;
+                }
+                first = p.to_path_buf();
+            }
+            std::fs::create_dir_all(&parent)
+                .map_err(|e| cannot(format!("cannot create '{}': {e}", parent.display())))?;
+            created = Some(first);
+        }
+        let tmp = sibling(&real, "tmp")?;
+        let dir = AtomicDir {
+            target: target.to_path_buf(),
+            real,
+            tmp,
+            created,
+            committed: false,
+        };
+        // A leftover of an earlier run that died with the same process id.
+        let _ = std::fs::remove_dir_all(&dir.tmp);
+        // On failure, dropping `dir` removes the parents created above.
+        std::fs::create_dir(&dir.tmp)
+            .map_err(|e| cannot(format!("cannot create '{}': {e}", dir.tmp.display())))?;
+        Ok(dir)
+    }
+
+    /// Write `bytes` to `relative` inside the directory (parents created).
+    /// Errors name the file's final path.
+    pub fn write(&self, relative: &str, bytes: &[u8]) -> Result<()> {
+        let path = self.tmp.join(relative);
+        let shown = self.target.join(relative);
+        let result = (|| -> std::io::Result<()> {
+            if let Some(p) = path.parent() {
+                std::fs::create_dir_all(p)?;
+            }
+            let mut f = std::fs::File::create(&path)?;
+            f.write_all(bytes)?;
+            f.sync_all()
+        })();
+        result.with_context(|| format!("{}: cannot write", shown.display()))
+    }
+
+    /// Move the written directory into place, replacing an earlier one.
+    pub fn commit(mut self) -> Result<()> {
+        let fail = |e: std::io::Error| {
+            anyhow::anyhow!(
+                "{}: cannot move the output directory into place: {e}",
+                self.target.display()
+            )
+        };
+        let old = sibling(&self.real, "old")?;
+        let had_old = self.real.exists();
+        if had_old {
+            let _ = std::fs::remove_dir_all(&old);
+            std::fs::rename(&self.real, &old).map_err(fail)?;
+        }
+        if let Err(e) = std::fs::rename(&self.tmp, &self.real) {
+            if had_old {
+                let _ = std::fs::rename(&old, &self.real);
+            }
+            return Err(fail(e));
+        }
+        self.committed = true;
+        if had_old {
+            std::fs::remove_dir_all(&old).with_context(|| {
+                format!(
+                    "{}: written, but the earlier output moved to '{}' could not be removed",
+                    self.target.display(),
+                    old.display()
+                )
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for AtomicDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+            if let Some(c) = self.created.take() {
+                let _ = std::fs::remove_dir_all(c);
+            }
+        }
+    }
+}
+
+/// The first entry under `dir` (relative path `rel`) that `owned` does not
+/// accept, if any.
+fn foreign_entry(
+    dir: &Path,
+    rel: &Path,
+    owned: &dyn Fn(&Path) -> bool,
+) -> std::io::Result<Option<PathBuf>> {
+    for entry in std::fs::read_dir(dir.join(rel))? {
+        let entry = entry?;
+        let r = rel.join(entry.file_name());
+        if !owned(&r) {
+            return Ok(Some(r));
+        }
+        if entry.file_type()?.is_dir() {
+            if let Some(f) = foreign_entry(dir, &r, owned)? {
+                return Ok(Some(f));
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// Print a line to standard output; a closed pipe (`penumbra ... | head`) ends

@@ -28,10 +28,12 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
             args.output.display()
         ),
     };
+    output::check_writable(&args.output)?;
     if let Some(path) = &args.render {
         if path.extension().and_then(|e| e.to_str()) != Some("png") {
             bail!("{}: the render must be a .png file", path.display());
         }
+        output::check_writable(path)?;
     }
     let scene = scene_arg::load(&args.scene)?;
     // Resolve the view before any output is written.
@@ -59,45 +61,59 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
     } else {
         plot::plot_png(&profiles, 900, 1100).map_err(|e| anyhow!("drawing the plot: {e}"))?
     };
+    // Everything is computed in memory first: a failing render writes no plot.
+    let render = match &args.render {
+        Some(path) => Some((path, render_png(args, &scene, &view, &profiles)?)),
+        None => None,
+    };
     output::write_atomic(&args.output, &bytes)?;
     eprintln!("wrote {}", args.output.display());
-    if let Some(path) = &args.render {
-        let camera = Camera::from_view(&view, 800, 600);
-        let bar = progress::bar(600, "render");
-        let image = render::render(&scene, &camera, &RenderOptions::new(Method::Exact), &|n| {
-            bar.inc(n)
-        });
-        bar.finish_and_clear();
-        let mut rgb = image.to_srgb8(image.auto_exposure);
-        let mut lines: Vec<(Vec<glam::DVec3>, bool, [u8; 3])> = profiles
-            .iter()
-            .map(|p| (vec![p.from, p.to], false, [255, 255, 255]))
-            .collect();
-        // The backprojection instance at the chosen point of the first segment, on the light.
-        let p0 = &profiles[0];
-        let at = p0.from + (p0.to - p0.from) * args.at_t;
-        let rm_normal = penumbra::events::Receiver::new(&scene, p0.receiver)
-            .plane
-            .normal;
-        let instance = from_point(
-            &scene,
-            &Query {
-                point: at,
-                normal: rm_normal,
-                receiver: Some(p0.receiver),
-            },
-        );
-        lines.push((scene.light().vertices.clone(), true, [255, 200, 0]));
-        for l in &instance.loops {
-            lines.push((l.positions.clone(), true, [230, 30, 30]));
-        }
-        plot::overlay(&mut rgb, &camera, &lines)
-            .map_err(|e| anyhow!("drawing on the render: {e}"))?;
-        let mut png = Vec::new();
-        rgb.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-            .context("encoding the PNG")?;
+    if let Some((path, png)) = render {
         output::write_atomic(path, &png)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The ray-cast image with the segments and the backprojection drawn, as PNG bytes.
+fn render_png(
+    args: &PlotLineArgs,
+    scene: &penumbra::scene::Scene,
+    view: &penumbra::scene::View,
+    profiles: &[plot::LineProfile],
+) -> Result<Vec<u8>> {
+    let camera = Camera::from_view(view, 800, 600);
+    let bar = progress::bar(600, "render");
+    let image = render::render(scene, &camera, &RenderOptions::new(Method::Exact), &|n| {
+        bar.inc(n)
+    });
+    bar.finish_and_clear();
+    let mut rgb = image.to_srgb8(image.auto_exposure);
+    let mut lines: Vec<(Vec<glam::DVec3>, bool, [u8; 3])> = profiles
+        .iter()
+        .map(|p| (vec![p.from, p.to], false, [255, 255, 255]))
+        .collect();
+    // The backprojection instance at the chosen point of the first segment, on the light.
+    let p0 = &profiles[0];
+    let at = p0.from + (p0.to - p0.from) * args.at_t;
+    let rm_normal = penumbra::events::Receiver::new(scene, p0.receiver)
+        .plane
+        .normal;
+    let instance = from_point(
+        scene,
+        &Query {
+            point: at,
+            normal: rm_normal,
+            receiver: Some(p0.receiver),
+        },
+    );
+    lines.push((scene.light().vertices.clone(), true, [255, 200, 0]));
+    for l in &instance.loops {
+        lines.push((l.positions.clone(), true, [230, 30, 30]));
+    }
+    plot::overlay(&mut rgb, &camera, &lines).map_err(|e| anyhow!("drawing on the render: {e}"))?;
+    let mut png = Vec::new();
+    rgb.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .context("encoding the PNG")?;
+    Ok(png)
 }

@@ -1,6 +1,6 @@
 //! `penumbra study`: monotonicity statistics, laid out like the paper's Tables I and II.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use penumbra::scene::Scene;
 use penumbra::study::{self, Row, Study};
 
@@ -146,15 +146,16 @@ fn tables(rows: &[TableRow]) -> [String; 4] {
     [t1, c1, t2, c2]
 }
 
+/// The files `study` writes into its output directory.
+const FILES: [&str; 4] = ["table1.md", "table1.csv", "table2.md", "table2.csv"];
+
 pub fn run(args: &StudyArgs) -> Result<()> {
     if args.suite.is_some() && (args.light.is_some() || args.radiance.is_some()) {
         bail!("--light and --radiance apply with --scene, not with --suite paper (which uses the paper's light positions)");
     }
-    std::fs::create_dir_all(&args.output).with_context(|| {
-        format!(
-            "{}: cannot create the output directory",
-            args.output.display()
-        )
+    // The tables are written into a temporary directory, moved into place at the end.
+    let out = output::AtomicDir::create(&args.output, &|rel| {
+        FILES.iter().any(|f| rel == std::path::Path::new(f))
     })?;
     let mut rows = Vec::new();
     match (&args.suite, &args.scene) {
@@ -194,14 +195,10 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         (None, None) => bail!("give --suite paper or --scene NAME"),
     }
     let [t1, c1, t2, c2] = tables(&rows);
-    for (file, text) in [
-        ("table1.md", &t1),
-        ("table1.csv", &c1),
-        ("table2.md", &t2),
-        ("table2.csv", &c2),
-    ] {
-        output::write_atomic(&args.output.join(file), text.as_bytes())?;
+    for (file, text) in FILES.iter().zip([&t1, &c1, &t2, &c2]) {
+        out.write(file, text.as_bytes())?;
     }
+    out.commit()?;
     output::print(&format!("{t1}\n{t2}"))?;
     Ok(())
 }
