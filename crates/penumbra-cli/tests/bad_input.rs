@@ -448,3 +448,35 @@ fn plot_line_segment_leaving_a_non_convex_receiver() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn verify_json_agrees_with_the_exit_status_after_a_meshing_failure() {
+    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+        .args([
+            "verify",
+            "--scene",
+            "simple-desk",
+            "--samples",
+            "2000",
+            "--json",
+        ])
+        .env("PENUMBRA_FAULT_RECEIVER", "0")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passed"], false, "{v}");
+    let failures = v["meshing_failures"].as_array().unwrap();
+    assert!(!failures.is_empty(), "{v}");
+    for f in failures {
+        assert_eq!(f["receiver"], 0, "{f}");
+        assert!(f["message"].as_str().unwrap().contains("injected"), "{f}");
+    }
+    // The injected failure is in the first event traced: it is named.
+    assert!(failures.iter().any(|f| f["event"]["kind"].is_string()
+        && f["family"]
+            .as_str()
+            .is_some_and(|s| s.starts_with("EV") || s.starts_with("EEE"))));
+}

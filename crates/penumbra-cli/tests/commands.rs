@@ -56,11 +56,13 @@ fn verify_prints_the_invariants() {
         "coverage_max",
         "exactness_max_rel",
         "faces",
+        "meshing_failures",
         "passed",
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["passed"], true);
+    assert_eq!(v["meshing_failures"], serde_json::json!([]));
     assert!(v["purity"].as_f64().unwrap() >= 0.999);
 }
 

@@ -770,8 +770,23 @@ pub struct Verification {
     pub exactness_max_rel: f64,
     /// Faces in the mesh.
     pub faces: usize,
-    /// Whether every invariant holds.
+    /// Receivers whose meshing failed numerically (each fails the verification).
+    pub meshing_failures: Vec<FailureEntry>,
+    /// Whether every invariant holds and no receiver failed to mesh.
     pub passed: bool,
+}
+
+/// A receiver's meshing failure as listed by [`Verification`].
+#[derive(Clone, Debug, Serialize)]
+pub struct FailureEntry {
+    /// The receiver polygon.
+    pub receiver: PolygonId,
+    /// The family of the event being traced (`EV(source vertex, edge)`, ...), if any.
+    pub family: Option<&'static str>,
+    /// The event being traced when it failed, if it was tracing one.
+    pub event: Option<Event>,
+    /// What went wrong.
+    pub message: String,
 }
 
 /// Check purity, spurious edges, coverage and exactness with `samples` random
@@ -846,7 +861,18 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
         && spurious == 0
         && (cmin - 1.0).abs() <= 1e-9
         && (cmax - 1.0).abs() <= 1e-9
-        && worst <= 1e-9;
+        && worst <= 1e-9
+        && mesh.failures.is_empty();
+    let meshing_failures = mesh
+        .failures
+        .iter()
+        .map(|f| FailureEntry {
+            receiver: f.polygon,
+            family: f.event.map(|e| e.family()),
+            event: f.event,
+            message: f.message.clone(),
+        })
+        .collect();
     Verification {
         purity,
         samples: n + excluded,
@@ -856,6 +882,7 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
         coverage_max: cmax,
         exactness_max_rel: worst,
         faces,
+        meshing_failures,
         passed,
     }
 }
