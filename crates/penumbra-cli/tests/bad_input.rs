@@ -480,3 +480,90 @@ fn verify_json_agrees_with_the_exit_status_after_a_meshing_failure() {
             .as_str()
             .is_some_and(|s| s.starts_with("EV") || s.starts_with("EEE"))));
 }
+
+#[test]
+fn invalid_cameras_are_named_and_write_nothing() {
+    let views = [
+        (
+            r#"{"name": "flat", "eye": [0,0,5], "target": [0,0,0], "fov_y_deg": 0}"#,
+            "fov_y_deg",
+        ),
+        (
+            r#"{"name": "wide", "eye": [0,0,5], "target": [0,0,0], "fov_y_deg": 180}"#,
+            "fov_y_deg",
+        ),
+        (
+            r#"{"name": "blind", "eye": [0,0,5], "target": [0,0,5]}"#,
+            "same point",
+        ),
+        (
+            r#"{"name": "rolled", "eye": [0,0,5], "target": [0,0,0], "up": [0,0,2]}"#,
+            "parallel",
+        ),
+    ];
+    for (k, (view, problem)) in views.iter().enumerate() {
+        let dir = temp_dir(&format!("camera-{k}"));
+        let scene = dir.join("scene.json");
+        std::fs::write(
+            &scene,
+            format!(r#"{{"polygons": [{FLOOR}], {LIGHT}, "views": [{view}]}}"#),
+        )
+        .unwrap();
+        let s = scene.to_str().unwrap();
+        let name = view.split('"').nth(3).unwrap();
+        let out = dir.join("out.png");
+        let o = out.to_str().unwrap();
+        let quoted = format!("view '{name}'");
+        let render = ["render", "--scene", s, "--width", "8", "--height", "8"];
+        // Named, and as the scene's default view.
+        for extra in [&["--view", name, "-o", o][..], &["-o", o][..]] {
+            let args: Vec<&str> = render.iter().chain(extra).copied().collect();
+            fails_with(&args, &[s, &quoted, problem]);
+        }
+        let plot = dir.join("p.png");
+        fails_with(
+            &[
+                "plot-line",
+                "--scene",
+                s,
+                "--from",
+                "-1,-1,0",
+                "--to",
+                "1,-1,0",
+                "--samples",
+                "20",
+                "-o",
+                plot.to_str().unwrap(),
+                "--render",
+                o,
+            ],
+            &[s, &quoted, problem],
+        );
+        assert!(
+            !out.exists() && !plot.exists(),
+            "{view}: an output was written"
+        );
+    }
+    // A camera file: the file is named.
+    let dir = temp_dir("camera-file");
+    let camera = dir.join("camera.json");
+    std::fs::write(
+        &camera,
+        r#"{"eye": [0,5,0], "target": [0,0,0], "up": [0,-1,0]}"#,
+    )
+    .unwrap();
+    let out = dir.join("out.png");
+    fails_with(
+        &[
+            "render",
+            "--scene",
+            "cornell-box",
+            "--camera",
+            camera.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        &[camera.to_str().unwrap(), "up", "parallel"],
+    );
+    assert!(!out.exists());
+}

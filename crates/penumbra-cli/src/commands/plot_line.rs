@@ -36,10 +36,16 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
         output::check_writable(path)?;
     }
     let scene = scene_arg::load(&args.scene)?;
-    // Resolve the view before any output is written.
+    // Resolve the view and its camera before any output is written.
     let view = match &args.view {
-        Some(v) => scene.view(v)?.clone(),
-        None => scene.views()[0].clone(),
+        Some(v) => scene.view(v)?,
+        None => &scene.views()[0],
+    };
+    let camera = match &args.render {
+        Some(_) => Some(
+            Camera::from_view(view, 800, 600).map_err(|e| anyhow!("{}: {e}", args.scene.scene))?,
+        ),
+        None => None,
     };
     if args.samples < 3 {
         bail!("--samples must be at least 3");
@@ -62,9 +68,9 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
         plot::plot_png(&profiles, 900, 1100).map_err(|e| anyhow!("drawing the plot: {e}"))?
     };
     // Everything is computed in memory first: a failing render writes no plot.
-    let render = match &args.render {
-        Some(path) => Some((path, render_png(args, &scene, &view, &profiles)?)),
-        None => None,
+    let render = match (&args.render, &camera) {
+        (Some(path), Some(camera)) => Some((path, render_png(args, &scene, camera, &profiles)?)),
+        _ => None,
     };
     output::write_atomic(&args.output, &bytes)?;
     eprintln!("wrote {}", args.output.display());
@@ -79,12 +85,11 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
 fn render_png(
     args: &PlotLineArgs,
     scene: &penumbra::scene::Scene,
-    view: &penumbra::scene::View,
+    camera: &Camera,
     profiles: &[plot::LineProfile],
 ) -> Result<Vec<u8>> {
-    let camera = Camera::from_view(view, 800, 600);
     let bar = progress::bar(600, "render");
-    let image = render::render(scene, &camera, &RenderOptions::new(Method::Exact), &|n| {
+    let image = render::render(scene, camera, &RenderOptions::new(Method::Exact), &|n| {
         bar.inc(n)
     });
     bar.finish_and_clear();
@@ -111,7 +116,7 @@ fn render_png(
     for l in &instance.loops {
         lines.push((l.positions.clone(), true, [230, 30, 30]));
     }
-    plot::overlay(&mut rgb, &camera, &lines).map_err(|e| anyhow!("drawing on the render: {e}"))?;
+    plot::overlay(&mut rgb, camera, &lines).map_err(|e| anyhow!("drawing on the render: {e}"))?;
     let mut png = Vec::new();
     rgb.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .context("encoding the PNG")?;

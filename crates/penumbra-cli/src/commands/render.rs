@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use glam::DVec3;
 use penumbra::render::{self, Camera, Method, RenderOptions};
 use penumbra::scene::View;
@@ -65,7 +65,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         (None, Some(name)) => scene.view(name)?.clone(),
         (None, None) => scene.views()[0].clone(),
     };
-    let camera = Camera::from_view(&view, args.width, args.height);
+    let camera =
+        Camera::from_view(&view, args.width, args.height).map_err(|e| match &args.camera {
+            Some(path) => anyhow!("{}: {}", path.display(), e.problem),
+            None => anyhow!("{}: {e}", args.scene.scene),
+        })?;
     let mesh_start = Instant::now();
     let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(&scene));
     if mesh.is_some() {

@@ -58,3 +58,28 @@ pub fn point_on_segment(a: glam::DVec2, b: glam::DVec2, t: f64) -> glam::DVec2 {
         b - (b - a) * (1.0 - t)
     }
 }
+
+/// `v` scaled to unit length, robust to huge and tiny components: it is first
+/// divided by its largest absolute component, so its squared length neither
+/// overflows nor underflows. `None` for a zero or non-finite vector, and for
+/// one whose components are all subnormal (too small to give a reliable direction).
+///
+/// ```
+/// use glam::DVec3;
+/// use penumbra::geometry::normalize_robust;
+/// assert_eq!(normalize_robust(DVec3::new(0.0, 1e155, 0.0)), Some(DVec3::Y));
+/// assert_eq!(normalize_robust(DVec3::new(0.0, 0.0, -1e-300)), Some(DVec3::NEG_Z));
+/// assert_eq!(normalize_robust(DVec3::new(0.0, 1e-310, 0.0)), None);
+/// assert_eq!(normalize_robust(DVec3::ZERO), None);
+/// ```
+pub fn normalize_robust(v: glam::DVec3) -> Option<glam::DVec3> {
+    if !v.is_finite() {
+        return None;
+    }
+    let largest = v.abs().max_element();
+    if largest < f64::MIN_POSITIVE {
+        return None;
+    }
+    let u = v / largest;
+    Some(u / u.length())
+}

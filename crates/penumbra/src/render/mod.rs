@@ -15,14 +15,14 @@
 //! use penumbra::render::{self, Camera, Method, RenderOptions};
 //! use penumbra::scene::builtin;
 //! let scene = builtin::load("cornell-box", 0).unwrap();
-//! let camera = Camera::from_view(&scene.views()[0], 16, 16);
+//! let camera = Camera::from_view(&scene.views()[0], 16, 16).unwrap();
 //! let image = render::render(&scene, &camera, &RenderOptions::new(Method::Exact), &|_| {});
 //! assert_eq!(image.to_srgb8(image.auto_exposure).dimensions(), (16, 16));
 //! ```
 
 mod camera;
 
-pub use camera::Camera;
+pub use camera::{Camera, CameraError};
 
 use glam::DVec3;
 use rayon::prelude::*;
