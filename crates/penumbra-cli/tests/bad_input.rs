@@ -567,3 +567,44 @@ fn invalid_cameras_are_named_and_write_nothing() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn huge_and_tiny_normals_give_the_unit_normals_result() {
+    let run = |normal: &str| {
+        let (code, out, err) = penumbra(&[
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--light",
+            "4",
+            "--at",
+            "0.3,0,0.6",
+            "--normal",
+            normal,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{normal}: {err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let unit = run("0,1,0");
+    assert!(unit["irradiance"].as_f64().unwrap() > 0.0, "{unit}");
+    for normal in ["0,1e155,0", "0,1e-300,0", "0,1e308,0"] {
+        let v = run(normal);
+        assert_eq!(v["normal"], serde_json::json!([0.0, 1.0, 0.0]), "{normal}");
+        assert_eq!(v["irradiance"], unit["irradiance"], "{normal}");
+        assert_eq!(v["gradient"], unit["gradient"], "{normal}");
+        assert_eq!(v["backprojection"], unit["backprojection"], "{normal}");
+    }
+    fails_with(
+        &[
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--at",
+            "0.3,0,0.6",
+            "--normal",
+            "0,1e-310,0",
+        ],
+        &["normal", "subnormal"],
+    );
+}

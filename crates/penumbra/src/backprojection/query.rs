@@ -1,7 +1,7 @@
 use glam::DVec3;
 use thiserror::Error;
 
-use crate::geometry::polygon2d;
+use crate::geometry::{normalize_robust, polygon2d};
 use crate::scene::Scene;
 use crate::topology::PolygonId;
 
@@ -40,7 +40,9 @@ pub enum QueryError {
 }
 
 impl Query {
-    /// A query with an explicit normal (normalised here); `receiver` is optional.
+    /// A query with an explicit normal (normalised here, robustly: any finite
+    /// normal with a component of at least `f64::MIN_POSITIVE` in magnitude
+    /// gives its direction); `receiver` is optional.
     pub fn new(
         point: DVec3,
         normal: DVec3,
@@ -51,14 +53,14 @@ impl Query {
                 "point {point} has a NaN or infinite coordinate"
             )));
         }
-        if !normal.is_finite() || normal.length_squared() == 0.0 {
+        let Some(unit) = normalize_robust(normal) else {
             return Err(QueryError::Invalid(format!(
-                "normal {normal} is zero, NaN or infinite"
+                "normal {normal} is zero, subnormal, NaN or infinite"
             )));
-        }
+        };
         Ok(Query {
             point,
-            normal: normal.normalize(),
+            normal: unit,
             receiver,
         })
     }
@@ -144,4 +146,36 @@ fn nearest_polygon(scene: &Scene, p: DVec3) -> Option<(PolygonId, f64)> {
             (i as PolygonId, (d * d + in_plane * in_plane).sqrt())
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn huge_and_tiny_normals_keep_their_direction() {
+        for scale in [1.0, 1e155, 1e300, 1e-300, f64::MIN_POSITIVE] {
+            let q = Query::new(DVec3::ZERO, DVec3::new(0.0, scale, 0.0), None).unwrap();
+            assert_eq!(q.normal, DVec3::Y, "scale {scale}");
+            let q = Query::new(DVec3::ZERO, DVec3::new(scale, 0.0, scale), None).unwrap();
+            assert!((q.normal - DVec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-15);
+        }
+        let n = Query::new(DVec3::ZERO, DVec3::new(3e200, -4e200, 0.0), None).unwrap();
+        assert!((n.normal - DVec3::new(0.6, -0.8, 0.0)).length() < 1e-15);
+    }
+
+    #[test]
+    fn unusable_normals_are_errors() {
+        for n in [
+            DVec3::ZERO,
+            DVec3::new(0.0, 1e-310, 0.0),
+            DVec3::new(f64::NAN, 1.0, 0.0),
+            DVec3::new(0.0, f64::INFINITY, 0.0),
+        ] {
+            assert!(
+                matches!(Query::new(DVec3::ZERO, n, None), Err(QueryError::Invalid(m)) if m.contains("normal")),
+                "{n}"
+            );
+        }
+    }
 }
