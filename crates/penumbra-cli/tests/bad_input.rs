@@ -305,7 +305,7 @@ fn unwritable_output_leaves_nothing() {
         ],
         &["/nonexistent/dir/out.png", "cannot write"],
     );
-    // The target is a directory: the rename fails after rendering; no temporary file remains.
+    // The target is a directory: refused before rendering; no temporary file remains.
     let dir = temp_dir("out-dir");
     let target = dir.join("taken.png");
     std::fs::create_dir_all(&target).unwrap();
@@ -447,4 +447,164 @@ fn plot_line_segment_leaving_a_non_convex_receiver() {
         &["leaves polygon 0 (\"L\")"],
     );
     assert!(!out.exists());
+}
+
+#[test]
+fn verify_json_agrees_with_the_exit_status_after_a_meshing_failure() {
+    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+        .args([
+            "verify",
+            "--scene",
+            "simple-desk",
+            "--samples",
+            "2000",
+            "--json",
+        ])
+        .env("PENUMBRA_FAULT_RECEIVER", "0")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passed"], false, "{v}");
+    let failures = v["meshing_failures"].as_array().unwrap();
+    assert!(!failures.is_empty(), "{v}");
+    for f in failures {
+        assert_eq!(f["receiver"], 0, "{f}");
+        assert!(f["message"].as_str().unwrap().contains("injected"), "{f}");
+    }
+    // The injected failure is in the first event traced: it is named.
+    assert!(failures.iter().any(|f| f["event"]["kind"].is_string()
+        && f["family"]
+            .as_str()
+            .is_some_and(|s| s.starts_with("EV") || s.starts_with("EEE"))));
+}
+
+#[test]
+fn invalid_cameras_are_named_and_write_nothing() {
+    let views = [
+        (
+            r#"{"name": "flat", "eye": [0,0,5], "target": [0,0,0], "fov_y_deg": 0}"#,
+            "fov_y_deg",
+        ),
+        (
+            r#"{"name": "wide", "eye": [0,0,5], "target": [0,0,0], "fov_y_deg": 180}"#,
+            "fov_y_deg",
+        ),
+        (
+            r#"{"name": "blind", "eye": [0,0,5], "target": [0,0,5]}"#,
+            "same point",
+        ),
+        (
+            r#"{"name": "rolled", "eye": [0,0,5], "target": [0,0,0], "up": [0,0,2]}"#,
+            "parallel",
+        ),
+    ];
+    for (k, (view, problem)) in views.iter().enumerate() {
+        let dir = temp_dir(&format!("camera-{k}"));
+        let scene = dir.join("scene.json");
+        std::fs::write(
+            &scene,
+            format!(r#"{{"polygons": [{FLOOR}], {LIGHT}, "views": [{view}]}}"#),
+        )
+        .unwrap();
+        let s = scene.to_str().unwrap();
+        let name = view.split('"').nth(3).unwrap();
+        let out = dir.join("out.png");
+        let o = out.to_str().unwrap();
+        let quoted = format!("view '{name}'");
+        let render = ["render", "--scene", s, "--width", "8", "--height", "8"];
+        // Named, and as the scene's default view.
+        for extra in [&["--view", name, "-o", o][..], &["-o", o][..]] {
+            let args: Vec<&str> = render.iter().chain(extra).copied().collect();
+            fails_with(&args, &[s, &quoted, problem]);
+        }
+        let plot = dir.join("p.png");
+        fails_with(
+            &[
+                "plot-line",
+                "--scene",
+                s,
+                "--from",
+                "-1,-1,0",
+                "--to",
+                "1,-1,0",
+                "--samples",
+                "20",
+                "-o",
+                plot.to_str().unwrap(),
+                "--render",
+                o,
+            ],
+            &[s, &quoted, problem],
+        );
+        assert!(
+            !out.exists() && !plot.exists(),
+            "{view}: an output was written"
+        );
+    }
+    // A camera file: the file is named.
+    let dir = temp_dir("camera-file");
+    let camera = dir.join("camera.json");
+    std::fs::write(
+        &camera,
+        r#"{"eye": [0,5,0], "target": [0,0,0], "up": [0,-1,0]}"#,
+    )
+    .unwrap();
+    let out = dir.join("out.png");
+    fails_with(
+        &[
+            "render",
+            "--scene",
+            "cornell-box",
+            "--camera",
+            camera.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        &[camera.to_str().unwrap(), "up", "parallel"],
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn huge_and_tiny_normals_give_the_unit_normals_result() {
+    let run = |normal: &str| {
+        let (code, out, err) = penumbra(&[
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--light",
+            "4",
+            "--at",
+            "0.3,0,0.6",
+            "--normal",
+            normal,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{normal}: {err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let unit = run("0,1,0");
+    assert!(unit["irradiance"].as_f64().unwrap() > 0.0, "{unit}");
+    for normal in ["0,1e155,0", "0,1e-300,0", "0,1e308,0"] {
+        let v = run(normal);
+        assert_eq!(v["normal"], serde_json::json!([0.0, 1.0, 0.0]), "{normal}");
+        assert_eq!(v["irradiance"], unit["irradiance"], "{normal}");
+        assert_eq!(v["gradient"], unit["gradient"], "{normal}");
+        assert_eq!(v["backprojection"], unit["backprojection"], "{normal}");
+    }
+    fails_with(
+        &[
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--at",
+            "0.3,0,0.6",
+            "--normal",
+            "0,1e-310,0",
+        ],
+        &["normal", "subnormal"],
+    );
 }

@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use glam::DVec3;
 use penumbra::render::{self, Camera, Method, RenderOptions};
 use penumbra::scene::View;
@@ -58,25 +58,18 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bail!("--spp must be at least 2");
     }
     // Fail before rendering if the output cannot be written.
-    let dir = args
-        .output
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    if !dir.is_dir() {
-        bail!(
-            "{}: cannot write: directory '{}' does not exist",
-            args.output.display(),
-            dir.display()
-        );
-    }
+    output::check_writable(&args.output)?;
     let scene = scene_arg::load(&args.scene)?;
     let view = match (&args.camera, &args.view) {
         (Some(path), _) => camera_view(path)?,
         (None, Some(name)) => scene.view(name)?.clone(),
         (None, None) => scene.views()[0].clone(),
     };
-    let camera = Camera::from_view(&view, args.width, args.height);
+    let camera =
+        Camera::from_view(&view, args.width, args.height).map_err(|e| match &args.camera {
+            Some(path) => anyhow!("{}: {}", path.display(), e.problem),
+            None => anyhow!("{}: {e}", args.scene.scene),
+        })?;
     let mesh_start = Instant::now();
     let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(&scene));
     if mesh.is_some() {
