@@ -34,6 +34,8 @@ use std::collections::HashMap;
 use glam::DVec2;
 
 use crate::geometry::polygon2d::{orient, project_on_segment, signed_area, winding_number};
+use crate::geometry::predicates::angular_cmp;
+use crate::geometry::tolerance::{HOLE_PROBE, TINY};
 
 /// An input segment with a payload.
 #[derive(Clone, Debug, PartialEq)]
@@ -113,12 +115,12 @@ impl Grid {
     fn new(boxes: &[(DVec2, DVec2)]) -> Grid {
         let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
         let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
-        let ext = (hi - lo).max(DVec2::splat(1e-300));
+        let ext = (hi - lo).max(DVec2::splat(TINY));
         let n = boxes.len().max(1) as f64;
         let cell = (ext.x * ext.y / n)
             .sqrt()
             .max(ext.max_element() / 1024.0)
-            .max(1e-300)
+            .max(TINY)
             * 2.0;
         let nx = ((ext.x / cell).ceil() as usize).clamp(1, 1024);
         let ny = ((ext.y / cell).ceil() as usize).clamp(1, 1024);
@@ -159,7 +161,7 @@ impl<T: Clone + PartialEq> Arrangement<T> {
         let mut nodes: Vec<DVec2> = Vec::with_capacity(segments.len() * 2);
         // Endpoints: snap coincident ones (within `merge`) to one node.
         let mut snap: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
-        let cell = (merge * 4.0).max(1e-300);
+        let cell = (merge * 4.0).max(TINY);
         let mut endpoint = |p: DVec2, nodes: &mut Vec<DVec2>| -> u32 {
             let k = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
             for dx in -1..=1 {
@@ -262,15 +264,11 @@ impl<T: Clone + PartialEq> Arrangement<T> {
         for h in 0..n_half {
             around[origin(h, &self.edges) as usize].push(h);
         }
-        let angle = |h: usize, edges: &[Edge<T>], nodes: &[DVec2]| {
-            let d = nodes[dest(h, edges) as usize] - nodes[origin(h, edges) as usize];
-            d.y.atan2(d.x)
-        };
         let mut position = vec![0usize; n_half];
-        for list in around.iter_mut() {
-            list.sort_by(|&a, &b| {
-                angle(a, &self.edges, &self.nodes).total_cmp(&angle(b, &self.edges, &self.nodes))
-            });
+        for (node, list) in around.iter_mut().enumerate() {
+            let (edges, nodes) = (&self.edges, &self.nodes);
+            let head = |h: usize| nodes[dest(h, edges) as usize];
+            list.sort_by(|&a, &b| angular_cmp(nodes[node], head(a), head(b)));
             for (k, &h) in list.iter().enumerate() {
                 position[h] = k;
             }
@@ -442,7 +440,7 @@ fn hole_probe(pts: &[DVec2]) -> DVec2 {
     let (a, b) = (pts[0], pts[1 % pts.len()]);
     let d = b - a;
     let mid = 0.5 * (a + b);
-    mid + DVec2::new(-d.y, d.x) * 1e-6
+    mid + DVec2::new(-d.y, d.x) * HOLE_PROBE
 }
 
 /// Record where segments `i` and `j` cross or touch.

@@ -14,6 +14,7 @@ use serde_json::json;
 
 use crate::backprojection::{BackprojectionType, FaceClass};
 use crate::events::{Event, EventCounts};
+use crate::geometry::tolerance::{EXPORT_LIFT, TINY};
 use crate::irradiance::{self, real::V3};
 use crate::mesh::{MeshFace, ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
@@ -68,7 +69,7 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
         .local
         .iter()
         .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-    let size = (hi - lo).max(DVec2::splat(1e-12));
+    let size = (hi - lo).max(DVec2::splat(TINY));
     let scale = 1000.0 / size.max_element();
     // SVG's y axis points down: flip.
     let map = |p: DVec2| ((p.x - lo.x) * scale, (hi.y - p.y) * scale);
@@ -173,7 +174,7 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
         let rho = scene.polygons()[m.receiver.polygon as usize].reflectance;
         // Lift the drawing off the surface a hair towards the light, so the
         // receiver's two sides do not fight in a viewer.
-        let lift = m.receiver.plane.normal * (1e-6 * scene.tolerance().diameter);
+        let lift = m.receiver.plane.normal * (EXPORT_LIFT * scene.tolerance().diameter);
         for f in &m.faces {
             for tri in triangulate(f) {
                 for p in tri {

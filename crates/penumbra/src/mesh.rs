@@ -33,6 +33,8 @@ use crate::arrangement::{Arrangement, Segment};
 use crate::backprojection::{from_point, BackprojectionType, FaceClass, Instance, Structure};
 use crate::events::{self, Event, EventCounts, Receiver};
 use crate::geometry::polygon2d::{project_on_segment, winding_number};
+use crate::geometry::predicates::straight_through;
+use crate::geometry::tolerance::{ARRANGEMENT_MERGE, CLIP_BOX_PAD, COVERAGE_CHECK, TINY, VERIFY};
 use crate::irradiance;
 use crate::scene::Scene;
 use crate::topology::PolygonId;
@@ -112,7 +114,7 @@ impl FaceIndex {
         let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
         let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
         let n = ((faces.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
-        let cell = ((hi - lo) / n as f64).max(DVec2::splat(1e-300));
+        let cell = ((hi - lo) / n as f64).max(DVec2::splat(TINY));
         let mut index = FaceIndex {
             lo,
             cell,
@@ -245,7 +247,7 @@ fn mesh_receiver_checked(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, 
     let (timed, mut failures) = mesh_receiver_timed(scene, id);
     let area = scene.geometry(id as usize).area;
     let covered: f64 = timed.value.faces.iter().map(|f| f.area).sum();
-    if !((covered / area - 1.0).abs() <= 1e-6) {
+    if !((covered / area - 1.0).abs() <= COVERAGE_CHECK) {
         failures.push(MeshFailure {
             polygon: id,
             event: None,
@@ -313,7 +315,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
     // Points closer than this are one node: a tiny fraction of the receiver's
     // size, far above the round-off of trace crossings.
-    let merge = 1e-10 * (hi - lo).length();
+    let merge = ARRANGEMENT_MERGE * (hi - lo).length();
     let mut traced: HashSet<Event> = HashSet::new();
     let (mut t_mesh, mut t_bp) = (0.0, 0.0);
     // Arrange, read the structure of every face, and trace the events those
@@ -539,9 +541,7 @@ fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> Vec<MeshE
         let (b, faces_b_rev) = into(&edges[e2]);
         let faces_b = [faces_b_rev[1], faces_b_rev[0]];
         let (pa, pn, pb) = (nodes[a as usize], nodes[n], nodes[b as usize]);
-        let turn = (pn - pa).perp_dot(pb - pn).abs();
-        let collinear =
-            turn <= 1e-9 * (pn - pa).length() * (pb - pn).length() && (pn - pa).dot(pb - pn) > 0.0;
+        let collinear = straight_through(pa, pn, pb);
         let kinds = |e: &MeshEdge| e.events.iter().any(|ev| ev.kind() == "D0");
         // Keep nodes where the kind of discontinuity changes (a D0 contact
         // ending where an EV trace continues along the same line).
@@ -594,8 +594,7 @@ fn drop_collinear(ring: &[DVec2]) -> Vec<DVec2> {
     let out: Vec<DVec2> = (0..n)
         .filter(|&k| {
             let (a, p, b) = (ring[(k + n - 1) % n], ring[k], ring[(k + 1) % n]);
-            let turn = (p - a).perp_dot(b - p).abs();
-            !(turn <= 1e-9 * (p - a).length() * (b - p).length() && (p - a).dot(b - p) > 0.0)
+            !straight_through(a, p, b)
         })
         .map(|k| ring[k])
         .collect();
@@ -635,7 +634,7 @@ fn clip_to_polygon(a: DVec2, b: DVec2, poly: &[DVec2]) -> Vec<(DVec2, DVec2)> {
 
 /// Liang-Barsky clip of a segment to an axis-aligned box (slightly enlarged).
 pub fn clip_to_box(a: DVec2, b: DVec2, lo: DVec2, hi: DVec2) -> Option<(DVec2, DVec2)> {
-    let pad = (hi - lo).max_element() * 1e-6;
+    let pad = (hi - lo).max_element() * CLIP_BOX_PAD;
     let (lo, hi) = (lo - pad, hi + pad);
     let d = b - a;
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
@@ -842,7 +841,7 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
                             q.normal,
                         );
                         let e_point = irradiance::value_at_point(scene, &q);
-                        let scale = irradiance::unoccluded(scene, &q).max(1e-300);
+                        let scale = irradiance::unoccluded(scene, &q).max(TINY);
                         worst = worst.max((e_face - e_point).abs() / scale);
                     }
                 }
@@ -873,9 +872,9 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
     let faces = mesh.receivers.iter().map(|r| r.faces.len()).sum();
     let passed = purity >= 0.999
         && spurious == 0
-        && (cmin - 1.0).abs() <= 1e-9
-        && (cmax - 1.0).abs() <= 1e-9
-        && worst <= 1e-9
+        && (cmin - 1.0).abs() <= VERIFY
+        && (cmax - 1.0).abs() <= VERIFY
+        && worst <= VERIFY
         && mesh.failures.is_empty();
     let meshing_failures = mesh
         .failures

@@ -7,6 +7,7 @@ use glam::{DVec2, DVec3};
 use plotters::prelude::*;
 
 use crate::backprojection::{containing_polygon, Query};
+use crate::geometry::tolerance::{RELATIVE_EQUAL, TINY};
 use crate::irradiance;
 use crate::mesh::ReceiverMesh;
 use crate::render::Camera;
@@ -108,7 +109,7 @@ pub fn line_profile(
         })
         .collect();
     crossings.sort_by(|x, y| x.total_cmp(y));
-    crossings.dedup_by(|x, y| (*x - *y).abs() <= 1e-9 * len);
+    crossings.dedup_by(|x, y| (*x - *y).abs() <= RELATIVE_EQUAL * len);
     LineProfile {
         receiver: id,
         from,
@@ -207,7 +208,7 @@ where
         .flat_map(|p| p.samples.last())
         .map(|s| s.s)
         .fold(0.0, f64::max)
-        .max(1e-12);
+        .max(TINY);
     for (panel, (name, get)) in panels.iter().zip(quantities) {
         let values: Vec<f64> = profiles
             .iter()

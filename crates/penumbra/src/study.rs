@@ -23,7 +23,7 @@ use crate::scene::Scene;
 /// Derivative samples of the exhaustive test (the paper's 20).
 pub const EXHAUSTIVE_SAMPLES: usize = 20;
 /// Relative size below which a directional derivative counts as zero.
-const ZERO: f64 = 1e-12;
+const ZERO: f64 = crate::geometry::tolerance::ZERO_DERIVATIVE;
 
 /// Irradiance and its derivative along the unit direction of `a -> b`
 /// (receiver frame) at `a + t (b - a)`, from face `f`'s backprojection.

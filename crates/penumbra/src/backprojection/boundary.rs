@@ -15,14 +15,8 @@ use glam::DVec2;
 use super::clip::{Carrier, EndKey, ProjectedOccluder};
 use super::{EffectiveSource, Label};
 use crate::geometry::polygon2d::{orient, project_on_segment, winding_number};
+use crate::geometry::tolerance::{NODE_MERGE, SIDE_OFFSET, STRAIGHT};
 use crate::scene::Scene;
-
-/// Offset of the side test points from a piece, relative to the source diameter.
-const SIDE_OFFSET: f64 = 1e-9;
-/// Turns smaller than this (sine of the angle) are straight: no vertex.
-const STRAIGHT: f64 = 1e-9;
-/// Split points closer than this (relative to the source diameter) are one node.
-const NODE_MERGE: f64 = 4e-9;
 
 /// Loops of labels in canonical form, and whether some piece could not be chained.
 pub(super) struct Extracted {

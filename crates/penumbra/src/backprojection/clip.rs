@@ -4,6 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use super::{EffectiveSource, Query};
+use crate::geometry::tolerance::{PYRAMID_DEPTH, SLIVER_AREA};
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId, VertexId};
 
@@ -195,7 +196,7 @@ fn clip_and_project(
     let mut keys = Vec::with_capacity(poly.len());
     for cv in &poly {
         let depth = h - light.plane.signed_distance(cv.pos);
-        if !(depth > h * 1e-12) {
+        if !(depth > h * PYRAMID_DEPTH) {
             continue; // the vertex is at the receiver point itself
         }
         let projected = q.point + (cv.pos - q.point) * (h / depth);
@@ -207,7 +208,7 @@ fn clip_and_project(
         return None;
     }
     let area = crate::geometry::polygon2d::signed_area(&points);
-    if !(area.abs() > 1e-14 * source.area) {
+    if !(area.abs() > SLIVER_AREA * source.area) {
         return None;
     }
     let lo = points.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));

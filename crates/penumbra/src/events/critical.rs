@@ -13,10 +13,12 @@ use glam::{DVec2, DVec3};
 
 use super::{Event, Receiver, Trace};
 use crate::geometry::polygon2d::winding_number;
+use crate::geometry::predicates::collinear;
+use crate::geometry::tolerance::{DEGENERATE_SOLVE_SINE2, TRACE_BOX_PAD};
 use crate::scene::Scene;
 
 /// Largest distance between an EEE trace and its polyline, relative to the receiver's diameter.
-pub const CURVE_TOLERANCE: f64 = 1e-7;
+pub const CURVE_TOLERANCE: f64 = crate::geometry::tolerance::CURVE;
 /// Uniform samples of the generator parameter before refinement.
 const SAMPLES: usize = 96;
 
@@ -26,7 +28,7 @@ fn meet(x: DVec3, d: DVec3, a: DVec3, b: DVec3) -> Option<(f64, DVec3)> {
     let ab = b - a;
     let c = ab.cross(d);
     let c2 = c.length_squared();
-    if !(c2 > 1e-30 * ab.length_squared() * d.length_squared()) {
+    if !(c2 > DEGENERATE_SOLVE_SINE2 * ab.length_squared() * d.length_squared()) {
         return None;
     }
     let s = (x - a).cross(d).dot(c) / c2;
@@ -38,7 +40,8 @@ fn transversal(x: DVec3, l1: [DVec3; 2], l2: [DVec3; 2]) -> Option<DVec3> {
     let n1 = (l1[0] - x).cross(l1[1] - x);
     let n2 = (l2[0] - x).cross(l2[1] - x);
     let d = n1.cross(n2);
-    (d.length_squared() > 1e-30 * n1.length_squared() * n2.length_squared()).then_some(d)
+    (d.length_squared() > DEGENERATE_SOLVE_SINE2 * n1.length_squared() * n2.length_squared())
+        .then_some(d)
 }
 
 /// Evaluates the trace point of an event for a generator parameter `t`.
@@ -174,7 +177,7 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
     }
     let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-    let pad = (hi - lo).max_element() * 1e-3;
+    let pad = (hi - lo).max_element() * TRACE_BOX_PAD;
     let light = scene.light();
     let c = Critical {
         scene,
@@ -313,10 +316,10 @@ fn parallel_edges_trace(
     let [a, b] = topo.edge(e1);
     let [c, _] = topo.edge(e2);
     let (a, b, c) = (topo.vertex(a), topo.vertex(b), topo.vertex(c));
-    let normal = (b - a).cross(c - a);
-    if normal.length_squared() <= 1e-24 * (b - a).length_squared() * (c - a).length_squared() {
-        return None; // collinear: no plane
+    if collinear(a, b, c) {
+        return None; // no plane
     }
+    let normal = (b - a).cross(c - a);
     let plane = crate::geometry::Plane::from_point_normal(a, normal);
     let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
     let tol = scene.tolerance().weld;

@@ -14,6 +14,7 @@
 
 use super::Event;
 use crate::backprojection::{Label, Structure};
+use crate::geometry::predicates::parallel;
 use crate::topology::Topology;
 
 fn sorted2(a: u32, b: u32) -> [u32; 2] {
@@ -175,7 +176,7 @@ pub fn candidate_events_with_carriers(
                 }
             }
             let dc = dir(c);
-            if db.cross(dc).length() <= 1e-9 * db.length() * dc.length() {
+            if parallel(db, dc) {
                 out.push(Event::ParallelEdges {
                     edges: sorted2(b, c),
                 });

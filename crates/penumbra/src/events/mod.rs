@@ -21,6 +21,8 @@ use glam::{DVec2, DVec3};
 use serde::Serialize;
 
 use crate::backprojection::{EffectiveSource, Query, SourceVertex};
+use crate::geometry::predicates::parallel;
+use crate::geometry::tolerance::{COLLINEAR_SINE2, STRICT_MARGIN, TRACE_BOX_PAD};
 use crate::geometry::{Frame, Plane};
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId, VertexId};
@@ -155,7 +157,6 @@ impl Event {
             let [a, b] = topo.edge(e);
             topo.vertex(b) - topo.vertex(a)
         };
-        let parallel = |u: DVec3, v: DVec3| u.cross(v).length() <= 1e-9 * u.length() * v.length();
         let src_edge = |j: usize| {
             let s = &source.expect("traced with a source").vertices;
             s[(j + 1) % s.len()] - s[j]
@@ -566,7 +567,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 continue;
             }
             // Keep the part of the edge strictly between the source point and the receiver.
-            let below = |x: DVec3| dw * (1.0 - 1e-9) - d(x);
+            let below = |x: DVec3| dw * (1.0 - STRICT_MARGIN) - d(x);
             let Some((pa, pb)) =
                 clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
             else {
@@ -647,10 +648,10 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             }
             let (w0, w1) = (source.vertices[j], source.vertices[(j + 1) % ns]);
             // The part of the source edge higher above the receiver than the vertex.
-            let Some((w0, w1)) =
-                clip_segment(w0, w1, |w| d(w) - dx.max(0.0) * (1.0 + 1e-9) - tol.weld)
-                    .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true))
-            else {
+            let Some((w0, w1)) = clip_segment(w0, w1, |w| {
+                d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - tol.weld
+            })
+            .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true)) else {
                 counts.of("EV(source edge, vertex)").culled += 1;
                 continue;
             };
@@ -676,8 +677,10 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 let dx = d(x);
                 let c = counts.of("EV(trace, vertex)");
                 c.enumerated += 1;
-                let piece = clip_segment(w0, w1, |w| d(w) - dx.max(0.0) * (1.0 + 1e-9) - tol.weld)
-                    .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
+                let piece = clip_segment(w0, w1, |w| {
+                    d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - tol.weld
+                })
+                .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
                 let Some((w0, w1)) =
                     piece.filter(|_| dx >= -tol.planarity && light_plane.signed_distance(x) >= 0.0)
                 else {
@@ -781,7 +784,7 @@ pub fn trace_pieces(scene: &Scene, source: &EffectiveSource, f: PolygonId) -> Ve
 pub(crate) fn receiver_box(r: &Receiver) -> [DVec3; 4] {
     let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-    let pad = (hi - lo).max_element() * 1e-3;
+    let pad = (hi - lo).max_element() * TRACE_BOX_PAD;
     let (lo, hi) = (lo - pad, hi + pad);
     [
         r.frame.to_world(lo),
@@ -827,7 +830,7 @@ pub(crate) fn plane_line_in_box(
     corners: &[DVec3; 4],
 ) -> Option<(DVec2, DVec2)> {
     let dir = receiver.normal.cross(other.normal);
-    if dir.length_squared() < 1e-24 {
+    if dir.length_squared() < COLLINEAR_SINE2 {
         return None;
     }
     // The point of the line closest to the rectangle's centre.

@@ -7,7 +7,8 @@
 
 mod plane;
 pub mod polygon2d;
-mod tolerance;
+pub mod predicates;
+pub mod tolerance;
 
 pub use plane::{Frame, Plane};
 pub use tolerance::Tolerance;

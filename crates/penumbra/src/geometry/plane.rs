@@ -1,5 +1,7 @@
 use glam::{DVec2, DVec3};
 
+use super::tolerance::{FRAME_HINT_SINE2, TINY};
+
 /// An oriented plane `{x : normal . x = offset}` with a unit normal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
@@ -56,7 +58,7 @@ impl Frame {
     pub fn new(origin: DVec3, normal: DVec3, hint: DVec3) -> Self {
         let normal = normal.normalize();
         let mut u = hint - normal * normal.dot(hint);
-        if u.length_squared() < 1e-20 * hint.length_squared().max(1e-300) {
+        if u.length_squared() < FRAME_HINT_SINE2 * hint.length_squared().max(TINY) {
             u = normal.any_orthonormal_vector();
         }
         let u = u.normalize();

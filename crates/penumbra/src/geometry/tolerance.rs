@@ -1,6 +1,87 @@
+//! The tolerance policy: every tolerance of the project, in one place, with
+//! the length it is relative to (`docs/ARCHITECTURE.md`, "Tolerances").
+//!
+//! Two kinds: the scene-scaled lengths of [`Tolerance`] (fractions of the
+//! scene's diameter `D`, fixed when a scene is loaded), and the relative
+//! constants below, each a fraction of the length named in its doc comment
+//! (a receiver's, the source's, a segment's). Sides of lines and planes are
+//! never decided with a tolerance: they use the adaptive exact predicates of
+//! the `robust` crate (`geometry::polygon2d::orient`, [`super::predicates`]).
+
 use serde::Serialize;
 
-/// The tolerance policy, one for the whole scene (DEVELOPERS.md "Robust geometry").
+// --- Per receiver (relative to the receiver's diameter) --------------------
+
+/// Points of a receiver's arrangement closer than this are one node.
+pub const ARRANGEMENT_MERGE: f64 = 1e-10;
+/// Largest distance of a curved (EEE) trace from its polyline.
+pub const CURVE: f64 = 1e-7;
+/// Traces are computed in the receiver's bounding box grown by this (relative
+/// to its larger side), so that they reach past its boundary before clipping.
+pub const TRACE_BOX_PAD: f64 = 1e-3;
+/// Segments clipped to a box keep what lies within this of it (relative to
+/// the box's larger side).
+pub const CLIP_BOX_PAD: f64 = 1e-6;
+/// A hole's probe point lies this far left of its first edge (relative to
+/// that edge's length).
+pub const HOLE_PROBE: f64 = 1e-6;
+/// A mesh whose faces' areas sum to the receiver's within this (relative) is
+/// complete; the meshing check.
+pub const COVERAGE_CHECK: f64 = 1e-6;
+/// Coverage and exactness that `verify` accepts (relative).
+pub const VERIFY: f64 = 1e-9;
+
+// --- Directions (sines of angles) -------------------------------------------
+
+/// Two directions are parallel, and three points straight, when the sine of
+/// their angle is below this ([`super::predicates::parallel`]).
+pub const PARALLEL_SINE: f64 = 1e-9;
+/// Below this squared sine, a line-line solve is degenerate (the lines are
+/// parallel to round-off) and has no answer.
+pub const DEGENERATE_SOLVE_SINE2: f64 = 1e-30;
+/// Below this squared sine, three points span no plane and two planes meet
+/// in no line (their unit normals are parallel).
+pub const COLLINEAR_SINE2: f64 = 1e-24;
+/// Below this squared sine, a frame's hint direction is taken as parallel to
+/// its normal and replaced.
+pub const FRAME_HINT_SINE2: f64 = 1e-20;
+
+// --- Per backprojection (relative to the source's diameter or area) ---------
+
+/// Offset of the side test points from a boundary piece.
+pub const SIDE_OFFSET: f64 = 1e-9;
+/// Turns of the backprojection boundary smaller than this (sine) are straight: no vertex.
+pub const STRAIGHT: f64 = 1e-9;
+/// Split points of the backprojection boundary closer than this are one node.
+pub const NODE_MERGE: f64 = 4e-9;
+/// Occluder pieces nearer the point than this (relative to its height above
+/// the light) are clipped away from the pyramid.
+pub const PYRAMID_DEPTH: f64 = 1e-12;
+/// Projected occluders of area below this (relative to the source's) hide nothing.
+pub const SLIVER_AREA: f64 = 1e-14;
+/// Margin by which "strictly between the source point and the receiver" is
+/// kept off its ends (relative to the source point's height).
+pub const STRICT_MARGIN: f64 = 1e-9;
+
+// --- Values ----------------------------------------------------------------
+
+/// Two quantities (radiances, areas, parameters along a segment) are equal
+/// within this, relative to the larger.
+pub const RELATIVE_EQUAL: f64 = 1e-9;
+/// A directional derivative below this (relative to the irradiance scale) is
+/// zero in the monotonicity test (Sec. III-B).
+pub const ZERO_DERIVATIVE: f64 = 1e-12;
+/// Smallest sine of the angle between a camera's `up` and its view direction:
+/// closer to parallel, the image's roll is undefined.
+pub const VIEW_UP_SINE: f64 = 1e-6;
+/// Exported receiver drawings are lifted off their surface by this (relative
+/// to the scene's diameter), so that a viewer shows them above it.
+pub const EXPORT_LIFT: f64 = 1e-6;
+/// Floor of scales that are divided by, so that a degenerate (zero) extent
+/// never divides by zero; far below any length a valid scene has.
+pub const TINY: f64 = 1e-300;
+
+/// The scene-scaled tolerances, one set for the whole scene.
 ///
 /// Every length tolerance is a fixed fraction of the scene's *diameter* `D` (the
 /// diagonal of the bounding box of all polygons and the light), so results do not

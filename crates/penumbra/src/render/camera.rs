@@ -29,9 +29,7 @@ pub struct CameraError {
     pub problem: String,
 }
 
-/// Smallest sine of the angle between `up` and the view direction: closer to
-/// parallel, the image's roll is undefined.
-const MIN_UP_SINE: f64 = 1e-6;
+use crate::geometry::tolerance::VIEW_UP_SINE as MIN_UP_SINE;
 
 impl Camera {
     /// The camera of a view for an image of `width x height` pixels (at least 1).

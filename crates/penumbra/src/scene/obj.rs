@@ -40,6 +40,7 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{Light, Polygon, Rgb, SceneDescription, SceneError};
+use crate::geometry::tolerance::RELATIVE_EQUAL;
 use crate::geometry::{newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance};
 
 /// Options of the OBJ reader.
@@ -247,10 +248,9 @@ struct Emitter {
 fn merge_light(emitters: &[Emitter], diameter: f64, file: &str) -> Result<Light, SceneError> {
     let lines: Vec<usize> = emitters.iter().map(|e| e.line).collect();
     let radiance = emitters[0].radiance;
-    if let Some(other) = emitters
-        .iter()
-        .find(|e| (e.radiance - radiance).abs() > 1e-9 * radiance.abs().max(e.radiance.abs()))
-    {
+    if let Some(other) = emitters.iter().find(|e| {
+        (e.radiance - radiance).abs() > RELATIVE_EQUAL * radiance.abs().max(e.radiance.abs())
+    }) {
         return Err(SceneError::light(
             file,
             format!(
@@ -345,7 +345,7 @@ fn merge_light(emitters: &[Emitter], diameter: f64, file: &str) -> Result<Light,
     let hull_local: Vec<DVec2> = hull.iter().map(|&i| local[i]).collect();
     let hull_area = polygon2d::signed_area(&hull_local);
     let mismatch = (hull_area - sum).abs();
-    if mismatch.is_nan() || mismatch > 1e-9 * hull_area {
+    if mismatch.is_nan() || mismatch > RELATIVE_EQUAL * hull_area {
         return Err(not_convex());
     }
     let mut vertices: Vec<DVec3> = hull.iter().map(|&i| all[i]).collect();

@@ -1,0 +1,86 @@
+//! Named geometric predicates: every parallel, collinear and angular-order
+//! test of the project, with its tolerance from [`super::tolerance`].
+//!
+//! Sides (orientation) are exact ([`super::polygon2d::orient`]); the tests
+//! here that need a tolerance take it from the policy, so that no stage writes
+//! its own epsilon.
+
+use std::cmp::Ordering;
+
+use glam::{DVec2, DVec3};
+
+use super::polygon2d::orient;
+use super::tolerance::{COLLINEAR_SINE2, PARALLEL_SINE};
+
+/// Whether directions `u` and `v` are parallel (or anti-parallel): the sine of
+/// their angle is below [`PARALLEL_SINE`]. A zero vector is parallel to everything.
+///
+/// ```
+/// use glam::DVec3;
+/// use penumbra::geometry::predicates::parallel;
+/// assert!(parallel(DVec3::X, DVec3::new(-2.0, 1e-12, 0.0)));
+/// assert!(!parallel(DVec3::X, DVec3::new(1.0, 1e-6, 0.0)));
+/// ```
+#[inline]
+pub fn parallel(u: DVec3, v: DVec3) -> bool {
+    u.cross(v).length() <= PARALLEL_SINE * u.length() * v.length()
+}
+
+/// Whether `p` lies on the straight continuation from `a` to `b`: the turn at
+/// `p` is below [`PARALLEL_SINE`] and the path goes on forwards (not back).
+///
+/// ```
+/// use glam::DVec2;
+/// use penumbra::geometry::predicates::straight_through;
+/// assert!(straight_through(DVec2::ZERO, DVec2::new(1.0, 1e-12), DVec2::new(2.0, 0.0)));
+/// assert!(!straight_through(DVec2::ZERO, DVec2::X, DVec2::ZERO)); // turns back
+/// ```
+#[inline]
+pub fn straight_through(a: DVec2, p: DVec2, b: DVec2) -> bool {
+    let turn = (p - a).perp_dot(b - p).abs();
+    turn <= PARALLEL_SINE * (p - a).length() * (b - p).length() && (p - a).dot(b - p) > 0.0
+}
+
+/// Whether points `a`, `b`, `c` span no plane (squared sine below [`COLLINEAR_SINE2`]).
+///
+/// ```
+/// use glam::DVec3;
+/// use penumbra::geometry::predicates::collinear;
+/// assert!(collinear(DVec3::ZERO, DVec3::X, DVec3::new(3.0, 0.0, 0.0)));
+/// assert!(!collinear(DVec3::ZERO, DVec3::X, DVec3::Y));
+/// ```
+#[inline]
+pub fn collinear(a: DVec3, b: DVec3, c: DVec3) -> bool {
+    let normal = (b - a).cross(c - a);
+    normal.length_squared() <= COLLINEAR_SINE2 * (b - a).length_squared() * (c - a).length_squared()
+}
+
+/// Counter-clockwise order of the directions from `origin` to `a` and to `b`,
+/// starting from the positive x axis (angles in `[0, 2 pi)`), decided exactly:
+/// by half-plane, then by the exact orientation of the three points. Equal
+/// directions compare equal.
+///
+/// ```
+/// use std::cmp::Ordering;
+/// use glam::DVec2;
+/// use penumbra::geometry::predicates::angular_cmp;
+/// let o = DVec2::ZERO;
+/// assert_eq!(angular_cmp(o, DVec2::X, DVec2::Y), Ordering::Less);
+/// assert_eq!(angular_cmp(o, DVec2::NEG_Y, DVec2::NEG_X), Ordering::Greater);
+/// assert_eq!(angular_cmp(o, DVec2::new(2.0, 2.0), DVec2::ONE), Ordering::Equal);
+/// ```
+pub fn angular_cmp(origin: DVec2, a: DVec2, b: DVec2) -> Ordering {
+    // Upper half-plane (angles in [0, pi)) first.
+    let lower = |p: DVec2| {
+        let d = p - origin;
+        d.y < 0.0 || (d.y == 0.0 && d.x < 0.0)
+    };
+    match (lower(a), lower(b)) {
+        (false, true) => Ordering::Less,
+        (true, false) => Ordering::Greater,
+        // Same half-plane: a before b iff b is to the left of origin -> a.
+        _ => 0.0
+            .partial_cmp(&orient(origin, a, b))
+            .unwrap_or(Ordering::Equal),
+    }
+}
