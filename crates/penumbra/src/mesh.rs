@@ -775,9 +775,15 @@ pub struct Verification {
 }
 
 /// Check purity, spurious edges, coverage and exactness with `samples` random
-/// points (area-uniform over all receivers).
-pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Verification {
-    let sampler = crate::scene::SurfaceSampler::new(scene);
+/// points (area-uniform over all receivers). Fails only if the scene's surfaces
+/// cannot be sampled ([`crate::scene::SurfaceSampler::new`]).
+pub fn verify(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    samples: usize,
+    seed: u64,
+) -> Result<Verification, crate::scene::SceneError> {
+    let sampler = crate::scene::SurfaceSampler::new(scene)?;
     let tol = scene.tolerance().point_on_polygon;
     let chunks = 64usize;
     let results: Vec<(usize, usize, usize, f64)> = (0..chunks)
@@ -847,7 +853,7 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
         && (cmin - 1.0).abs() <= 1e-9
         && (cmax - 1.0).abs() <= 1e-9
         && worst <= 1e-9;
-    Verification {
+    Ok(Verification {
         purity,
         samples: n + excluded,
         excluded_near_edges: excluded,
@@ -857,5 +863,5 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
         exactness_max_rel: worst,
         faces,
         passed,
-    }
+    })
 }

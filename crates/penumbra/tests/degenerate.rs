@@ -2770,7 +2770,7 @@ fn has_collinear_junction(scene: &Scene, q: &Query, inst: &Instance) -> bool {
 /// Random points on the scene, half of them snapped to a 1/8 grid in their
 /// polygon's plane when that plane is axis-aligned.
 fn snapped_points(scene: &Scene, count: usize, r: &mut impl Rng) -> Vec<Query> {
-    let sampler = penumbra::scene::SurfaceSampler::new(scene);
+    let sampler = penumbra::scene::SurfaceSampler::new(scene).expect("a sampleable scene");
     let mut out = Vec::new();
     for k in 0..count {
         let (id, mut p) = sampler.sample(r);

@@ -225,7 +225,7 @@ fn box_standing_on_the_floor_has_d0_edges_bounding_umbra() {
         singular.iter().all(|p| (p.x - 1.0).abs() < 1e-9),
         "{singular:?}"
     );
-    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, 3);
+    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, 3).unwrap();
     assert!(v.passed, "{v:?}");
 }
 
@@ -256,7 +256,7 @@ fn receiver_partly_behind_the_light_plane() {
     assert!(above.structure.is_empty());
     let covered: f64 = m.faces.iter().map(|f| f.area).sum();
     assert!((covered - 12.0).abs() < 1e-9);
-    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, 5);
+    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, 5).unwrap();
     assert!(v.passed, "{v:?}");
 }
 
@@ -318,7 +318,7 @@ fn crossed_bars_need_eee_traces() {
             "the structure changes across the EEE trace at {mid:?}"
         );
     }
-    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 20000, 9);
+    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 20000, 9).unwrap();
     assert!(v.passed, "{v:?}");
 }
 
@@ -328,7 +328,7 @@ fn every_built_in_scene_and_light_position_verifies() {
         for k in 0..info.light_positions {
             let s = builtin::load(info.name, k).unwrap();
             let m = mesh::mesh_scene(&s);
-            let v = mesh::verify(&s, &m, 3000, 11 + k as u64);
+            let v = mesh::verify(&s, &m, 3000, 11 + k as u64).unwrap();
             assert!(v.passed, "{} light {k}: {v:?}", info.name);
             assert!(v.purity >= 0.999 && v.spurious_edges == 0);
         }
@@ -340,7 +340,7 @@ fn random_scenes_verify() {
     if let Ok(seed) = std::env::var("DEBUG_SEED") {
         let s = common::random_scene(seed.parse().unwrap());
         let m = mesh::mesh_scene(&s);
-        let sampler = penumbra::scene::SurfaceSampler::new(&s);
+        let sampler = penumbra::scene::SurfaceSampler::new(&s).unwrap();
         let mut r = common::rng(1);
         let mut shown = 0;
         for _ in 0..4000 {
@@ -373,7 +373,7 @@ fn random_scenes_verify() {
     let mut failures = Vec::new();
     for seed in 0..24 {
         let s = common::random_scene(seed);
-        let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, seed);
+        let v = mesh::verify(&s, &mesh::mesh_scene(&s), 4000, seed).unwrap();
         if !v.passed {
             failures.push((seed, v));
         }
@@ -403,7 +403,7 @@ fn horizon_vertices_with_an_object_standing_on_the_receiver() {
             .any(|ev| matches!(ev, Event::SourceVertexEdge { .. }))
     });
     assert!(horizon);
-    let v = mesh::verify(&s, &m, 40_000, 17);
+    let v = mesh::verify(&s, &m, 40_000, 17).unwrap();
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }
 
@@ -433,6 +433,6 @@ fn a_polygon_piercing_the_light() {
         trace_events > 0,
         "the trace's events are on the floor's mesh"
     );
-    let v = mesh::verify(&s, &m, 40_000, 19);
+    let v = mesh::verify(&s, &m, 40_000, 19).unwrap();
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }

@@ -14,11 +14,11 @@ use crate::args::{BenchIrradianceArgs, BenchMeshArgs};
 use crate::scene_arg;
 
 /// Up to `count` random penumbra points (area-uniform over all polygons).
-fn penumbra_points(scene: &Scene, count: usize) -> Vec<Query> {
-    let sampler = SurfaceSampler::new(scene);
+fn penumbra_points(scene: &Scene, count: usize) -> Result<Vec<Query>> {
+    let sampler = SurfaceSampler::new(scene)?;
     let chunks = rayon::current_num_threads().max(1) * 4;
     let per_chunk = count.div_ceil(chunks);
-    (0..chunks)
+    Ok((0..chunks)
         .into_par_iter()
         .flat_map_iter(|c| {
             let mut rng = rand_pcg::Pcg64::seed_from_u64(0x5eed + c as u64);
@@ -36,7 +36,7 @@ fn penumbra_points(scene: &Scene, count: usize) -> Vec<Query> {
             found
         })
         .take_any(count)
-        .collect()
+        .collect())
 }
 
 fn median(mut xs: Vec<f64>) -> f64 {
@@ -54,7 +54,7 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
         bail!("--points and --runs must be positive");
     }
     let scene = scene_arg::load(&args.scene)?;
-    let points = penumbra_points(&scene, args.points);
+    let points = penumbra_points(&scene, args.points)?;
     if points.is_empty() {
         bail!(
             "{}: no penumbra point found on any polygon (is anything casting a shadow?)",
@@ -126,7 +126,7 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
     }
     let mesh = mesh.expect("at least one run");
     let faces: usize = mesh.receivers.iter().map(|r| r.faces.len()).sum();
-    let points = penumbra_points(&scene, args.points);
+    let points = penumbra_points(&scene, args.points)?;
     let mut rates = Vec::new();
     for _ in 0..args.runs {
         let start = Instant::now();

@@ -19,7 +19,7 @@ fn run_all(args: &VerifyArgs) -> Result<()> {
             let start = Instant::now();
             let m = meshing::build(&scene);
             let t = start.elapsed().as_secs_f64();
-            let v = mesh::verify(&scene, &m, args.samples, args.seed);
+            let v = mesh::verify(&scene, &m, args.samples, args.seed)?;
             if !v.passed || !m.failures.is_empty() {
                 failed.push(format!("{} light {k}", info.name));
             }
@@ -58,7 +58,7 @@ pub fn run(args: &VerifyArgs) -> Result<()> {
     let start = Instant::now();
     let m = meshing::build(&scene);
     let t_build = start.elapsed().as_secs_f64();
-    let v = mesh::verify(&scene, &m, args.samples, args.seed);
+    let v = mesh::verify(&scene, &m, args.samples, args.seed)?;
     if args.json {
         output::print(&serde_json::to_string_pretty(&v)?)?;
     } else {

@@ -157,7 +157,7 @@ pub fn random_light(r: &mut impl Rng) -> Light {
 /// Up to `count` random penumbra queries on a scene (area-weighted polygons),
 /// giving up after `tries` attempts.
 pub fn penumbra_points(scene: &Scene, count: usize, tries: usize, r: &mut impl Rng) -> Vec<Query> {
-    let sampler = penumbra::scene::SurfaceSampler::new(scene);
+    let sampler = penumbra::scene::SurfaceSampler::new(scene).expect("a sampleable scene");
     let mut out = Vec::new();
     for _ in 0..tries {
         if out.len() == count {
