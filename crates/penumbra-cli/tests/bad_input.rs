@@ -99,6 +99,19 @@ fn unreadable_and_malformed_files() {
         "v 0 0 0\nv 1 0 nan\nv 1 1 0\nf 1 2 3\n",
     );
     fails_scene(&obj, &[&obj, "line 2"]);
+    let obj = write(
+        "huge-obj",
+        "scene.obj",
+        "v 0 0 0\nv 1 0 -1e308\nv 1 1 0\nf 1 2 3\n",
+    );
+    fails_scene(
+        &obj,
+        &[
+            &obj,
+            "line 2",
+            "'-1e308' exceeds the limit |coordinate| <= 1e40",
+        ],
+    );
     let unknown = write("unknown-ext", "scene.txt", "hello");
     fails_scene(&unknown, &[&unknown, "unknown scene file type"]);
 }
@@ -129,6 +142,10 @@ fn invalid_polygons_are_named() {
         (
             r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "name": "thin", "reflectance": 1.5}"#,
             "reflectance",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1e308]], "name": "thin"}"#,
+            "vertex 2 has z = 1e308, beyond the limit |coordinate| <= 1e40",
         ),
     ];
     for (k, (polygon, problem)) in cases.iter().enumerate() {

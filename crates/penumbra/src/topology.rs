@@ -207,7 +207,7 @@ mod tests {
     #[test]
     fn shared_edge_is_one_edge_and_one_object() {
         let mut polys = vec![quad(0.0, 1.0), quad(1.0 + 1e-12, 2.0), quad(5.0, 6.0)];
-        let topo = Topology::weld(&mut polys, &Tolerance::for_diameter(6.0));
+        let topo = Topology::weld(&mut polys, &Tolerance::for_diameter(6.0).unwrap());
         assert_eq!(topo.vertex_count(), 10);
         assert_eq!(topo.edge_count(), 11);
         let shared = topo.polygon_edges(0)[1];

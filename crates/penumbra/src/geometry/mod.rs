@@ -10,7 +10,7 @@ pub mod polygon2d;
 mod tolerance;
 
 pub use plane::{Frame, Plane};
-pub use tolerance::Tolerance;
+pub use tolerance::{DiameterError, Tolerance, MAX_COORDINATE, MAX_DIAMETER, MIN_DIAMETER};
 
 /// Newell's normal of a (possibly non-convex) 3D polygon: twice its vector area.
 ///

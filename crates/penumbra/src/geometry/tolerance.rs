@@ -1,4 +1,33 @@
 use serde::Serialize;
+use thiserror::Error;
+
+/// Largest allowed absolute value of a scene coordinate (world coordinates).
+///
+/// Together with [`MIN_DIAMETER`] and [`MAX_DIAMETER`] this is the numeric
+/// range of the geometry. Every stage works in the scene's local frame
+/// (`crate::scene::Scene::origin`), where coordinates are at most about `3 D`;
+/// the largest products formed there are sixth powers of lengths (squared
+/// norms of cross products of cross products, the discriminants of EEE
+/// conics). With `D <= MAX_DIAMETER = 1e41`, `(3 D)^6 < 1e250` stays finite, and
+/// every difference and cube of world coordinates within this limit is finite.
+pub const MAX_COORDINATE: f64 = 1e40;
+
+/// Largest allowed scene diameter; a scene within [`MAX_COORDINATE`] has a
+/// diameter of at most `2 sqrt(3) 1e40`, below this.
+pub const MAX_DIAMETER: f64 = 1e41;
+
+/// Smallest allowed scene diameter: the smallest tolerance, `1e-10 D`, squared,
+/// and the sixth power of `D` stay normal numbers (`1e-100`, `1e-240`), so no
+/// tolerance or product of lengths underflows.
+pub const MIN_DIAMETER: f64 = 1e-40;
+
+/// A scene diameter outside [`MIN_DIAMETER`, `MAX_DIAMETER`] (or not a number).
+#[derive(Clone, Copy, Debug, Error, PartialEq)]
+#[error("the scene's diameter (bounding-box diagonal) {diameter:e} is outside the supported range [{MIN_DIAMETER:e}, {MAX_DIAMETER:e}]")]
+pub struct DiameterError {
+    /// The rejected diameter.
+    pub diameter: f64,
+}
 
 /// The tolerance policy, one for the whole scene (DEVELOPERS.md "Robust geometry").
 ///
@@ -13,12 +42,17 @@ use serde::Serialize;
 /// | `point_on_polygon` | `1e-7 D` | a query point is "on" a polygon within this distance |
 /// | `ray_epsilon` | `1e-9 D` | shadow and camera rays ignore hits closer than this |
 ///
+/// `D` must lie in [`MIN_DIAMETER`, `MAX_DIAMETER`] and every coordinate within
+/// [`MAX_COORDINATE`] (checked by scene validation), so that no tolerance
+/// underflows and no product of coordinates overflows.
+///
 /// Orientation questions (which side of a line or plane) are never answered with a
 /// tolerance: they use the adaptive exact predicates of the `robust` crate.
 ///
 /// ```
-/// let tol = penumbra::geometry::Tolerance::for_diameter(10.0);
+/// let tol = penumbra::geometry::Tolerance::for_diameter(10.0).unwrap();
 /// assert_eq!(tol.weld, 1e-8);
+/// assert!(penumbra::geometry::Tolerance::for_diameter(f64::INFINITY).is_err());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Tolerance {
@@ -35,19 +69,19 @@ pub struct Tolerance {
 }
 
 impl Tolerance {
-    /// The policy for a scene of the given diameter (a non-positive diameter is taken as 1).
-    pub fn for_diameter(diameter: f64) -> Self {
-        let d = if diameter.is_finite() && diameter > 0.0 {
-            diameter
-        } else {
-            1.0
-        };
-        Tolerance {
+    /// The policy for a scene of the given diameter; a diameter outside
+    /// [`MIN_DIAMETER`, `MAX_DIAMETER`] (zero, infinite or NaN included) is an error.
+    pub fn for_diameter(diameter: f64) -> Result<Self, DiameterError> {
+        if !(MIN_DIAMETER..=MAX_DIAMETER).contains(&diameter) {
+            return Err(DiameterError { diameter });
+        }
+        let d = diameter;
+        Ok(Tolerance {
             diameter: d,
             weld: 1e-9 * d,
             planarity: 1e-6 * d,
             point_on_polygon: 1e-7 * d,
             ray_epsilon: 1e-9 * d,
-        }
+        })
     }
 }

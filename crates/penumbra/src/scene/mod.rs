@@ -188,7 +188,12 @@ impl Scene {
     /// Validate a description and build the scene. `origin` (a file name or a
     /// built-in scene name) prefixes every error message.
     pub fn build(desc: SceneDescription, origin: &str) -> Result<Scene, SceneError> {
-        let tolerance = Tolerance::for_diameter(validate::diameter(&desc));
+        validate::coordinates(&desc, origin)?;
+        let Some((lo, hi)) = validate::bounds(&desc) else {
+            return Err(validate::no_light(origin));
+        };
+        let tolerance = Tolerance::for_diameter((hi - lo).length())
+            .map_err(|e| SceneError::invalid(origin, e.to_string()))?;
         let light = validate::light(&desc.light, &tolerance, origin)?;
         let mut polygons = desc.polygons;
         for (index, polygon) in polygons.iter_mut().enumerate() {

@@ -40,7 +40,9 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{Light, Polygon, Rgb, SceneDescription, SceneError};
-use crate::geometry::{newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance};
+use crate::geometry::{
+    newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance, MAX_COORDINATE,
+};
 
 /// Options of the OBJ reader.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -301,7 +303,8 @@ fn merge_light(emitters: &[Emitter], diameter: f64, file: &str) -> Result<Light,
         .flat_map(|e| e.vertices.iter().copied())
         .collect();
     let plane = Plane::from_point_normal(vertex_centroid(&all), normal);
-    let tolerance = Tolerance::for_diameter(diameter);
+    let tolerance =
+        Tolerance::for_diameter(diameter).map_err(|e| SceneError::light(file, e.to_string()))?;
     for e in emitters {
         for v in &e.vertices {
             let d = plane.signed_distance(*v).abs();
@@ -438,6 +441,15 @@ pub fn parse(
                     .map(|t| number(t, "vertex coordinate"))
                     .collect::<Result<Vec<f64>, String>>()
                     .map_err(|m| read_error(line, m))?;
+                if let Some(k) = (0..3).find(|&k| values[k].abs() > MAX_COORDINATE) {
+                    return Err(read_error(
+                        line,
+                        format!(
+                            "vertex coordinate '{}' exceeds the limit |coordinate| <= {MAX_COORDINATE:e}",
+                            args[k]
+                        ),
+                    ));
+                }
                 positions.push(DVec3::new(values[0], values[1], values[2]));
             }
             "vt" => texcoords += 1,

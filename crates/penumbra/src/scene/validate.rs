@@ -3,10 +3,41 @@
 use glam::{DVec2, DVec3};
 
 use super::{LightGeometry, Polygon, SceneDescription, SceneError};
-use crate::geometry::{newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance};
+use crate::geometry::{
+    newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance, MAX_COORDINATE,
+};
 
-/// Diagonal of the bounding box of every finite coordinate of the scene.
-pub(super) fn diameter(desc: &SceneDescription) -> f64 {
+/// Every coordinate of the light and the polygons finite and within
+/// [`MAX_COORDINATE`]; the first offending vertex is named (light first).
+pub(super) fn coordinates(desc: &SceneDescription, origin: &str) -> Result<(), SceneError> {
+    let check = |vertices: &[DVec3]| -> Result<(), String> {
+        for (k, v) in vertices.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(format!("vertex {k} has a NaN or infinite coordinate"));
+            }
+            if let Some(axis) = (0..3).find(|&a| v[a].abs() > MAX_COORDINATE) {
+                return Err(format!(
+                    "vertex {k} has {} = {:e}, beyond the limit |coordinate| <= {MAX_COORDINATE:e}",
+                    ["x", "y", "z"][axis],
+                    v[axis]
+                ));
+            }
+        }
+        Ok(())
+    };
+    check(&desc.light.vertices).map_err(|p| SceneError::light(origin, p))?;
+    for (index, polygon) in desc.polygons.iter().enumerate() {
+        check(&polygon.vertices).map_err(|problem| SceneError::Polygon {
+            origin: origin.to_string(),
+            polygon: describe(index, polygon),
+            problem,
+        })?;
+    }
+    Ok(())
+}
+
+/// Bounding box `(lo, hi)` of every vertex of the scene, `None` if it has none.
+pub(super) fn bounds(desc: &SceneDescription) -> Option<(DVec3, DVec3)> {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
     let all = desc
@@ -14,15 +45,19 @@ pub(super) fn diameter(desc: &SceneDescription) -> f64 {
         .iter()
         .flat_map(|p| p.vertices.iter())
         .chain(desc.light.vertices.iter());
-    for v in all.filter(|v| v.is_finite()) {
+    for v in all {
         lo = lo.min(*v);
         hi = hi.max(*v);
     }
-    if lo.x > hi.x {
-        1.0
-    } else {
-        (hi - lo).length()
-    }
+    (lo.x <= hi.x).then_some((lo, hi))
+}
+
+/// The error of a scene without a light.
+pub(super) fn no_light(origin: &str) -> SceneError {
+    SceneError::light(
+        origin,
+        "the scene has no light; give one (JSON \"light\", an OBJ material with Ke, or --light)",
+    )
 }
 
 fn describe(index: usize, polygon: &Polygon) -> String {
@@ -40,12 +75,10 @@ fn dedup_cyclic(vertices: &mut Vec<DVec3>, weld: f64) {
     }
 }
 
-/// Shape checks common to polygons and the light: finite, >= 3 distinct
+/// Shape checks common to polygons and the light (coordinates already checked
+/// by [`coordinates`]): >= 3 distinct
 /// vertices, non-zero area, planar, simple. Returns the unit normal.
 fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, String> {
-    if let Some(k) = vertices.iter().position(|v| !v.is_finite()) {
-        return Err(format!("vertex {k} has a NaN or infinite coordinate"));
-    }
     dedup_cyclic(vertices, tol.weld);
     if vertices.len() < 3 {
         return Err(format!(
@@ -140,7 +173,7 @@ pub(super) fn light(
 ) -> Result<LightGeometry, SceneError> {
     let err = |problem: String| SceneError::light(origin, problem);
     if light.vertices.is_empty() {
-        return Err(err("the scene has no light; give one (JSON \"light\", an OBJ material with Ke, or --light)".into()));
+        return Err(no_light(origin));
     }
     if !(light.radiance.is_finite() && light.radiance > 0.0) {
         return Err(err(format!(
