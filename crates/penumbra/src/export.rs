@@ -164,6 +164,10 @@ fn triangulate(f: &MeshFace) -> Vec<[DVec2; 3]> {
 /// Colours are linear `reflectance * E / pi` scaled so that the 98th percentile
 /// is 0.85; the material is unlit (`KHR_materials_unlit`).
 ///
+/// Positions are stored in the scene's local frame (single precision keeps
+/// them accurate there) and the node carries [`Scene::origin`] as its
+/// translation, so a viewer places the mesh at its world position.
+///
 /// We write the small GLB container ourselves (header, JSON chunk, binary
 /// chunk) with `serde_json`: no writer crate adds anything for one mesh.
 pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
@@ -228,12 +232,16 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
             &[],
         );
     }
+    let mut node = json!({"mesh": 0, "name": "discontinuity mesh"});
+    if scene.origin() != glam::DVec3::ZERO {
+        node["translation"] = json!(scene.origin().to_array());
+    }
     let doc = json!({
         "asset": {"version": "2.0", "generator": "penumbra"},
         "extensionsUsed": ["KHR_materials_unlit"],
         "scene": 0,
         "scenes": [{"nodes": [0], "name": scene.name()}],
-        "nodes": [{"mesh": 0, "name": "discontinuity mesh"}],
+        "nodes": [node],
         "materials": [{"name": "irradiance", "doubleSided": true,
                        "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 1.0},
                        "extensions": {"KHR_materials_unlit": {}}}],
@@ -282,13 +290,14 @@ fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
     out
 }
 
-fn world(m: &ReceiverMesh, p: DVec2) -> [f64; 3] {
-    m.receiver.frame.to_world(p).to_array()
+/// World position of a point of a receiver's frame.
+fn world(scene: &Scene, m: &ReceiverMesh, p: DVec2) -> [f64; 3] {
+    scene.to_world(m.receiver.frame.to_world(p)).to_array()
 }
 
 /// The whole mesh as JSON: per receiver its vertices, edges (events,
 /// discontinuity order, polyline, faces on each side) and faces (boundary,
-/// class, backprojection type and labels).
+/// class, backprojection type and labels). Positions are world coordinates.
 pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
     let receivers: Vec<serde_json::Value> = mesh
         .receivers
@@ -302,7 +311,7 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
                         "nodes": e.nodes,
                         "events": e.events,
                         "order": e.order.map(|o| format!("D{o}")),
-                        "polyline": [world(m, m.nodes[e.nodes[0] as usize]), world(m, m.nodes[e.nodes[1] as usize])],
+                        "polyline": [world(scene, m, m.nodes[e.nodes[0] as usize]), world(scene, m, m.nodes[e.nodes[1] as usize])],
                         "faces": e.faces,
                     })
                 })
@@ -312,8 +321,8 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
                 .iter()
                 .map(|f| {
                     json!({
-                        "outer": f.outer.iter().map(|&p| world(m, p)).collect::<Vec<_>>(),
-                        "holes": f.holes.iter().map(|h| h.iter().map(|&p| world(m, p)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                        "outer": f.outer.iter().map(|&p| world(scene, m, p)).collect::<Vec<_>>(),
+                        "holes": f.holes.iter().map(|h| h.iter().map(|&p| world(scene, m, p)).collect::<Vec<_>>()).collect::<Vec<_>>(),
                         "area": f.area,
                         "class": f.class,
                         "backprojection_type": f.backprojection_type,
@@ -325,7 +334,7 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
                 "polygon": m.receiver.polygon,
                 "name": scene.polygons()[m.receiver.polygon as usize].name,
                 "normal": m.receiver.plane.normal.to_array(),
-                "vertices": m.nodes.iter().map(|&p| world(m, p)).collect::<Vec<_>>(),
+                "vertices": m.nodes.iter().map(|&p| world(scene, m, p)).collect::<Vec<_>>(),
                 "singular_vertices": m.singular_vertices(),
                 "edges": edges,
                 "faces": faces,
@@ -334,7 +343,7 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
         .collect();
     json!({
         "scene": scene.name(),
-        "light": {"vertices": scene.light().vertices.iter().map(|v| v.to_array()).collect::<Vec<_>>(), "radiance": scene.light().radiance},
+        "light": {"vertices": scene.light().vertices.iter().map(|&v| scene.to_world(v).to_array()).collect::<Vec<_>>(), "radiance": scene.light().radiance},
         "receivers": receivers,
     })
 }

@@ -130,14 +130,16 @@ fn crossing(a: DVec2, b: DVec2, p: DVec2, q: DVec2) -> Option<f64> {
     ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some(t)
 }
 
-/// The receiver polygon holding both ends of a segment, or an error naming the end.
+/// The receiver polygon holding both ends of a segment (local coordinates), or
+/// an error naming the end (in world coordinates).
 pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<PolygonId, String> {
-    let a = containing_polygon(scene, from)
-        .ok_or_else(|| format!("--from {from} lies on no polygon"))?;
-    let b = containing_polygon(scene, to).ok_or_else(|| format!("--to {to} lies on no polygon"))?;
+    let (wf, wt) = (scene.to_world(from), scene.to_world(to));
+    let a =
+        containing_polygon(scene, from).ok_or_else(|| format!("--from {wf} lies on no polygon"))?;
+    let b = containing_polygon(scene, to).ok_or_else(|| format!("--to {wt} lies on no polygon"))?;
     if a != b {
         return Err(format!(
-            "the segment {from} -> {to} starts on {} and ends on {}: give both ends on one receiver",
+            "the segment {wf} -> {wt} starts on {} and ends on {}: give both ends on one receiver",
             scene.polygon_label(a as usize),
             scene.polygon_label(b as usize)
         ));
@@ -154,9 +156,9 @@ pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<Polygon
         });
     if let Some(p) = off {
         return Err(format!(
-            "the segment {from} -> {to} leaves {} (at {}): keep it on one receiver",
+            "the segment {wf} -> {wt} leaves {} (at {}): keep it on one receiver",
             scene.polygon_label(a as usize),
-            g.frame.to_world(p)
+            scene.to_world(g.frame.to_world(p))
         ));
     }
     Ok(a)

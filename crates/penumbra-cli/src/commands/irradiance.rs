@@ -41,7 +41,9 @@ struct Evaluation {
     query: Option<Query>,
 }
 
+/// The query at a user's point (world coordinates) in the scene's local frame.
 fn query_for(scene: &Scene, point: DVec3, normal: Option<DVec3>) -> Result<Query> {
+    let point = scene.to_local(point);
     Ok(match normal {
         Some(n) => {
             let receiver = penumbra::backprojection::containing_polygon(scene, point);
@@ -183,7 +185,7 @@ fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
     let q = eval.query.expect("evaluated at a query");
     let mut v = serde_json::json!({
         "scene": scene.name(),
-        "point": q.point.to_array(),
+        "point": scene.to_world(q.point).to_array(),
         "normal": q.normal.to_array(),
         "receiver": q.receiver,
         "irradiance": eval.irradiance,
@@ -195,9 +197,21 @@ fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
         v["class"] = serde_json::to_value(inst.class).unwrap_or_default();
         v["backprojection_type"] =
             serde_json::to_value(inst.backprojection_type(scene)).unwrap_or_default();
-        v["backprojection"] = serde_json::to_value(&inst.loops).unwrap_or_default();
+        v["backprojection"] =
+            serde_json::to_value(world_loops(scene, &inst.loops)).unwrap_or_default();
     }
     v
+}
+
+/// The loops of an instance with their positions in world coordinates.
+fn world_loops(scene: &Scene, loops: &[Loop]) -> Vec<Loop> {
+    loops
+        .iter()
+        .map(|l| Loop {
+            labels: l.labels.clone(),
+            positions: l.positions.iter().map(|&p| scene.to_world(p)).collect(),
+        })
+        .collect()
 }
 
 fn fmt3(v: DVec3) -> String {
@@ -208,7 +222,7 @@ fn text_report(scene: &Scene, eval: &Evaluation) -> String {
     let mut lines = Vec::new();
     let q = eval.query.expect("evaluated at a query");
     lines.push(format!("scene       {}", scene.name()));
-    lines.push(format!("point       {}", fmt3(q.point)));
+    lines.push(format!("point       {}", fmt3(scene.to_world(q.point))));
     lines.push(format!("normal      {}", fmt3(q.normal)));
     if let Some(r) = q.receiver {
         lines.push(format!("receiver    {}", scene.polygon_label(r as usize)));
@@ -246,7 +260,7 @@ fn text_report(scene: &Scene, eval: &Evaluation) -> String {
             kind.unwrap_or_default()
         ));
         lines.push(format!("backprojection: {} loop(s)", inst.loops.len()));
-        for (k, l) in inst.loops.iter().enumerate() {
+        for (k, l) in world_loops(scene, &inst.loops).iter().enumerate() {
             lines.push(format!("  loop {k}:"));
             for (label, p) in l.labels.iter().zip(&l.positions) {
                 lines.push(format!("    {:<16} {}", label.to_string(), fmt3(*p)));

@@ -44,7 +44,9 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
     }
     let mut profiles = Vec::new();
     for (f, t) in args.from.iter().zip(&args.to) {
+        // World coordinates on the command line, local in the scene.
         let (a, b) = (parse_vec3("--from", f)?, parse_vec3("--to", t)?);
+        let (a, b) = (scene.to_local(a), scene.to_local(b));
         if a == b {
             bail!("--from {f} and --to {t} are the same point");
         }

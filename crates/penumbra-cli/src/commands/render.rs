@@ -72,7 +72,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let scene = scene_arg::load(&args.scene)?;
     let view = match (&args.camera, &args.view) {
-        (Some(path), _) => camera_view(path)?,
+        (Some(path), _) => {
+            // The camera file is in world coordinates; the scene is local.
+            let mut view = camera_view(path)?;
+            view.eye = scene.to_local(view.eye);
+            view.target = scene.to_local(view.target);
+            view
+        }
         (None, Some(name)) => scene.view(name)?.clone(),
         (None, None) => scene.views()[0].clone(),
     };

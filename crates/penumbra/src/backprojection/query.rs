@@ -20,7 +20,7 @@ pub struct Query {
 /// Why a query could not be formed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum QueryError {
-    /// No polygon contains the point and no normal was given.
+    /// No polygon contains the point and no normal was given (coordinates: world).
     #[error("point ({x}, {y}, {z}) lies on no polygon of scene '{scene}'{hint}; give its normal with --normal nx,ny,nz")]
     NotOnSurface {
         /// x
@@ -64,7 +64,9 @@ impl Query {
     }
 
     /// A query at a point on a scene polygon, with that polygon's normal turned
-    /// towards the light's side (receivers are two-sided).
+    /// towards the light's side (receivers are two-sided). The point is in the
+    /// scene's local frame (`crate::scene` module documentation); the error
+    /// names it in world coordinates.
     pub fn on_scene(scene: &Scene, point: DVec3) -> Result<Query, QueryError> {
         if !point.is_finite() {
             return Err(QueryError::Invalid(format!(
@@ -82,10 +84,11 @@ impl Query {
                         )
                     })
                     .unwrap_or_default();
+                let world = scene.to_world(point);
                 Err(QueryError::NotOnSurface {
-                    x: point.x,
-                    y: point.y,
-                    z: point.z,
+                    x: world.x,
+                    y: world.y,
+                    z: world.z,
                     scene: scene.name().into(),
                     hint,
                 })

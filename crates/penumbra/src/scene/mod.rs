@@ -25,6 +25,64 @@
 //! assert_eq!(scene.polygons().len(), 1);
 //! assert_eq!(scene.topology().edge_count(), 4);
 //! ```
+//!
+//! # World and local coordinates
+//!
+//! Results must not depend on where a scene sits, but a 6 m scene a million
+//! metres from the origin leaves only about 10 significant bits of each
+//! coordinate for the geometry. So [`Scene::build`] moves every scene into a
+//! *local frame*: it chooses an [`origin`](Scene::origin) (below) and stores
+//! every polygon vertex, light vertex and view (eye, target) as `world - origin`.
+//!
+//! * **Input is world.** A [`SceneDescription`] (what the JSON, OBJ and built-in
+//!   loaders and the `--light` override produce) is in world coordinates.
+//! * **Everything in the library is local.** Every [`Scene`] accessor
+//!   ([`polygons`](Scene::polygons), [`geometry`](Scene::geometry),
+//!   [`light`](Scene::light), [`views`](Scene::views), [`topology`](Scene::topology),
+//!   [`bvh`](Scene::bvh)) and every point taken or returned by the rest of the
+//!   library (`backprojection::Query::on_scene`, `Query::new`,
+//!   `containing_polygon`, `irradiance`, `montecarlo`, `render::Camera`, `plot`,
+//!   the mesh, [`SurfaceSampler`]) is local. Directions and normals are the same
+//!   in both frames.
+//! * **The boundary converts.** Whoever takes a point from a user converts it
+//!   with [`Scene::to_local`] (the CLI does so for `irradiance --at` and
+//!   `--points`, `plot-line --from/--to` and `render --camera`), and whoever
+//!   writes a position out converts it with [`Scene::to_world`] (the glTF file
+//!   carries the origin as its node's translation; `mesh.json` and printed
+//!   points are world). Error messages that print a point print it in world
+//!   coordinates.
+//!
+//! **The origin.** With `D` the diameter (bounding-box diagonal) and `g` the
+//! smallest power of two at or above `2 D`, each coordinate of the origin is `0`
+//! if the bounding box's centre `c` has `|c| <= g` on that axis, and otherwise
+//! `c` rounded to the nearest multiple of `g`. A scene near the world origin
+//! (every built-in scene) therefore gets origin exactly 0 and is stored
+//! bitwise as given. For a scene far away, every vertex `v` then lies within a
+//! factor 2 of the origin `o` on each axis, so `v - o` is exact (Sterbenz's lemma):
+//! the local scene is exactly the world scene translated, and local
+//! coordinates are at most about `1.25 g < 5 D` in size.
+//!
+//! ```
+//! use penumbra::scene::{Scene, SceneDescription, Polygon, Light};
+//! use glam::DVec3;
+//! let far = DVec3::new(1e8, 0.0, -3e7);
+//! let desc = SceneDescription {
+//!     name: "far quad".into(),
+//!     polygons: vec![Polygon::new(vec![
+//!         far + DVec3::new(-1.0, -1.0, 0.0), far + DVec3::new(1.0, -1.0, 0.0),
+//!         far + DVec3::new(1.0, 1.0, 0.0), far + DVec3::new(-1.0, 1.0, 0.0),
+//!     ])],
+//!     light: Light::new(vec![
+//!         far + DVec3::new(-0.5, -0.5, 1.0), far + DVec3::new(-0.5, 0.5, 1.0),
+//!         far + DVec3::new(0.5, 0.5, 1.0), far + DVec3::new(0.5, -0.5, 1.0),
+//!     ], 1.0),
+//!     views: vec![],
+//! };
+//! let scene = Scene::build(desc, "example").unwrap();
+//! assert_eq!(scene.origin(), DVec3::new(1e8, 0.0, -3e7));
+//! assert_eq!(scene.polygons()[0].vertices[0], DVec3::new(-1.0, -1.0, 0.0));
+//! assert_eq!(scene.to_world(DVec3::new(-1.0, -1.0, 0.0)), far + DVec3::new(-1.0, -1.0, 0.0));
+//! ```
 
 pub mod builtin;
 mod error;
@@ -182,18 +240,37 @@ pub struct Scene {
     bvh: Bvh,
     tolerance: Tolerance,
     views: Vec<View>,
+    origin: DVec3,
 }
 
 impl Scene {
-    /// Validate a description and build the scene. `origin` (a file name or a
-    /// built-in scene name) prefixes every error message.
+    /// Validate a description (world coordinates) and build the scene in its
+    /// local frame (module documentation). `origin` (a file name or a built-in
+    /// scene name) prefixes every error message.
     pub fn build(desc: SceneDescription, origin: &str) -> Result<Scene, SceneError> {
         validate::coordinates(&desc, origin)?;
         let Some((lo, hi)) = validate::bounds(&desc) else {
             return Err(validate::no_light(origin));
         };
-        let tolerance = Tolerance::for_diameter((hi - lo).length())
+        let diameter = (hi - lo).length();
+        let tolerance = Tolerance::for_diameter(diameter)
             .map_err(|e| SceneError::invalid(origin, e.to_string()))?;
+        let frame_origin = local_origin(lo, hi, diameter);
+        let mut desc = desc;
+        if frame_origin != DVec3::ZERO {
+            let vertices = desc
+                .polygons
+                .iter_mut()
+                .flat_map(|p| p.vertices.iter_mut())
+                .chain(desc.light.vertices.iter_mut());
+            for v in vertices {
+                *v -= frame_origin;
+            }
+            for view in &mut desc.views {
+                view.eye -= frame_origin;
+                view.target -= frame_origin;
+            }
+        }
         let light = validate::light(&desc.light, &tolerance, origin)?;
         let mut polygons = desc.polygons;
         for (index, polygon) in polygons.iter_mut().enumerate() {
@@ -218,14 +295,34 @@ impl Scene {
             bvh,
             tolerance,
             views,
+            origin: frame_origin,
         })
+    }
+
+    /// The world position of the local frame's origin (module documentation,
+    /// "World and local coordinates"): exactly 0 for a scene near the world origin.
+    pub fn origin(&self) -> DVec3 {
+        self.origin
+    }
+    /// A world point in this scene's local frame (`world - origin`).
+    pub fn to_local(&self, world: DVec3) -> DVec3 {
+        world - self.origin
+    }
+    /// A local point in world coordinates (`local + origin`; bitwise the point
+    /// itself, signed zeros included, when the origin is 0).
+    pub fn to_world(&self, local: DVec3) -> DVec3 {
+        if self.origin == DVec3::ZERO {
+            local
+        } else {
+            local + self.origin
+        }
     }
 
     /// Scene name.
     pub fn name(&self) -> &str {
         &self.name
     }
-    /// The polygons (vertices welded: shared vertices are bitwise equal).
+    /// The polygons, in local coordinates (vertices welded: shared vertices are bitwise equal).
     pub fn polygons(&self) -> &[Polygon] {
         &self.polygons
     }
@@ -237,7 +334,7 @@ impl Scene {
     pub fn geometries(&self) -> &[PolygonGeometry] {
         &self.geometry
     }
-    /// The light.
+    /// The light, in local coordinates.
     pub fn light(&self) -> &LightGeometry {
         &self.light
     }
@@ -253,7 +350,7 @@ impl Scene {
     pub fn tolerance(&self) -> &Tolerance {
         &self.tolerance
     }
-    /// Camera views (at least one).
+    /// Camera views (at least one), eye and target in local coordinates.
     pub fn views(&self) -> &[View] {
         &self.views
     }
@@ -279,6 +376,27 @@ impl Scene {
             None => format!("polygon {i}"),
         }
     }
+}
+
+/// The origin of the local frame of a scene with bounding box `lo..hi` and
+/// diameter `d` (module documentation, "World and local coordinates").
+fn local_origin(lo: DVec3, hi: DVec3, d: f64) -> DVec3 {
+    // The smallest power of two at or above 2 d (d is a normal number).
+    let mut g = (2.0 * d).log2().ceil().exp2();
+    while g < 2.0 * d {
+        g *= 2.0;
+    }
+    while g * 0.5 >= 2.0 * d {
+        g *= 0.5;
+    }
+    let centre = lo * 0.5 + hi * 0.5;
+    DVec3::from_array(centre.to_array().map(|c| {
+        if c.abs() <= g {
+            0.0
+        } else {
+            (c / g).round_ties_even() * g
+        }
+    }))
 }
 
 fn polygon_geometry(polygon: &Polygon) -> PolygonGeometry {
