@@ -109,7 +109,7 @@ fn unreadable_and_malformed_files() {
         &[
             &obj,
             "line 2",
-            "'-1e308' exceeds the limit |coordinate| <= 1e40",
+            "'-1e308' exceeds the limit |coordinate| <= 1e30",
         ],
     );
     let unknown = write("unknown-ext", "scene.txt", "hello");
@@ -145,7 +145,7 @@ fn invalid_polygons_are_named() {
         ),
         (
             r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1e308]], "name": "thin"}"#,
-            "vertex 2 has z = 1e308, beyond the limit |coordinate| <= 1e40",
+            "vertex 2 has z = 1e308, beyond the limit |coordinate| <= 1e30",
         ),
     ];
     for (k, (polygon, problem)) in cases.iter().enumerate() {

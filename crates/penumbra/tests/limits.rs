@@ -48,7 +48,7 @@ fn huge_polygon_vertex_is_named() {
         "{msg}"
     );
     assert!(
-        msg.contains("vertex 2 has y = 1e308, beyond the limit |coordinate| <= 1e40"),
+        msg.contains("vertex 2 has y = 1e308, beyond the limit |coordinate| <= 1e30"),
         "{msg}"
     );
 }
@@ -60,16 +60,16 @@ fn huge_light_vertex_is_named() {
     let err = build(vec![quad(-5.0, 5.0, -5.0, 5.0, 0.0)], l).unwrap_err();
     let msg = err.to_string();
     assert!(msg.starts_with("limits.json: light: vertex 3"), "{msg}");
-    assert!(msg.contains("has x = -2e40, beyond the limit"), "{msg}");
+    assert!(msg.contains("has x = -2e30, beyond the limit"), "{msg}");
 }
 
 #[test]
 fn coordinates_at_the_limit_are_accepted() {
-    // The largest scene allowed: a floor of half-width 1e40 under a light.
-    let s = 1e40;
-    let scene = build(vec![quad(-s, s, -s, s, 0.0)], light(0.5e40)).unwrap();
+    // The largest scene allowed: a floor of half-width 1e30 under a light.
+    let s = 1e30;
+    let scene = build(vec![quad(-s, s, -s, s, 0.0)], light(0.5e30)).unwrap();
     let tol = scene.tolerance();
-    assert!(tol.diameter.is_finite() && tol.diameter > 2e40);
+    assert!(tol.diameter.is_finite() && tol.diameter > 2e30);
     assert_eq!(tol.weld, 1e-9 * tol.diameter);
     // The mesh and its verification run without overflow.
     let m = penumbra::mesh::mesh_scene(&scene);
@@ -80,7 +80,7 @@ fn coordinates_at_the_limit_are_accepted() {
 
 #[test]
 fn tiny_scene_is_rejected_not_given_tolerance_one() {
-    let s = 1e-42;
+    let s = 1e-32;
     let err = build(
         vec![quad(-5.0 * s, 5.0 * s, -5.0 * s, 5.0 * s, 0.0)],
         light(s),
@@ -92,24 +92,66 @@ fn tiny_scene_is_rejected_not_given_tolerance_one() {
         "{msg}"
     );
     assert!(
-        msg.contains("outside the supported range [1e-40, 1e41]"),
+        msg.contains("outside the supported range [1e-30, 1e31]"),
         "{msg}"
     );
     // Just above the limit the scene builds with tolerances scaled to it.
-    let s = 1e-39;
+    let s = 1e-29;
     let scene = build(
         vec![quad(-5.0 * s, 5.0 * s, -5.0 * s, 5.0 * s, 0.0)],
         light(s),
     )
     .unwrap();
     assert!(scene.tolerance().diameter > MIN_DIAMETER);
-    assert!(scene.tolerance().weld < 1e-45);
+    assert!(scene.tolerance().weld < 1e-36);
 }
 
 #[test]
 fn tolerance_refuses_unusable_diameters() {
-    for d in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-41, 1e42] {
+    for d in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-31, 1e32] {
         assert!(Tolerance::for_diameter(d).is_err(), "diameter {d}");
     }
     assert_eq!(Tolerance::for_diameter(6.0).unwrap().planarity, 6e-6);
+}
+
+/// A random scene (occluders in general position: EV and EEE events) scaled by `s`.
+fn scaled_random(seed: u64, s: f64) -> Scene {
+    let base = common::random_scene(seed);
+    let polygons = base
+        .polygons()
+        .iter()
+        .map(|p| Polygon {
+            vertices: p.vertices.iter().map(|&v| v * s).collect(),
+            ..p.clone()
+        })
+        .collect();
+    let l = base.light();
+    build(
+        polygons,
+        Light::new(l.vertices.iter().map(|&v| v * s).collect(), l.radiance),
+    )
+    .unwrap()
+}
+
+#[test]
+fn meshes_verify_at_both_ends_of_the_range() {
+    for s in [1e29, 1e-29] {
+        let scene = scaled_random(3, s);
+        let m = penumbra::mesh::mesh_scene(&scene);
+        assert!(m.failures.is_empty(), "scale {s}: {:?}", m.failures);
+        let eee = m
+            .receivers
+            .iter()
+            .flat_map(|r| &r.edges)
+            .flat_map(|e| &e.events)
+            .filter(|e| e.kind() == "EEE")
+            .count();
+        assert!(eee > 0, "scale {s}: no EEE events");
+        let v = penumbra::mesh::verify(&scene, &m, 4000, 2).unwrap();
+        assert!(v.passed, "scale {s}: {v:?}");
+        eprintln!(
+            "scale {s:e}: {} faces, {eee} EEE edge events, purity {}",
+            v.faces, v.purity
+        );
+    }
 }

@@ -5,21 +5,21 @@ use thiserror::Error;
 ///
 /// Together with [`MIN_DIAMETER`] and [`MAX_DIAMETER`] this is the numeric
 /// range of the geometry. Every stage works in the scene's local frame
-/// (`crate::scene::Scene::origin`), where coordinates are at most about `3 D`;
-/// the largest products formed there are sixth powers of lengths (squared
-/// norms of cross products of cross products, the discriminants of EEE
-/// conics). With `D <= MAX_DIAMETER = 1e41`, `(3 D)^6 < 1e250` stays finite, and
-/// every difference and cube of world coordinates within this limit is finite.
-pub const MAX_COORDINATE: f64 = 1e40;
+/// (`crate::scene::Scene::origin`), where coordinates are below `5 D`; the
+/// largest products formed there are eighth powers of lengths (the squared
+/// norm of a cross product of two cross products, as for the transversal of
+/// two lines in EEE events). With `D <= MAX_DIAMETER = 1e31`, `(5 D)^8 < 4e252`
+/// stays finite, and so does every product of world coordinates within this limit.
+pub const MAX_COORDINATE: f64 = 1e30;
 
 /// Largest allowed scene diameter; a scene within [`MAX_COORDINATE`] has a
-/// diameter of at most `2 sqrt(3) 1e40`, below this.
-pub const MAX_DIAMETER: f64 = 1e41;
+/// diameter of at most `2 sqrt(3) 1e30`, below this.
+pub const MAX_DIAMETER: f64 = 1e31;
 
 /// Smallest allowed scene diameter: the smallest tolerance, `1e-10 D`, squared,
-/// and the sixth power of `D` stay normal numbers (`1e-100`, `1e-240`), so no
+/// and the eighth power of `D` stay normal numbers (`1e-80`, `1e-240`), so no
 /// tolerance or product of lengths underflows.
-pub const MIN_DIAMETER: f64 = 1e-40;
+pub const MIN_DIAMETER: f64 = 1e-30;
 
 /// A scene diameter outside [`MIN_DIAMETER`, `MAX_DIAMETER`] (or not a number).
 #[derive(Clone, Copy, Debug, Error, PartialEq)]
