@@ -159,7 +159,8 @@ impl Light {
     }
 }
 
-/// A named pinhole camera for images of a scene.
+/// A named pinhole camera for images of a scene (world coordinates in a
+/// [`SceneDescription`], local in a built [`Scene`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct View {
     /// Name used on the command line (`--view NAME`).

@@ -27,7 +27,8 @@ struct Triangle {
     c: DVec2,
 }
 
-/// Draws points uniformly by area over all polygons of a scene.
+/// Draws points uniformly by area over all polygons of a scene (points in the
+/// scene's local frame, like every scene geometry).
 ///
 /// ```
 /// use rand::SeedableRng;
