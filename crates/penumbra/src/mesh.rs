@@ -803,9 +803,15 @@ pub struct FailureEntry {
 }
 
 /// Check purity, spurious edges, coverage and exactness with `samples` random
-/// points (area-uniform over all receivers).
-pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Verification {
-    let sampler = crate::scene::SurfaceSampler::new(scene);
+/// points (area-uniform over all receivers). Fails only if the scene's surfaces
+/// cannot be sampled ([`crate::scene::SurfaceSampler::new`]).
+pub fn verify(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    samples: usize,
+    seed: u64,
+) -> Result<Verification, crate::scene::SceneError> {
+    let sampler = crate::scene::SurfaceSampler::new(scene)?;
     let tol = scene.tolerance().point_on_polygon;
     let chunks = 64usize;
     let results: Vec<(usize, usize, usize, f64)> = (0..chunks)
@@ -886,7 +892,7 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
             message: f.message.clone(),
         })
         .collect();
-    Verification {
+    Ok(Verification {
         purity,
         samples: n + excluded,
         excluded_near_edges: excluded,
@@ -897,5 +903,5 @@ pub fn verify(scene: &Scene, mesh: &SceneMesh, samples: usize, seed: u64) -> Ver
         faces,
         meshing_failures,
         passed,
-    }
+    })
 }

@@ -94,7 +94,7 @@ fn a_duplicated_occluder_meshes_like_a_single_one() {
             assert!((area(&m, c) - area(&reference, c)).abs() < 1e-9);
         }
         assert_mesh_matches_exact(&s, &m);
-        let v = mesh::verify(&s, &mesh::mesh_scene(&s), 3000, 7);
+        let v = mesh::verify(&s, &mesh::mesh_scene(&s), 3000, 7).unwrap();
         assert!(v.passed, "{v:?}");
     }
 }
@@ -113,7 +113,7 @@ fn a_flat_seam_between_coplanar_halves_casts_no_event() {
     let s = scene(halves, light(1.0, 2.0));
     let m = mesh::mesh_receiver(&s, 0);
     assert_mesh_matches_exact(&s, &m);
-    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 3000, 7);
+    let v = mesh::verify(&s, &mesh::mesh_scene(&s), 3000, 7).unwrap();
     assert!(v.passed, "{v:?}");
 }
 
@@ -163,7 +163,7 @@ fn receivers_within_rounding_of_the_light_plane_get_one_rule() {
                 "case {case}"
             );
         }
-        let v = mesh::verify(&s, &m, 2000, case);
+        let v = mesh::verify(&s, &m, 2000, case).unwrap();
         assert!(v.passed, "case {case}: {v:?}");
     }
 }

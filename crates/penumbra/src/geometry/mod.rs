@@ -11,7 +11,7 @@ pub mod predicates;
 pub mod tolerance;
 
 pub use plane::{Frame, Plane};
-pub use tolerance::Tolerance;
+pub use tolerance::{DiameterError, Tolerance, MAX_COORDINATE, MAX_DIAMETER, MIN_DIAMETER};
 
 /// Newell's normal of a (possibly non-convex) 3D polygon: twice its vector area.
 ///
