@@ -167,3 +167,36 @@ fn receivers_within_rounding_of_the_light_plane_get_one_rule() {
         assert!(v.passed, "case {case}: {v:?}");
     }
 }
+
+#[test]
+fn a_contact_vertex_off_the_receivers_plane_within_tolerance_closes_its_faces() {
+    // A box side with one vertex moved 1e-6 off its plane (within the
+    // planarity tolerance): the neighbouring side's top edge touches it at a
+    // vertex left about 1e-7 off the receiver's plane, and its traces once
+    // stopped that short of the receiver's corner, joining the umbra under the
+    // edge to the lit face through the gap (purity 0.998).
+    let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+    let s = scene(
+        vec![
+            quad(-5.0, 5.0, -5.0, 5.0, 0.0),
+            quad(-0.4, 0.4, -0.4, 0.4, 1.0),
+            Polygon::new(vec![
+                p(1.0, 1.0, 0.0),
+                p(1.5, 1.0, 0.0),
+                p(1.5, 1.0, 0.5),
+                p(1.0, 1.0, 0.5),
+            ]),
+            Polygon::new(vec![
+                p(1.5, 1.0, 0.0),
+                p(1.5, 1.5, 0.0),
+                p(1.5000010343833743, 1.4999991051821613, 0.499998816545724),
+                p(1.5, 1.0, 0.5),
+            ]),
+        ],
+        light(1.0, 2.0),
+    );
+    let m = mesh::mesh_scene(&s);
+    assert!(m.failures.is_empty(), "{:?}", m.failures);
+    let v = mesh::verify(&s, &m, 20_000, 3).unwrap();
+    assert!(v.passed && v.purity == 1.0, "{v:?}");
+}

@@ -494,7 +494,21 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     let Some(source) = &r.source else {
         return (traces, counts);
     };
+    // Height above the receiver's plane, of light points (`d`) and of scene
+    // points (`h`): a scene point within the planarity tolerance lies in it,
+    // so that an edge touching the receiver at a vertex (which a polygon
+    // planar only within the tolerance leaves slightly off its plane) has
+    // traces ending exactly there, on the receiver's boundary, instead of a
+    // gap short of it that would join two faces into one.
     let d = |x: DVec3| r.plane.signed_distance(x);
+    let h = |x: DVec3| {
+        let height = d(x);
+        if height.abs() <= tol.planarity {
+            0.0
+        } else {
+            height
+        }
+    };
     let polys = shaft_polygons(scene, r, source);
     let mut edges: Vec<EdgeId> = polys
         .iter()
@@ -552,7 +566,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             continue;
         }
         // The part of the edge above the receiver and in front of the light.
-        let Some((a, b)) = clip_segment(a, b, d)
+        let Some((a, b)) = clip_segment(a, b, h)
             .and_then(|(a, b)| clip_segment(a, b, |x| light_plane.signed_distance(x)))
         else {
             counts.of("EV(source vertex, edge)").enumerated += src.len();
@@ -567,7 +581,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 continue;
             }
             // Keep the part of the edge strictly between the source point and the receiver.
-            let below = |x: DVec3| dw * (1.0 - STRICT_MARGIN) - d(x);
+            let below = |x: DVec3| dw * (1.0 - STRICT_MARGIN) - h(x);
             let Some((pa, pb)) =
                 clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
             else {
@@ -576,8 +590,8 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             };
             counts.of(family).traced += 1;
             let (qa, qb) = (
-                project_from(w, dw, pa, d(pa)),
-                project_from(w, dw, pb, d(pb)),
+                project_from(w, dw, pa, h(pa)),
+                project_from(w, dw, pb, h(pb)),
             );
             traces.push(Trace {
                 event: feature.with_edge(e),
@@ -630,7 +644,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     let ns = source.vertices.len();
     for &v in &vertices {
         let x = topo.vertex(v);
-        let dx = d(x);
+        let dx = h(x);
         let relevant = dx >= -tol.planarity
             && light_plane.signed_distance(x) >= 0.0
             && topo
@@ -674,7 +688,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         for (k, &(w0, w1)) in pieces.iter().enumerate() {
             for &v in &vertices {
                 let x = topo.vertex(v);
-                let dx = d(x);
+                let dx = h(x);
                 let c = counts.of("EV(trace, vertex)");
                 c.enumerated += 1;
                 let piece = clip_segment(w0, w1, |w| {
