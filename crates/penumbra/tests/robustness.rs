@@ -200,3 +200,20 @@ fn a_contact_vertex_off_the_receivers_plane_within_tolerance_closes_its_faces() 
     let v = mesh::verify(&s, &m, 20_000, 3).unwrap();
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }
+
+#[test]
+fn a_nearly_degenerate_eee_curve_is_traced_coarser_instead_of_exploding() {
+    // Two thin touching slabs over a tilted floor: two EEE events with nearly
+    // parallel generator edges have trace points noisier than the curve
+    // tolerance, and were split to the depth limit everywhere (31,000 and
+    // 34,000 pieces; meshing ran for minutes and grew to gigabytes).
+    let text = include_str!("regressions/touching-slabs-slow.json");
+    let desc = penumbra::scene::json::parse(text, "touching-slabs-slow.json").unwrap();
+    let s = Scene::build(desc, "touching-slabs-slow.json").unwrap();
+    let m = mesh::mesh_scene(&s);
+    assert!(m.failures.is_empty(), "{:?}", m.failures);
+    let edges: usize = m.receivers.iter().map(|r| r.edges.len()).sum();
+    assert!(edges < 5_000, "{edges} mesh edges");
+    let v = mesh::verify(&s, &m, 20_000, 5).unwrap();
+    assert!(v.passed, "{v:?}");
+}

@@ -14,7 +14,9 @@ use glam::{DVec2, DVec3};
 use super::{Event, Receiver, Trace};
 use crate::geometry::polygon2d::winding_number;
 use crate::geometry::predicates::collinear;
-use crate::geometry::tolerance::{DEGENERATE_SOLVE_SINE2, TRACE_BOX_PAD};
+use crate::geometry::tolerance::{
+    CURVE_COARSENING, DEGENERATE_SOLVE_SINE2, MAX_TRACE_PIECES, TRACE_BOX_PAD,
+};
 use crate::scene::Scene;
 
 /// Largest distance between an EEE trace and its polyline, relative to the receiver's diameter.
@@ -149,6 +151,12 @@ pub enum TraceError {
     /// A trace point came out NaN or infinite (a degenerate solve).
     #[error("a point of its trace is not finite ({0})")]
     NonFinite(String),
+    /// The curve's points are noisier than the curve tolerance even when
+    /// coarsened: it would take more than this many pieces.
+    #[error(
+        "its curve does not settle within the tolerance (over {0} pieces): a nearly degenerate EEE event"
+    )]
+    Unsettled(usize),
 }
 
 /// The traces on receiver `r` of an EV (vertex, edge) or EEE event, as segments.
@@ -156,17 +164,26 @@ pub enum TraceError {
 /// Fails, instead of returning unusable geometry, when a trace point is not
 /// finite.
 pub fn trace(scene: &Scene, r: &Receiver, event: &Event) -> Result<Vec<Trace>, TraceError> {
-    let traces = trace_pieces_of(scene, r, event);
-    match traces
-        .iter()
-        .find(|t| !(t.a.is_finite() && t.b.is_finite()))
-    {
-        Some(t) => Err(TraceError::NonFinite(format!("{} to {}", t.a, t.b))),
-        None => Ok(traces),
+    // A curve whose points are noisier than the tolerance (a nearly degenerate
+    // EEE event: generator edges nearly parallel or coplanar) would be split
+    // to the depth limit everywhere; it is traced again with a coarser
+    // tolerance, and fails if even the coarsest does not settle.
+    for coarsening in CURVE_COARSENING {
+        let traces = trace_pieces_of(scene, r, event, coarsening);
+        if let Some(t) = traces
+            .iter()
+            .find(|t| !(t.a.is_finite() && t.b.is_finite()))
+        {
+            return Err(TraceError::NonFinite(format!("{} to {}", t.a, t.b)));
+        }
+        if traces.len() <= MAX_TRACE_PIECES {
+            return Ok(traces);
+        }
     }
+    Err(TraceError::Unsettled(MAX_TRACE_PIECES))
 }
 
-fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
+fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event, coarsening: f64) -> Vec<Trace> {
     let Some(source) = &r.source else {
         return Vec::new();
     };
@@ -191,7 +208,7 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
         hi: hi + pad,
         segment: None,
     };
-    let tol = CURVE_TOLERANCE * (hi - lo).length();
+    let tol = CURVE_TOLERANCE * coarsening * (hi - lo).length();
     match *event {
         Event::SourceEdgeEdgeEdge { source_edge, .. } => {
             let src = &source.vertices;

@@ -45,6 +45,12 @@ pub struct DiameterError {
 pub const ARRANGEMENT_MERGE: f64 = 1e-10;
 /// Largest distance of a curved (EEE) trace from its polyline.
 pub const CURVE: f64 = 1e-7;
+/// Curve tolerance multipliers tried in turn for a curve whose points are
+/// noisier than [`CURVE`] (a nearly degenerate EEE event).
+pub const CURVE_COARSENING: [f64; 3] = [1.0, 1e2, 1e4];
+/// More pieces than this for one event's trace means its curve did not settle
+/// (the traces of every built-in scene have at most about 650).
+pub const MAX_TRACE_PIECES: usize = 8192;
 /// Traces are computed in the receiver's bounding box grown by this (relative
 /// to its larger side), so that they reach past its boundary before clipping.
 pub const TRACE_BOX_PAD: f64 = 1e-3;
