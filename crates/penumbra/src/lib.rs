@@ -15,6 +15,7 @@
 //! * [`arrangement`]: planar arrangements of traces, robust to near-coincidences.
 //! * [`mesh`]: the complete discontinuity mesh with a backprojection per face; `verify`.
 //! * [`export`]: SVG, glTF, JSON and statistics of a mesh.
+//! * [`fuzz`]: the fuzz harness (seed scenes, mutators, checker, driver).
 //! * [`montecarlo`]: an independent stratified estimate, the oracle of the tests.
 //! * [`render`]: ray-cast images.
 //!
@@ -37,6 +38,7 @@ pub mod arrangement;
 pub mod backprojection;
 pub mod events;
 pub mod export;
+pub mod fuzz;
 pub mod geometry;
 pub mod irradiance;
 pub mod mesh;

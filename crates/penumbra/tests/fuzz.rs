@@ -1,0 +1,156 @@
+//! The fuzz harness: every seed scene passes, cases are deterministic, the
+//! checker tells clean errors from findings, a bounded run finds nothing, and
+//! every saved regression is refused cleanly or passes.
+
+use std::time::{Duration, Instant};
+
+use penumbra::fuzz::{self, check, check::FindingKind, check::Outcome, mutate, seeds};
+
+#[test]
+fn every_seed_scene_passes_the_checker() {
+    for (k, desc) in seeds::seed_scenes(3).iter().enumerate() {
+        assert!(desc.polygons.len() < 50, "seed {k} is not small");
+        let text = mutate::to_json(desc);
+        // The reader is not correctly rounded for 17-digit numbers (it may
+        // be one unit in the last place off): the file reads back within that.
+        let read = penumbra::scene::json::parse(&text, "seed.json").unwrap();
+        assert_eq!(read.polygons.len(), desc.polygons.len());
+        let pairs = read
+            .polygons
+            .iter()
+            .zip(&desc.polygons)
+            .flat_map(|(a, b)| a.vertices.iter().zip(&b.vertices));
+        for (a, b) in pairs.chain(read.light.vertices.iter().zip(&desc.light.vertices)) {
+            assert!(
+                (*a - *b).abs().max_element() <= 2.3e-16 * b.abs().max_element(),
+                "seed {k}: {a} vs {b}"
+            );
+        }
+        let outcome = check::check(&text, &check::CheckOptions::default());
+        assert_eq!(outcome, Outcome::Passed, "seed {k} ({})", desc.name);
+    }
+}
+
+#[test]
+fn cases_are_deterministic_and_varied() {
+    let a: Vec<_> = (0..40).map(fuzz::case).collect();
+    let b: Vec<_> = (0..40).map(fuzz::case).collect();
+    assert_eq!(a, b);
+    let distinct: std::collections::HashSet<&str> = a.iter().map(|c| c.text.as_str()).collect();
+    assert!(distinct.len() >= 35, "{} distinct of 40", distinct.len());
+    // Structural mutants are files a user could hand in: they parse.
+    let parsed = a
+        .iter()
+        .filter(|c| penumbra::scene::json::parse(&c.text, "c.json").is_ok())
+        .count();
+    assert!(parsed >= 25, "{parsed} of 40 parse");
+}
+
+#[test]
+fn mutators_are_deterministic_and_change_the_scene() {
+    use rand::SeedableRng;
+    let base = seeds::seed_scene(1);
+    for which in 0..mutate::STRUCTURAL.len() {
+        let run = |seed| {
+            let mut d = base.clone();
+            let mut r = rand_pcg::Pcg64::seed_from_u64(seed);
+            let what = mutate::mutate_scene(&mut d, which, &mut r);
+            (d, what)
+        };
+        let (a, what) = run(7);
+        assert_eq!(a, run(7).0, "{what}");
+        assert_ne!(a, base, "{what} changed nothing");
+    }
+    let text = mutate::to_json(&base);
+    for which in 0..mutate::TEXTUAL.len() {
+        let mut r = rand_pcg::Pcg64::seed_from_u64(3);
+        let (t, what) = mutate::mutate_text(&text, which, &mut r);
+        assert_ne!(t, text, "{what}");
+    }
+}
+
+#[test]
+fn the_checker_tells_clean_errors_from_findings() {
+    let o = check::CheckOptions::default();
+    assert!(matches!(check::check("{", &o), Outcome::CleanError(m) if !m.contains('\n')));
+    let no_light = r#"{"polygons": [{"vertices": [[0,0,0],[1,0,0],[0,1,0]]}]}"#;
+    assert!(matches!(check::check(no_light, &o), Outcome::CleanError(_)));
+    assert!(check::is_clean_message(
+        "fuzz.json: polygon 0: has 2 distinct vertices"
+    ));
+    assert!(!check::is_clean_message(""));
+    assert!(!check::is_clean_message("two\nlines"));
+}
+
+#[test]
+fn a_case_over_the_time_limit_is_left_behind() {
+    // Meshing the table scene takes well over a millisecond.
+    let text = mutate::to_json(&seeds::seed_scene(4));
+    let t = Instant::now();
+    let o = fuzz::check_with_limit(
+        &text,
+        &check::CheckOptions::default(),
+        Duration::from_millis(1),
+    );
+    assert_eq!(o, None);
+    assert!(t.elapsed() < Duration::from_secs(1));
+}
+
+/// Cases of the bounded run (seed 1): about a minute in release on two cores.
+const BOUNDED_CASES: u64 = 120;
+
+#[test]
+fn a_bounded_run_finds_nothing() {
+    let config = fuzz::Config {
+        cases: Some(BOUNDED_CASES),
+        seed: 1,
+        ..Default::default()
+    };
+    let report = fuzz::run(&config, |_| {});
+    eprintln!(
+        "{} cases in {:.1} s: {} clean errors, {} passed, findings {:?}",
+        report.cases, report.seconds, report.clean_errors, report.passed, report.by_kind
+    );
+    assert_eq!(report.cases, BOUNDED_CASES);
+    assert!(report.passed >= BOUNDED_CASES / 3, "{report:?}");
+    let findings: Vec<String> = report
+        .findings
+        .iter()
+        .map(|f| {
+            format!(
+                "{}-{}: {} ({})",
+                f.kind,
+                f.seed,
+                f.detail,
+                f.history.join("; ")
+            )
+        })
+        .collect();
+    assert!(findings.is_empty(), "{findings:#?}");
+}
+
+#[test]
+fn every_regression_is_a_clean_error_or_passes() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regressions");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let mut failed = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let o = fuzz::check_with_limit(
+            &text,
+            &check::CheckOptions::default(),
+            Duration::from_secs(60),
+        )
+        .unwrap_or(Outcome::Finding(FindingKind::Slow, "over 60 s".into()));
+        if let Outcome::Finding(kind, detail) = o {
+            failed.push(format!("{}: {kind}: {detail}", f.display()));
+        }
+    }
+    eprintln!("{} regressions, {} failing", files.len(), failed.len());
+    assert!(failed.is_empty(), "{failed:#?}");
+}
