@@ -38,6 +38,9 @@ pub enum Command {
     /// Benchmarks (medians of several runs).
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Run the fuzz harness: mutated small scenes through loading, meshing,
+    /// `verify` and mesh-against-exact irradiance; exits non-zero on findings.
+    Fuzz(FuzzArgs),
 }
 
 /// Which scene, and its light.
@@ -241,4 +244,33 @@ pub struct PlotLineArgs {
     /// View of the render.
     #[arg(long)]
     pub view: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct FuzzArgs {
+    /// Run for this many seconds (a case under way is finished).
+    #[arg(long)]
+    pub seconds: Option<f64>,
+    /// Run this many cases (default 1000 when --seconds is not given).
+    #[arg(long)]
+    pub cases: Option<u64>,
+    /// Seed of the run: case k has seed `seed * 2^32 + k`.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Directory for the findings, `<kind>-<seed>.json` each, and `findings.json` (created if missing).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// A case taking longer than this many seconds is a `slow` finding.
+    #[arg(long, default_value_t = 60.0)]
+    pub time_limit: f64,
+    /// Points sampled by `verify` in each case.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Instead of fuzzing, print the smallest scene (fewest polygons, then
+    /// vertices) that fails like this finding's scene file.
+    #[arg(long, conflicts_with_all = ["seconds", "cases", "out"])]
+    pub minimise: Option<PathBuf>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod bench;
+mod fuzz;
 mod irradiance;
 mod mesh;
 mod plot_line;
@@ -25,5 +26,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
         Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),
+        Command::Fuzz(args) => fuzz::run(&args),
     }
 }

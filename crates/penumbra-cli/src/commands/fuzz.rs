@@ -1,0 +1,173 @@
+//! `penumbra fuzz`: the project's fuzz harness (`penumbra::fuzz`) on the
+//! command line. Findings are written as scene files a user could hand in.
+
+use std::path::Path;
+use std::time::Duration;
+
+use anyhow::{bail, Context, Result};
+use penumbra::fuzz::{self, check};
+
+use crate::args::FuzzArgs;
+use crate::{output, progress};
+
+fn check_options(args: &FuzzArgs) -> check::CheckOptions {
+    check::CheckOptions {
+        verify_samples: args.samples,
+        ..Default::default()
+    }
+}
+
+fn time_limit(args: &FuzzArgs) -> Result<Duration> {
+    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
+        bail!("--time-limit must be a positive number of seconds");
+    }
+    Ok(Duration::from_secs_f64(args.time_limit))
+}
+
+/// Run `f` with panic messages silenced (panics are findings, reported by the
+/// harness itself).
+fn quietly<T>(f: impl FnOnce() -> T) -> T {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let out = f();
+    std::panic::set_hook(hook);
+    out
+}
+
+/// `--minimise FILE`: print the smallest scene failing like FILE.
+fn minimise(args: &FuzzArgs, file: &Path) -> Result<()> {
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("{}: cannot read", file.display()))?;
+    let options = check_options(args);
+    let limit = time_limit(args)?;
+    let kind = quietly(|| fuzz::check_with_limit(&text, &options, limit))
+        .map_or(Some(check::FindingKind::Slow), |o| o.finding());
+    let Some(kind) = kind else {
+        bail!(
+            "{}: not a finding (a clean error or a pass): nothing to minimise",
+            file.display()
+        );
+    };
+    let small = quietly(|| fuzz::minimise(&text, kind, &options, limit));
+    eprintln!("{}: {kind}", file.display());
+    output::print(small.trim_end())
+}
+
+fn one_line(s: &str, max: usize) -> String {
+    let s = s.replace(['\n', '\r'], " ");
+    if s.chars().count() > max {
+        format!("{}...", s.chars().take(max).collect::<String>())
+    } else {
+        s
+    }
+}
+
+pub fn run(args: &FuzzArgs) -> Result<()> {
+    if let Some(file) = &args.minimise {
+        return minimise(args, file);
+    }
+    if args.seconds.is_some_and(|s| !(s.is_finite() && s > 0.0)) {
+        bail!("--seconds must be a positive number");
+    }
+    if args.cases == Some(0) {
+        bail!("--cases must be positive");
+    }
+    if args.samples == 0 {
+        bail!("--samples must be positive");
+    }
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
+    }
+    let config = fuzz::Config {
+        cases: match (args.cases, args.seconds) {
+            (None, None) => Some(1000),
+            (c, _) => c,
+        },
+        seconds: args.seconds,
+        seed: args.seed,
+        time_limit: time_limit(args)?,
+        check: check_options(args),
+    };
+    let bar = match (config.cases, config.seconds) {
+        (Some(n), _) => progress::bar(n, "fuzz"),
+        (None, Some(s)) => progress::bar(s.ceil() as u64, "fuzz (s)"),
+        (None, None) => unreachable!("one budget is always set"),
+    };
+    let start = std::time::Instant::now();
+    let mut write_error = None;
+    let mut found = 0;
+    let report = quietly(|| {
+        fuzz::run(&config, |r| {
+            if config.cases.is_some() {
+                bar.inc(1);
+            } else {
+                bar.set_position(start.elapsed().as_secs());
+            }
+            let Some(kind) = r.outcome.finding() else {
+                return;
+            };
+            found += 1;
+            bar.set_message(format!("{found} found"));
+            let detail = match &r.outcome {
+                check::Outcome::Finding(_, d) => d.as_str(),
+                _ => "",
+            };
+            let name = format!("{kind}-{}", r.case.seed);
+            if !args.json {
+                let line = format!(
+                    "{name}: {} ({})",
+                    one_line(detail, 240),
+                    r.case.history.join("; ")
+                );
+                bar.suspend(|| eprintln!("{line}"));
+            }
+            if let Some(dir) = &args.out {
+                let path = dir.join(format!("{name}.json"));
+                if let Err(e) = output::write_atomic(&path, r.case.text.as_bytes()) {
+                    write_error.get_or_insert(e);
+                }
+            }
+        })
+    });
+    bar.finish_and_clear();
+    if let Some(dir) = &args.out {
+        let summary = serde_json::to_string_pretty(&report)?;
+        output::write_atomic(&dir.join("findings.json"), summary.as_bytes())?;
+    }
+    if args.json {
+        output::print(&serde_json::to_string_pretty(&report)?)?;
+    } else {
+        let mut text = format!(
+            "fuzz: {} cases in {:.1} s (seed {}): {} clean errors, {} passed, {} findings",
+            report.cases,
+            report.seconds,
+            args.seed,
+            report.clean_errors,
+            report.passed,
+            report.finding_count()
+        );
+        for kind in check::FindingKind::ALL {
+            if let Some(n) = report.by_kind.get(kind.name()) {
+                text.push_str(&format!("\n  {:<14} {n}", kind.name()));
+            }
+        }
+        if let (Some(dir), true) = (&args.out, report.finding_count() > 0) {
+            text.push_str(&format!(
+                "\nfindings written to {} (<kind>-<seed>.json, findings.json)",
+                dir.display()
+            ));
+        }
+        output::print(&text)?;
+    }
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    if report.finding_count() > 0 {
+        bail!(
+            "the fuzz run found {} failing case(s)",
+            report.finding_count()
+        );
+    }
+    Ok(())
+}
