@@ -268,8 +268,12 @@ pub struct FuzzArgs {
     pub samples: usize,
     /// Instead of fuzzing, print the smallest scene (fewest polygons, then
     /// vertices) that fails like this finding's scene file.
-    #[arg(long, conflicts_with_all = ["seconds", "cases", "out"])]
+    #[arg(long, conflicts_with_all = ["seconds", "cases", "out", "check"])]
     pub minimise: Option<PathBuf>,
+    /// Instead of fuzzing, run the checker on these scene files and print each
+    /// outcome (clean error, passed, or the finding); non-zero exit on findings.
+    #[arg(long, num_args = 1.., conflicts_with_all = ["seconds", "cases", "out"])]
+    pub check: Vec<PathBuf>,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,

@@ -53,6 +53,35 @@ fn minimise(args: &FuzzArgs, file: &Path) -> Result<()> {
     output::print(small.trim_end())
 }
 
+/// `--check FILE...`: the checker's outcome on each file.
+fn check_files(args: &FuzzArgs) -> Result<()> {
+    let options = check_options(args);
+    let limit = time_limit(args)?;
+    let mut findings = 0;
+    for file in &args.check {
+        let text = std::fs::read_to_string(file)
+            .with_context(|| format!("{}: cannot read", file.display()))?;
+        let outcome = quietly(|| fuzz::check_with_limit(&text, &options, limit));
+        let line = match outcome {
+            Some(check::Outcome::Passed) => "passed".to_string(),
+            Some(check::Outcome::CleanError(m)) => format!("clean error: {m}"),
+            Some(check::Outcome::Finding(kind, detail)) => {
+                findings += 1;
+                format!("{kind}: {detail}")
+            }
+            None => {
+                findings += 1;
+                format!("slow: still running after {} s", args.time_limit)
+            }
+        };
+        output::print(&format!("{}: {line}", file.display()))?;
+    }
+    if findings > 0 {
+        bail!("{findings} of {} file(s) fail the checks", args.check.len());
+    }
+    Ok(())
+}
+
 fn one_line(s: &str, max: usize) -> String {
     let s = s.replace(['\n', '\r'], " ");
     if s.chars().count() > max {
@@ -65,6 +94,9 @@ fn one_line(s: &str, max: usize) -> String {
 pub fn run(args: &FuzzArgs) -> Result<()> {
     if let Some(file) = &args.minimise {
         return minimise(args, file);
+    }
+    if !args.check.is_empty() {
+        return check_files(args);
     }
     if args.seconds.is_some_and(|s| !(s.is_finite() && s > 0.0)) {
         bail!("--seconds must be a positive number");
