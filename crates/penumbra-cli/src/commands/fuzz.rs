@@ -40,16 +40,19 @@ fn minimise(args: &FuzzArgs, file: &Path) -> Result<()> {
         .with_context(|| format!("{}: cannot read", file.display()))?;
     let options = check_options(args);
     let limit = time_limit(args)?;
-    let kind = quietly(|| fuzz::check_with_limit(&text, &options, limit))
-        .map_or(Some(check::FindingKind::Slow), |o| o.finding());
-    let Some(kind) = kind else {
+    let (small, outcome) = quietly(|| fuzz::minimise(&text, &options, limit));
+    let check::Outcome::Finding(_, detail) = &outcome else {
         bail!(
             "{}: not a finding (a clean error or a pass): nothing to minimise",
             file.display()
         );
     };
-    let small = quietly(|| fuzz::minimise(&text, kind, &options, limit));
-    eprintln!("{}: {kind}", file.display());
+    eprintln!(
+        "{}: {}: {}",
+        file.display(),
+        outcome.signature(),
+        one_line(detail, 240)
+    );
     output::print(small.trim_end())
 }
 
@@ -61,17 +64,13 @@ fn check_files(args: &FuzzArgs) -> Result<()> {
     for file in &args.check {
         let text = std::fs::read_to_string(file)
             .with_context(|| format!("{}: cannot read", file.display()))?;
-        let outcome = quietly(|| fuzz::check_with_limit(&text, &options, limit));
-        let line = match outcome {
-            Some(check::Outcome::Passed) => "passed".to_string(),
-            Some(check::Outcome::CleanError(m)) => format!("clean error: {m}"),
-            Some(check::Outcome::Finding(kind, detail)) => {
+        let outcome = quietly(|| fuzz::outcome_with_limit(&text, &options, limit));
+        let line = match &outcome {
+            check::Outcome::Passed => "passed".to_string(),
+            check::Outcome::CleanError(m) => format!("clean error: {m}"),
+            check::Outcome::Finding(_, detail) => {
                 findings += 1;
-                format!("{kind}: {detail}")
-            }
-            None => {
-                findings += 1;
-                format!("slow: still running after {} s", args.time_limit)
+                format!("{}: {detail}", outcome.signature())
             }
         };
         output::print(&format!("{}: {line}", file.display()))?;
@@ -148,7 +147,8 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
             let name = format!("{kind}-{}", r.case.seed);
             if !args.json {
                 let line = format!(
-                    "{name}: {} ({})",
+                    "{name}: {}: {} ({})",
+                    r.outcome.signature(),
                     one_line(detail, 240),
                     r.case.history.join("; ")
                 );
@@ -182,6 +182,12 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
         for kind in check::FindingKind::ALL {
             if let Some(n) = report.by_kind.get(kind.name()) {
                 text.push_str(&format!("\n  {:<14} {n}", kind.name()));
+            }
+        }
+        if !report.by_signature.is_empty() {
+            text.push_str("\nby how they fail:");
+            for (s, n) in &report.by_signature {
+                text.push_str(&format!("\n  {s:<40} {n}"));
             }
         }
         if let (Some(dir), true) = (&args.out, report.finding_count() > 0) {

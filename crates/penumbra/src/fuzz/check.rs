@@ -76,6 +76,48 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// A short name of how the case failed, finer than the kind: for
+    /// `verify-failed` the invariants that failed (`verify-failed:purity+coverage`),
+    /// for `mesh-failure` whether it is the coverage check, the discovery cap or
+    /// a failure while tracing, for `mesh-vs-exact` whether a point was in no
+    /// face. Minimising keeps it.
+    pub fn signature(&self) -> String {
+        let (kind, detail) = match self {
+            Outcome::CleanError(_) => return "clean-error".into(),
+            Outcome::Passed => return "passed".into(),
+            Outcome::Finding(k, d) => (*k, d.as_str()),
+        };
+        let what: Vec<&str> = match kind {
+            FindingKind::VerifyFailed => ["purity", "spurious", "coverage", "exactness"]
+                .into_iter()
+                .filter(|w| detail.contains(w))
+                .collect(),
+            FindingKind::MeshFailure => {
+                let mut w = Vec::new();
+                if detail.contains("the mesh faces cover") {
+                    w.push("coverage");
+                }
+                if detail.contains("events discovered") {
+                    w.push("discovery-cap");
+                }
+                if detail.contains(": event ") {
+                    w.push("tracing");
+                }
+                if w.is_empty() {
+                    w.push("other");
+                }
+                w
+            }
+            FindingKind::MeshVsExact if detail.contains("in no face") => vec!["no-face"],
+            _ => vec![],
+        };
+        if what.is_empty() {
+            kind.name().into()
+        } else {
+            format!("{}:{}", kind.name(), what.join("+"))
+        }
+    }
+
     /// The kind of finding, if it is one.
     pub fn finding(&self) -> Option<FindingKind> {
         match self {

@@ -95,6 +95,8 @@ pub struct Finding {
     pub kind: FindingKind,
     /// The case's seed.
     pub seed: u64,
+    /// How it failed ([`Outcome::signature`]).
+    pub signature: String,
     /// What failed.
     pub detail: String,
     /// How the input was made.
@@ -144,6 +146,8 @@ pub struct Report {
     pub passed: u64,
     /// Findings by kind name.
     pub by_kind: BTreeMap<String, u64>,
+    /// Findings by [`Outcome::signature`].
+    pub by_signature: BTreeMap<String, u64>,
     /// Every finding.
     pub findings: Vec<Finding>,
     /// Seconds the run took.
@@ -230,9 +234,11 @@ pub fn run(config: &Config, mut observe: impl FnMut(&CaseResult)) -> Report {
             Outcome::Passed => report.passed += 1,
             Outcome::Finding(kind, detail) => {
                 *report.by_kind.entry(kind.name().into()).or_default() += 1;
+                *report.by_signature.entry(outcome.signature()).or_default() += 1;
                 report.findings.push(Finding {
                     kind: *kind,
                     seed: c.seed,
+                    signature: outcome.signature(),
                     detail: detail.clone(),
                     history: c.history.clone(),
                     text: c.text.clone(),
@@ -250,24 +256,38 @@ pub fn run(config: &Config, mut observe: impl FnMut(&CaseResult)) -> Report {
     report
 }
 
-/// Reduce a scene text that fails with `kind` (or, for `slow`, takes longer
-/// than `limit`) by removing polygons, then vertices, while it still does.
-/// Returns the smallest scene found, re-serialised (the text itself if it
-/// does not parse as a scene).
-pub fn minimise(text: &str, kind: FindingKind, options: &CheckOptions, limit: Duration) -> String {
+/// The outcome of a text under a time limit, a `slow` finding if over it.
+pub fn outcome_with_limit(text: &str, options: &CheckOptions, limit: Duration) -> Outcome {
+    check_with_limit(text, options, limit).unwrap_or_else(|| {
+        Outcome::Finding(
+            FindingKind::Slow,
+            format!("still running after {:.0} s", limit.as_secs_f64()),
+        )
+    })
+}
+
+/// Reduce a failing scene text by removing polygons, then vertices, while it
+/// still fails the same way (same [`Outcome::signature`]; `slow` means over
+/// `limit`). Returns the smallest scene found, re-serialised, with its
+/// outcome (the text itself if it does not parse as a scene or does not fail).
+pub fn minimise(text: &str, options: &CheckOptions, limit: Duration) -> (String, Outcome) {
+    let first = outcome_with_limit(text, options, limit);
     let Ok(mut desc) = crate::scene::json::parse(text, "fuzz.json") else {
-        return text.to_string();
+        return (text.to_string(), first);
     };
-    let fails = |d: &crate::scene::SceneDescription| {
-        let t = mutate::to_json(d);
-        match check_with_limit(&t, options, limit) {
-            None => kind == FindingKind::Slow,
-            Some(o) => o.finding() == Some(kind),
-        }
-    };
-    if !fails(&desc) {
-        return text.to_string();
+    if first.finding().is_none() {
+        return (text.to_string(), first);
     }
+    let signature = first.signature();
+    let mut last = first;
+    let mut fails = |d: &crate::scene::SceneDescription| {
+        let o = outcome_with_limit(&mutate::to_json(d), options, limit);
+        let same = o.signature() == signature;
+        if same {
+            last = o;
+        }
+        same
+    };
     loop {
         let mut progressed = false;
         let mut p = 0;
@@ -298,5 +318,7 @@ pub fn minimise(text: &str, kind: FindingKind, options: &CheckOptions, limit: Du
             break;
         }
     }
-    mutate::to_json(&desc)
+    let text = mutate::to_json(&desc);
+    // The outcome of the last reduction kept (the scene's own outcome).
+    (text, last)
 }
