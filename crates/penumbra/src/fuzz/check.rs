@@ -134,11 +134,15 @@ pub struct CheckOptions {
     pub verify_samples: usize,
     /// Random points at which mesh and from-point irradiance are compared.
     pub exact_points: usize,
-    /// Largest difference allowed, relative to the larger of the exact
-    /// irradiance and `floor` times the unoccluded irradiance.
+    /// Largest difference allowed, relative to the largest of the exact
+    /// irradiance, `floor` times the unoccluded irradiance and `absolute`
+    /// times the light's radiance (the round-off of Lambert's sum, whose terms
+    /// are of the order of the radiance).
     pub relative: f64,
     /// See `relative`.
     pub floor: f64,
+    /// See `relative`.
+    pub absolute: f64,
     /// Seed of the random points.
     pub seed: u64,
 }
@@ -150,6 +154,7 @@ impl Default for CheckOptions {
             exact_points: 300,
             relative: 1e-9,
             floor: 1e-3,
+            absolute: 1e-6,
             seed: 1,
         }
     }
@@ -255,7 +260,10 @@ pub fn mesh_vs_exact(scene: &Scene, mesh: &SceneMesh, options: &CheckOptions) ->
             ));
         };
         let unoccluded = irradiance::unoccluded(scene, &q);
-        let scale = exact.abs().max(options.floor * unoccluded);
+        let scale = exact
+            .abs()
+            .max(options.floor * unoccluded)
+            .max(options.absolute * scene.light().radiance);
         let err = (through_mesh - exact).abs();
         if !(err <= options.relative * scale) {
             let rel = err / scale;
