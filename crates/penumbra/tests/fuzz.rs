@@ -96,8 +96,9 @@ fn a_case_over_the_time_limit_is_left_behind() {
     assert!(t.elapsed() < Duration::from_secs(1));
 }
 
-/// Cases of the bounded run (seed 1): about a minute in release on two cores.
-const BOUNDED_CASES: u64 = 120;
+/// Cases of the bounded run (seed 1): 800 took 34 s in release on the two
+/// shared cores of the CI machine, so this is under a minute.
+const BOUNDED_CASES: u64 = 1000;
 
 #[test]
 fn a_bounded_run_finds_nothing() {
@@ -148,7 +149,8 @@ fn every_regression_is_a_clean_error_or_passes() {
         )
         .unwrap_or(Outcome::Finding(FindingKind::Slow, "over 60 s".into()));
         if let Outcome::Finding(kind, detail) = o {
-            failed.push(format!("{}: {kind}: {detail}", f.display()));
+            let name = f.file_name().unwrap_or_default().to_string_lossy();
+            failed.push(format!("{name}: {kind}: {detail}"));
         }
     }
     eprintln!("{} regressions, {} failing", files.len(), failed.len());
