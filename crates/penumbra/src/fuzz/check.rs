@@ -4,7 +4,7 @@
 //! non-empty, one-line message. A scene that loads must mesh without
 //! failures, pass [`crate::mesh::verify`], and give through its mesh the
 //! irradiance that the from-point computation gives at random points.
-//! Anything else, a panic included, is a [`Finding`].
+//! Anything else, a panic included, is a finding ([`Outcome::Finding`]).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
