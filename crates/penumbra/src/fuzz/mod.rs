@@ -174,6 +174,9 @@ pub struct CaseResult {
 
 /// Check `text` on a worker thread; `None` if it is still running after
 /// `limit` (the thread is then left behind, detached).
+///
+/// The case runs in a thread pool of its own, so that the parallel work of
+/// a case left behind does not hold up the cases after it.
 pub fn check_with_limit(text: &str, options: &CheckOptions, limit: Duration) -> Option<Outcome> {
     let (tx, rx) = mpsc::channel();
     let text = text.to_string();
@@ -182,7 +185,19 @@ pub fn check_with_limit(text: &str, options: &CheckOptions, limit: Duration) -> 
         .name("fuzz-case".into())
         .stack_size(64 << 20)
         .spawn(move || {
-            let _ = tx.send(check::check(&text, &options));
+            let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+            let outcome = match rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .stack_size(64 << 20)
+                .build()
+            {
+                Ok(pool) => pool.install(|| check::check(&text, &options)),
+                Err(e) => Outcome::Finding(
+                    FindingKind::Panic,
+                    format!("cannot start the case's thread pool: {e}"),
+                ),
+            };
+            let _ = tx.send(outcome);
         });
     if let Err(e) = spawned {
         return Some(Outcome::Finding(
