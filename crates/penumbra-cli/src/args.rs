@@ -266,6 +266,9 @@ pub struct FuzzArgs {
     /// Points sampled by `verify` in each case.
     #[arg(long, default_value_t = 1000)]
     pub samples: usize,
+    /// Stop after this many slow cases (each keeps running in the background).
+    #[arg(long, default_value_t = 4)]
+    pub max_slow: u64,
     /// Instead of fuzzing, print the smallest scene (fewest polygons, then
     /// vertices) that fails like this finding's scene file.
     #[arg(long, conflicts_with_all = ["seconds", "cases", "out", "check"])]

@@ -96,6 +96,22 @@ fn a_case_over_the_time_limit_is_left_behind() {
     assert!(t.elapsed() < Duration::from_secs(1));
 }
 
+#[test]
+fn a_run_stops_after_max_slow_slow_cases() {
+    let config = fuzz::Config {
+        cases: Some(40),
+        seed: 2,
+        time_limit: Duration::from_micros(1),
+        max_slow: 2,
+        ..Default::default()
+    };
+    let report = fuzz::run(&config, |_| {});
+    assert!(report.stopped_by_slow_cases, "{report:?}");
+    assert_eq!(report.by_kind.get("slow"), Some(&2));
+    assert!(report.cases < 40);
+    assert!(report.findings.iter().all(|f| !f.text.is_empty()));
+}
+
 /// Cases of the bounded run (seed 1): 800 took 34 s in release on the two
 /// shared cores of the CI machine, so this is under a minute.
 const BOUNDED_CASES: u64 = 1000;

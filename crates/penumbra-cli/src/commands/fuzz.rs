@@ -118,6 +118,7 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
         seconds: args.seconds,
         seed: args.seed,
         time_limit: time_limit(args)?,
+        max_slow: args.max_slow.max(1),
         check: check_options(args),
     };
     let bar = match (config.cases, config.seconds) {
@@ -179,6 +180,12 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
             report.passed,
             report.finding_count()
         );
+        if report.stopped_by_slow_cases {
+            text.push_str(&format!(
+                "\nstopped early after {} slow cases (--max-slow)",
+                config.max_slow
+            ));
+        }
         for kind in check::FindingKind::ALL {
             if let Some(n) = report.by_kind.get(kind.name()) {
                 text.push_str(&format!("\n  {:<14} {n}", kind.name()));

@@ -119,6 +119,9 @@ pub struct Config {
     pub seed: u64,
     /// A case running longer is a `slow` finding and is left behind.
     pub time_limit: Duration,
+    /// Stop the run after this many `slow` cases: each one left behind keeps
+    /// a core busy and may keep growing its memory.
+    pub max_slow: u64,
     /// Parameters of the checks.
     pub check: CheckOptions,
 }
@@ -130,6 +133,7 @@ impl Default for Config {
             seconds: None,
             seed: 0,
             time_limit: Duration::from_secs(60),
+            max_slow: 4,
             check: CheckOptions::default(),
         }
     }
@@ -152,6 +156,8 @@ pub struct Report {
     pub findings: Vec<Finding>,
     /// Seconds the run took.
     pub seconds: f64,
+    /// Whether the run stopped early, after `max_slow` slow cases.
+    pub stopped_by_slow_cases: bool,
 }
 
 impl Report {
@@ -217,7 +223,8 @@ pub fn check_with_limit(text: &str, options: &CheckOptions, limit: Duration) -> 
 
 /// Run cases `case_seed(config.seed, 0), case_seed(config.seed, 1), ...`
 /// until the budget (cases or seconds, whichever ends first; at least one
-/// must be set) is used, calling `observe` after each case.
+/// must be set) is used or `max_slow` cases were slow, calling `observe`
+/// after each case.
 pub fn run(config: &Config, mut observe: impl FnMut(&CaseResult)) -> Report {
     let start = Instant::now();
     let mut report = Report::default();
@@ -261,11 +268,16 @@ pub fn run(config: &Config, mut observe: impl FnMut(&CaseResult)) -> Report {
                 });
             }
         }
+        let slow = outcome.finding() == Some(FindingKind::Slow);
         observe(&CaseResult {
             case: c,
             outcome,
             seconds,
         });
+        if slow && report.by_kind.get("slow").copied().unwrap_or(0) >= config.max_slow {
+            report.stopped_by_slow_cases = true;
+            break;
+        }
     }
     report.seconds = start.elapsed().as_secs_f64();
     report
