@@ -112,9 +112,10 @@ fn a_run_stops_after_max_slow_slow_cases() {
     assert!(report.findings.iter().all(|f| !f.text.is_empty()));
 }
 
-/// Cases of the bounded run (seed 1): 800 took 34 s in release on the two
-/// shared cores of the CI machine, so this is under a minute.
-const BOUNDED_CASES: u64 = 1000;
+/// Cases of the bounded run (seed 1), measured in release on the two shared
+/// cores of the CI machine: 800 took 34 s alone, 1000 took 136 s next to the
+/// regressions' slow case under a load of 8; 450 took 26 s alone under a load of 9.
+const BOUNDED_CASES: u64 = 450;
 
 #[test]
 fn a_bounded_run_finds_nothing() {
