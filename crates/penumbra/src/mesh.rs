@@ -34,7 +34,9 @@ use crate::backprojection::{from_point, BackprojectionType, FaceClass, Instance,
 use crate::events::{self, Event, EventCounts, Receiver};
 use crate::geometry::polygon2d::{project_on_segment, winding_number};
 use crate::geometry::predicates::straight_through;
-use crate::geometry::tolerance::{ARRANGEMENT_MERGE, CLIP_BOX_PAD, COVERAGE_CHECK, TINY, VERIFY};
+use crate::geometry::tolerance::{
+    ARRANGEMENT_MERGE, CLIP_BOX_PAD, COVERAGE_CHECK, TINY, VERIFY, VERIFY_PURITY,
+};
 use crate::irradiance;
 use crate::scene::Scene;
 use crate::topology::PolygonId;
@@ -876,7 +878,7 @@ pub fn verify(
     }
     let purity = if n > 0 { pure as f64 / n as f64 } else { 1.0 };
     let faces = mesh.receivers.iter().map(|r| r.faces.len()).sum();
-    let passed = purity >= 0.999
+    let passed = purity >= VERIFY_PURITY
         && spurious == 0
         && (cmin - 1.0).abs() <= VERIFY
         && (cmax - 1.0).abs() <= VERIFY

@@ -65,6 +65,9 @@ pub const HOLE_PROBE: f64 = 1e-6;
 pub const COVERAGE_CHECK: f64 = 1e-6;
 /// Coverage and exactness that `verify` accepts (relative).
 pub const VERIFY: f64 = 1e-9;
+/// Smallest share of sample points whose structure is their face's that
+/// `verify` accepts (purity).
+pub const VERIFY_PURITY: f64 = 0.999;
 
 // --- Directions (sines of angles) -------------------------------------------
 
