@@ -2,24 +2,11 @@
 
 mod common;
 
-use common::quad;
+use common::{quad, square_light};
 use glam::DVec3;
 use penumbra::backprojection::{FaceClass, Label};
 use penumbra::irradiance::{self, Query};
 use penumbra::scene::{Light, Polygon, Scene, SceneDescription};
-
-/// A unit square light of radiance 1 at height `h` (z up), facing down.
-fn square_light(h: f64) -> Light {
-    Light::new(
-        vec![
-            DVec3::new(-0.5, -0.5, h),
-            DVec3::new(-0.5, 0.5, h),
-            DVec3::new(0.5, 0.5, h),
-            DVec3::new(0.5, -0.5, h),
-        ],
-        1.0,
-    )
-}
 
 fn scene(polygons: Vec<Polygon>, light: Light) -> Scene {
     let desc = SceneDescription {
@@ -94,7 +81,7 @@ fn quadrature(p: DVec3, n: DVec3, x0: f64, x1: f64, y0: f64, y1: f64, h: f64) ->
 
 #[test]
 fn unit_square_light_at_height_one() {
-    let s = scene(vec![floor()], square_light(1.0));
+    let s = scene(vec![floor()], square_light(1.0, 1.0));
     let q = Query::on_scene(&s, DVec3::ZERO).unwrap();
     let e = irradiance::at_point(&s, &q);
     assert!(
@@ -117,7 +104,7 @@ fn unit_square_light_at_height_one() {
 
 #[test]
 fn off_centre_points_match_quadrature() {
-    let s = scene(vec![floor()], square_light(1.0));
+    let s = scene(vec![floor()], square_light(1.0, 1.0));
     for p in [
         DVec3::new(0.3, -0.2, 0.0),
         DVec3::new(1.7, 0.9, 0.0),
@@ -137,7 +124,7 @@ fn symmetric_half_occluder_gives_exactly_half() {
     // A plate at height 0.5 covering x > 0: seen from the origin its edge
     // projects onto the light's centre line x = 0.
     let plate = quad(0.0, 3.0, -3.0, 3.0, 0.5);
-    let s = scene(vec![floor(), plate], square_light(1.0));
+    let s = scene(vec![floor(), plate], square_light(1.0, 1.0));
     let q = Query::on_scene(&s, DVec3::ZERO).unwrap();
     let e = irradiance::at_point(&s, &q);
     let full = 0.7522747;
@@ -164,7 +151,7 @@ fn symmetric_half_occluder_gives_exactly_half() {
 
 #[test]
 fn receiver_tilted_away_sees_part_of_the_light() {
-    let s = scene(vec![floor()], square_light(1.0));
+    let s = scene(vec![floor()], square_light(1.0, 1.0));
     for angle_deg in [30.0f64, 60.0, 90.0, 120.0] {
         let a = angle_deg.to_radians();
         let n = DVec3::new(a.sin(), 0.0, a.cos());
@@ -188,7 +175,7 @@ fn receiver_tilted_away_sees_part_of_the_light() {
 
 #[test]
 fn light_behind_the_receiver_gives_zero() {
-    let s = scene(vec![floor()], square_light(1.0));
+    let s = scene(vec![floor()], square_light(1.0, 1.0));
     // The receiver faces down: the light is entirely below its horizon.
     let q = Query::new(DVec3::ZERO, -DVec3::Z, None).unwrap();
     assert_eq!(irradiance::at_point(&s, &q).irradiance, 0.0);
@@ -198,7 +185,7 @@ fn light_behind_the_receiver_gives_zero() {
     let q = Query::new(DVec3::new(0.0, 0.0, 2.0), -DVec3::Z, None).unwrap();
     assert_eq!(irradiance::at_point(&s, &q).irradiance, 0.0);
     // A light facing up lights nothing below it.
-    let mut up = square_light(1.0);
+    let mut up = square_light(1.0, 1.0);
     up.vertices.reverse();
     let s = scene(vec![floor()], up);
     let q = Query::on_scene(&s, DVec3::ZERO).unwrap();
@@ -208,13 +195,13 @@ fn light_behind_the_receiver_gives_zero() {
 #[test]
 fn full_occluder_gives_umbra_and_hole_subtracts() {
     let big = quad(-2.0, 2.0, -2.0, 2.0, 0.5);
-    let s = scene(vec![floor(), big], square_light(1.0));
+    let s = scene(vec![floor(), big], square_light(1.0, 1.0));
     let e = irradiance::at_point(&s, &Query::on_scene(&s, DVec3::ZERO).unwrap());
     assert_eq!(e.instance.class, FaceClass::Umbra);
     assert_eq!(e.irradiance, 0.0);
     // A small plate whose shadow on the light is strictly inside it: a hole.
     let small = quad(-0.1, 0.1, -0.1, 0.1, 0.5);
-    let s = scene(vec![floor(), small], square_light(1.0));
+    let s = scene(vec![floor(), small], square_light(1.0, 1.0));
     let e = irradiance::at_point(&s, &Query::on_scene(&s, DVec3::ZERO).unwrap());
     assert_eq!(e.instance.loops.len(), 2, "outer loop and hole");
     // The hole is the square [-0.2, 0.2]^2 on the light: light minus hole.

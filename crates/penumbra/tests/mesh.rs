@@ -3,39 +3,12 @@
 
 mod common;
 
-use common::quad;
+use common::{quad, scene_of as scene, square_light as light};
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::{from_point, BackprojectionType, FaceClass};
 use penumbra::events::Event;
 use penumbra::mesh::{self, ReceiverMesh};
-use penumbra::scene::{builtin, Light, Polygon, Scene, SceneDescription};
-
-fn scene(polygons: Vec<Polygon>, light: Light) -> Scene {
-    Scene::build(
-        SceneDescription {
-            name: "test".into(),
-            polygons,
-            light,
-            views: vec![],
-        },
-        "test",
-    )
-    .unwrap()
-}
-
-/// A square light of side `side` centred above the origin at height `h` (z up), facing down.
-fn light(side: f64, h: f64) -> Light {
-    let s = 0.5 * side;
-    Light::new(
-        vec![
-            DVec3::new(-s, -s, h),
-            DVec3::new(-s, s, h),
-            DVec3::new(s, s, h),
-            DVec3::new(s, -s, h),
-        ],
-        1.0,
-    )
-}
+use penumbra::scene::{builtin, Polygon, Scene};
 
 fn floor_mesh(scene: &Scene) -> ReceiverMesh {
     mesh::mesh_receiver(scene, 0)

@@ -3,29 +3,17 @@
 
 mod common;
 
-use common::quad;
+use common::{quad, square_light};
 use glam::{DVec2, DVec3};
 use penumbra::geometry::polygon2d::winding_number;
-use penumbra::scene::{Light, Polygon, Scene, SceneDescription, SurfaceSampler};
-
-fn light(h: f64) -> Light {
-    Light::new(
-        vec![
-            DVec3::new(-0.5, -0.5, h),
-            DVec3::new(-0.5, 0.5, h),
-            DVec3::new(0.5, 0.5, h),
-            DVec3::new(0.5, -0.5, h),
-        ],
-        1.0,
-    )
-}
+use penumbra::scene::{Polygon, Scene, SceneDescription, SurfaceSampler};
 
 fn scene(polygons: Vec<Polygon>) -> Scene {
     Scene::build(
         SceneDescription {
             name: "sampler".into(),
             polygons,
-            light: light(3.0),
+            light: square_light(1.0, 3.0),
             views: vec![],
         },
         "sampler",

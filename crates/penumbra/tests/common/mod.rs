@@ -1,10 +1,40 @@
 //! Shared helpers for integration tests: random scenes and penumbra points.
 #![allow(dead_code)]
 
+use glam::DVec3;
 use penumbra::backprojection::{from_point, FaceClass, Query};
-use penumbra::scene::Scene;
+use penumbra::scene::{Light, Polygon, Scene, SceneDescription};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
+
+/// A square light of side `side` and radiance 1 centred above the origin at
+/// height `h` (z up), facing down.
+pub fn square_light(side: f64, h: f64) -> Light {
+    let s = 0.5 * side;
+    Light::new(
+        vec![
+            DVec3::new(-s, -s, h),
+            DVec3::new(-s, s, h),
+            DVec3::new(s, s, h),
+            DVec3::new(s, -s, h),
+        ],
+        1.0,
+    )
+}
+
+/// The scene of `polygons` under `light`, named "test".
+pub fn scene_of(polygons: Vec<Polygon>, light: Light) -> Scene {
+    Scene::build(
+        SceneDescription {
+            name: "test".into(),
+            polygons,
+            light,
+            views: vec![],
+        },
+        "test",
+    )
+    .unwrap()
+}
 
 pub fn rng(seed: u64) -> Pcg64 {
     Pcg64::seed_from_u64(seed)
