@@ -18,6 +18,9 @@
 //! * [`fuzz`]: the fuzz harness (seed scenes, mutators, checker, driver).
 //! * [`montecarlo`]: an independent stratified estimate, the oracle of the tests.
 //! * [`render`]: ray-cast images.
+//! * [`study`], [`plot`]: the monotonicity study of Sec. III and line plots.
+//! * [`geometry`]: primitives shared by every stage, the one tolerance policy
+//!   ([`geometry::tolerance`]) and the named predicates ([`geometry::predicates`]).
 //!
 //! ```
 //! use penumbra::{scene::builtin, irradiance};
