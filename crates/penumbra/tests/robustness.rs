@@ -200,3 +200,55 @@ fn a_contact_vertex_off_the_receivers_plane_within_tolerance_closes_its_faces() 
     let v = mesh::verify(&s, &m, 20_000, 3).unwrap();
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }
+
+/// A scene of `crates/penumbra/tests/regressions/`, from its JSON text.
+fn regression_scene(name: &str, text: &str) -> Scene {
+    Scene::build(penumbra::scene::json::parse(text, name).unwrap(), name).unwrap()
+}
+
+/// The scene meshes without failures, its mesh verifies, and irradiance
+/// through each receiver's mesh equals the from-point value at sampled points
+/// (away from mesh edges, as in `verify`).
+fn assert_meshes_exactly(s: &Scene, seed: u64) {
+    use rand::SeedableRng;
+    let m = mesh::mesh_scene(s);
+    assert!(m.failures.is_empty(), "{:?}", m.failures);
+    let v = mesh::verify(s, &m, 20_000, seed).unwrap();
+    assert!(v.passed, "{v:?}");
+    let sampler = penumbra::scene::SurfaceSampler::new(s).unwrap();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let tol = s.tolerance().point_on_polygon;
+    for _ in 0..2000 {
+        let (id, p) = sampler.sample(&mut rng);
+        let rm = &m.receivers[id as usize];
+        let local = rm.receiver.frame.to_local(p);
+        if rm.distance_to_edges(local) <= tol {
+            continue;
+        }
+        let q = rm.receiver.query(local);
+        let exact = irradiance::value_at_point(s, &q);
+        let through = rm
+            .irradiance_value(s, local)
+            .expect("point on its receiver");
+        let scale = irradiance::unoccluded(s, &q).max(1e-300);
+        assert!(
+            (exact - through).abs() <= 1e-9 * scale,
+            "receiver {id} at {local}: mesh {through}, exact {exact}"
+        );
+    }
+}
+
+#[test]
+fn a_receiver_nearly_in_the_light_plane_forms_its_source_and_light_line_in_its_plane() {
+    // A quad whose plane holds the light within 5e-11 (above the horizon
+    // tolerance, 1.2e-11), with its vertices 5e-11 off its own plane (within
+    // planarity). Its effective source was formed at a vertex, where the light
+    // lies below the horizon (no light, one umbral face), and its
+    // light-plane line was cut on the vertices' edges, far from where it
+    // crosses the plane the queries lie in (purity 0.87).
+    let s = regression_scene(
+        "light-plane-polygon-panic",
+        include_str!("regressions/light-plane-polygon-panic.json"),
+    );
+    assert_meshes_exactly(&s, 5);
+}

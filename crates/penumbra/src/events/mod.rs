@@ -231,21 +231,25 @@ impl Receiver {
         let q = Query::on_polygon(scene, id, g.frame.origin);
         let plane = Plane::from_point_normal(g.frame.origin, q.normal);
         let frame = Frame::new(g.frame.origin, q.normal, g.frame.u);
-        let local = scene.polygons()[id as usize]
+        let local: Vec<DVec2> = scene.polygons()[id as usize]
             .vertices
             .iter()
             .map(|&p| frame.to_local(p))
             .collect();
-        // The effective source depends on the plane only; a point in front of
-        // the light is needed to form it, so lift the query point if required.
+        // The effective source depends on the plane only; a point of the plane
+        // in front of the light is needed to form it: the frame's origin, or
+        // else the corner of the receiver farthest in front. Corners are taken
+        // in the plane, as every query of the receiver is ([`Receiver::query`]):
+        // a polygon's own vertices lie off it by up to the planarity
+        // tolerance, and a light within that of the plane would have another
+        // horizon seen from there.
         let light = scene.light();
         let probe = if light.plane.signed_distance(q.point) > 0.0 {
             q.point
         } else {
-            scene.polygons()[id as usize]
-                .vertices
+            local
                 .iter()
-                .copied()
+                .map(|&p| frame.to_world(p))
                 .max_by(|a, b| {
                     light
                         .plane
@@ -747,11 +751,11 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             });
         }
     }
-    for (a, b) in polygon_plane_section(
-        &scene.polygons()[r.polygon as usize].vertices,
-        &light_plane,
-        0.0,
-    ) {
+    // Cut in the receiver's plane, where its queries are: its polygon's own
+    // vertices lie off it by up to the planarity tolerance, which moves the
+    // line far where the light's plane is nearly parallel to the receiver's.
+    let corners: Vec<DVec3> = r.local.iter().map(|&p| r.frame.to_world(p)).collect();
+    for (a, b) in polygon_plane_section(&corners, &light_plane, 0.0) {
         traces.push(Trace {
             event: Event::SourcePlane,
             a: local(a),
