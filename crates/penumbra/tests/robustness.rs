@@ -252,3 +252,29 @@ fn a_receiver_nearly_in_the_light_plane_forms_its_source_and_light_line_in_its_p
     );
     assert_meshes_exactly(&s, 5);
 }
+
+#[test]
+fn a_vertex_touching_the_light_is_a_fixed_point_of_its_events() {
+    // A triangle touching the light from the front at one vertex, in the
+    // light's plane exactly or a rounding error behind it, over a plate. The
+    // EV and EEE events of that vertex and its edges were lost: their
+    // critical lines meet the source at the vertex itself, which the
+    // strictly-between test rejected; and a vertex a hair behind the plane
+    // was clipped away at every point, leaving pierce points no event traces
+    // (purity 0.986).
+    for z in [2.0, 2.0 + 4.0 * f64::EPSILON] {
+        let s = scene(
+            vec![
+                quad(-3.0, 3.0, -3.0, 3.0, 0.0),
+                Polygon::new(vec![
+                    DVec3::new(0.1, 0.05, z),
+                    DVec3::new(0.3, -0.1, 1.2),
+                    DVec3::new(0.25, 0.3, 1.3),
+                ]),
+                quad(-0.2, 0.2, -0.2, 0.2, 1.0),
+            ],
+            light(1.0, 2.0),
+        );
+        assert_meshes_exactly(&s, 7);
+    }
+}

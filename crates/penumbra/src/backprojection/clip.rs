@@ -4,6 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use super::{EffectiveSource, Query};
+use crate::geometry::predicates::snap_to_plane;
 use crate::geometry::tolerance::{PYRAMID_DEPTH, SLIVER_AREA};
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId, VertexId};
@@ -179,12 +180,19 @@ fn clip_and_project(
         })
         .collect();
     let last = planes.len() - 1;
+    // Scene points within the planarity tolerance of the light's plane lie in
+    // it, as when events are traced (`events::trace_pieces`): a polygon
+    // touching the light from the front keeps those vertices, and pierces it
+    // only with vertices beyond the tolerance behind it.
+    let in_light_plane = scene.tolerance().planarity;
     for (k, plane) in planes.iter().enumerate() {
         let mut plane = *plane;
+        let mut snap = 0.0;
         if k == last {
             plane.carrier = Carrier::Trace(id);
+            snap = in_light_plane;
         }
-        poly = clip_by_plane(&poly, &plane, k == last);
+        poly = clip_by_plane(&poly, &plane, k == last, snap);
         if poly.len() < 3 {
             return None;
         }
@@ -224,10 +232,19 @@ fn clip_and_project(
 
 /// Sutherland-Hodgman against one half-space `distance >= 0`, tracking the
 /// carrier of every output edge: pieces of input edges keep theirs, the new
-/// edge along the plane gets the plane's.
-fn clip_by_plane(poly: &[ClipVertex], plane: &ClipPlane, source_plane: bool) -> Vec<ClipVertex> {
+/// edge along the plane gets the plane's. Vertices within `snap` of the plane
+/// lie in it.
+fn clip_by_plane(
+    poly: &[ClipVertex],
+    plane: &ClipPlane,
+    source_plane: bool,
+    snap: f64,
+) -> Vec<ClipVertex> {
     let n = poly.len();
-    let dist: Vec<f64> = poly.iter().map(|v| plane.distance(v.pos)).collect();
+    let dist: Vec<f64> = poly
+        .iter()
+        .map(|v| snap_to_plane(plane.distance(v.pos), snap))
+        .collect();
     if dist.iter().all(|&d| d >= 0.0) {
         return poly.to_vec();
     }

@@ -13,7 +13,7 @@ use glam::{DVec2, DVec3};
 
 use super::{Event, Receiver, Trace};
 use crate::geometry::polygon2d::winding_number;
-use crate::geometry::predicates::collinear;
+use crate::geometry::predicates::{collinear, snap_to_plane};
 use crate::geometry::tolerance::{DEGENERATE_SOLVE_SINE2, TRACE_BOX_PAD};
 use crate::scene::Scene;
 
@@ -75,9 +75,15 @@ impl Critical<'_> {
         }
         let p = from - d * (plane.signed_distance(from) / denom);
         let top = plane.signed_distance(source_side);
+        // A generator point in the light's plane (within the planarity
+        // tolerance, as in `backprojection`) is where the line meets the
+        // source: a vertex or edge touching the light is a fixed point or
+        // segment of it, between the source and the receiver like any other.
+        let in_light_plane = self.scene.tolerance().planarity;
         for &y in between {
             let h = plane.signed_distance(y);
-            if !(h > 0.0 && h < top) || light.signed_distance(y) < 0.0 {
+            let ahead = snap_to_plane(light.signed_distance(y), in_light_plane);
+            if !(h > 0.0) || ahead < 0.0 || (!(h < top) && ahead != 0.0) {
                 return None;
             }
         }

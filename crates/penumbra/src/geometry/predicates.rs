@@ -26,6 +26,24 @@ pub fn parallel(u: DVec3, v: DVec3) -> bool {
     u.cross(v).length() <= PARALLEL_SINE * u.length() * v.length()
 }
 
+/// A signed distance from a plane, zero when within `tolerance`: the point
+/// lies in the plane (scene points within the planarity tolerance of the
+/// light's plane lie in it).
+///
+/// ```
+/// use penumbra::geometry::predicates::snap_to_plane;
+/// assert_eq!(snap_to_plane(-1e-14, 1e-9), 0.0);
+/// assert_eq!(snap_to_plane(2e-9, 1e-9), 2e-9);
+/// ```
+#[inline]
+pub fn snap_to_plane(distance: f64, tolerance: f64) -> f64 {
+    if distance.abs() <= tolerance {
+        0.0
+    } else {
+        distance
+    }
+}
+
 /// Whether `p` lies on the straight continuation from `a` to `b`: the turn at
 /// `p` is below [`PARALLEL_SINE`] and the path goes on forwards (not back).
 ///
