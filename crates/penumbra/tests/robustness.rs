@@ -200,3 +200,45 @@ fn a_contact_vertex_off_the_receivers_plane_within_tolerance_closes_its_faces() 
     let v = mesh::verify(&s, &m, 20_000, 3).unwrap();
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }
+
+/// A scene from `tests/regressions`, meshed without failures, verified on
+/// 20,000 points, and its irradiance through the mesh equal to the from-point
+/// value at sampled points of every receiver.
+fn assert_regression_scene_verifies(text: &str, name: &str, seed: u64) {
+    use rand::SeedableRng;
+    let s = Scene::build(penumbra::scene::json::parse(text, name).unwrap(), name).unwrap();
+    let m = mesh::mesh_scene(&s);
+    assert!(m.failures.is_empty(), "{name}: {:?}", m.failures);
+    let v = mesh::verify(&s, &m, 20_000, seed).unwrap();
+    assert!(v.passed && v.purity == 1.0, "{name}: {v:?}");
+    let sampler = penumbra::scene::SurfaceSampler::new(&s).unwrap();
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    for _ in 0..2000 {
+        let (id, p) = sampler.sample(&mut rng);
+        let rm = &m.receivers[id as usize];
+        let local = rm.receiver.frame.to_local(p);
+        let exact = irradiance::value_at_point(&s, &rm.receiver.query(local));
+        let through = rm
+            .irradiance_value(&s, local)
+            .expect("point on its receiver");
+        assert!(
+            (exact - through).abs() <= 1e-12 * exact.abs().max(1e-3),
+            "{name} at {p}: mesh {through}, exact {exact}"
+        );
+    }
+}
+
+#[test]
+fn a_blade_touching_the_light_along_an_edge_gets_the_events_of_its_vertex_there() {
+    // A triangle standing on the light's plane with one edge lying in it, the
+    // edge's inner vertex inside the light: that vertex is fixed on the source,
+    // like a source vertex. The EV events of it and the plate's edges were
+    // discovered but never traced (their critical lines were required to pass
+    // strictly below the vertex), so faces on both sides of them merged
+    // (purity 0.9927).
+    assert_regression_scene_verifies(
+        include_str!("regressions/blade-touching-plate-purity.json"),
+        "blade-touching-plate-purity.json",
+        5,
+    );
+}

@@ -75,14 +75,27 @@ impl Critical<'_> {
         }
         let p = from - d * (plane.signed_distance(from) / denom);
         let top = plane.signed_distance(source_side);
+        // A generator lying in the light's plane (a vertex or edge of a
+        // polygon touching the light) is fixed on the source, like a source
+        // vertex or edge: its critical lines start there, not below it.
         for &y in between {
             let h = plane.signed_distance(y);
-            if !(h > 0.0 && h < top) || light.signed_distance(y) < 0.0 {
+            let ordered = if self.on_light(y) {
+                h > 0.0
+            } else {
+                h > 0.0 && h < top && light.signed_distance(y) >= 0.0
+            };
+            if !ordered {
                 return None;
             }
         }
         let q = self.r.frame.to_local(p);
         (q.cmpge(self.lo).all() && q.cmple(self.hi).all()).then_some(q)
+    }
+
+    /// Whether scene point `y` lies in the light's plane (within the planarity tolerance).
+    fn on_light(&self, y: DVec3) -> bool {
+        self.scene.light().plane.signed_distance(y).abs() <= self.scene.tolerance().planarity
     }
 
     /// Where the line through `x` along `d` meets the light's plane, if inside the effective source.
@@ -106,8 +119,23 @@ impl Critical<'_> {
                 edges: [e1, e2], ..
             } => {
                 let (w0, w1) = self.segment?;
-                let x = w0 + (w1 - w0) * t;
                 let (l1, l2) = (self.edge(e1), self.edge(e2));
+                // An edge lying in the light's plane crosses the light segment
+                // at a fixed point: the event is EV of that point and the
+                // other edge, followed along the other edge.
+                let fixed = [(l1, l2), (l2, l1)]
+                    .into_iter()
+                    .find(|(l, _)| self.on_light(l[0]) && self.on_light(l[1]));
+                if let Some((l, other)) = fixed {
+                    let (s, w) = meet(l[0], l[1] - l[0], w0, w1)?;
+                    let (u, _) = meet(w0, w1 - w0, l[0], l[1])?;
+                    if !((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u)) {
+                        return None;
+                    }
+                    let y = other[0] + (other[1] - other[0]) * t;
+                    return self.land(w, w - y, w, &[y]);
+                }
+                let x = w0 + (w1 - w0) * t;
                 let d = transversal(x, l1, l2)?;
                 let (s1, y1) = meet(x, d, l1[0], l1[1])?;
                 let (s2, y2) = meet(x, d, l2[0], l2[1])?;
