@@ -242,3 +242,18 @@ fn a_blade_touching_the_light_along_an_edge_gets_the_events_of_its_vertex_there(
         5,
     );
 }
+
+#[test]
+fn an_occluder_whose_vertex_lies_on_anothers_edge_gets_the_plane_of_both_edges() {
+    // A wall's top corner lies on an edge of a triangle (a T-junction between
+    // two objects, no shared vertex): the two edges meet, so the EEE event of
+    // them and a source edge degenerates into the EV event of the corner and
+    // the plane of both edges, across which the wall's edge swings from under
+    // the triangle's shadow into view. Only parallel edges had that plane
+    // traced, so faces on both sides of it merged (purity 0.998).
+    assert_regression_scene_verifies(
+        include_str!("regressions/touching-occluder-mesh-vs-exact.json"),
+        "touching-occluder-mesh-vs-exact.json",
+        7,
+    );
+}

@@ -332,7 +332,7 @@ fn subdivide(
     });
 }
 
-/// The plane of two parallel edges on the receiver, if it cuts the source.
+/// The plane of two parallel or meeting edges on the receiver, if it cuts the source.
 fn parallel_edges_trace(
     scene: &Scene,
     r: &Receiver,
@@ -342,8 +342,17 @@ fn parallel_edges_trace(
 ) -> Option<Trace> {
     let topo = scene.topology();
     let [a, b] = topo.edge(e1);
-    let [c, _] = topo.edge(e2);
-    let (a, b, c) = (topo.vertex(a), topo.vertex(b), topo.vertex(c));
+    let (a, b) = (topo.vertex(a), topo.vertex(b));
+    // The end of `e2` further from the line of `e1` (the other may lie on it).
+    let c = topo
+        .edge(e2)
+        .map(|v| topo.vertex(v))
+        .into_iter()
+        .max_by(|p, q| {
+            let off = |x: DVec3| (b - a).cross(x - a).length_squared();
+            off(*p).total_cmp(&off(*q))
+        })
+        .expect("an edge has two ends");
     if collinear(a, b, c) {
         return None; // no plane
     }

@@ -14,7 +14,7 @@
 
 use super::Event;
 use crate::backprojection::{Label, Structure};
-use crate::geometry::predicates::parallel;
+use crate::geometry::predicates::{parallel, segments_meet};
 use crate::topology::Topology;
 
 fn sorted2(a: u32, b: u32) -> [u32; 2] {
@@ -130,7 +130,8 @@ pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Ev
 /// reaches the source (`carriers`, hidden ones included): a hidden edge
 /// appears on the boundary by sweeping over one of its vertices (EV or EEE
 /// with that vertex's carriers), by a projected vertex of it crossing a
-/// boundary edge (EV), or, parallel to a boundary edge, by sliding over it.
+/// boundary edge (EV), or, parallel to a boundary edge or meeting it (a vertex
+/// of one on the other), by swinging over it in their common plane.
 pub fn candidate_events_with_carriers(
     topo: &Topology,
     structure: &Structure,
@@ -176,7 +177,12 @@ pub fn candidate_events_with_carriers(
                 }
             }
             let dc = dir(c);
-            if parallel(db, dc) {
+            // Parallel edges, or edges meeting at a point that is no common
+            // vertex, lie in one plane: crossing it, their projections swap sides.
+            let ends = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
+            let ([b0, b1], [c0p, c1p]) = (ends(b), ends(c));
+            let apart = !topo.edge(b).contains(&c0) && !topo.edge(b).contains(&c1);
+            if parallel(db, dc) || (apart && segments_meet(b0, b1, c0p, c1p)) {
                 out.push(Event::ParallelEdges {
                     edges: sorted2(b, c),
                 });

@@ -86,9 +86,11 @@ pub enum Event {
         /// Scene edges, sorted.
         edges: [EdgeId; 2],
     },
-    /// EEE degenerated to a plane: two parallel scene edges, whose projections
-    /// coincide where the receiver point is in their common plane (the
-    /// silhouette switches from one to the other). The trace is that plane.
+    /// EEE degenerated to a plane: two parallel scene edges, or two meeting
+    /// at a point that is no common vertex (a vertex of one on the other),
+    /// whose projections coincide where the receiver point is in their common
+    /// plane (the silhouette switches from one to the other). The trace is
+    /// that plane.
     ParallelEdges {
         /// Scene edges, sorted.
         edges: [EdgeId; 2],

@@ -41,6 +41,32 @@ pub fn straight_through(a: DVec2, p: DVec2, b: DVec2) -> bool {
     turn <= PARALLEL_SINE * (p - a).length() * (b - p).length() && (p - a).dot(b - p) > 0.0
 }
 
+/// Whether segments `ab` and `cd`, not [`parallel`], meet: their points
+/// closest to each other (clamped to the segments) are closer than
+/// [`PARALLEL_SINE`] times the longer segment's length, as if one segment
+/// turned by that sine onto the other. A vertex of one lying on the other (a
+/// T-junction) meets it too.
+///
+/// ```
+/// use glam::DVec3;
+/// use penumbra::geometry::predicates::segments_meet;
+/// let (a, b) = (DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0));
+/// assert!(segments_meet(a, b, DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0)));
+/// assert!(!segments_meet(a, b, DVec3::new(1.0, 0.0, 1e-6), DVec3::new(1.0, 1.0, 0.0)));
+/// assert!(!segments_meet(a, b, DVec3::new(3.0, 0.0, 0.0), DVec3::new(3.0, 1.0, 0.0)));
+/// ```
+pub fn segments_meet(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> bool {
+    let (u, v, w) = (b - a, d - c, a - c);
+    if parallel(u, v) {
+        return false;
+    }
+    let (uu, uv, vv, uw, vw) = (u.dot(u), u.dot(v), v.dot(v), u.dot(w), v.dot(w));
+    let den = uu * vv - uv * uv;
+    let s = ((uv * vw - vv * uw) / den).clamp(0.0, 1.0);
+    let t = ((uu * vw - uv * uw) / den).clamp(0.0, 1.0);
+    (a + u * s).distance(c + v * t) <= PARALLEL_SINE * uu.max(vv).sqrt()
+}
+
 /// Whether points `a`, `b`, `c` span no plane (squared sine below [`COLLINEAR_SINE2`]).
 ///
 /// ```
