@@ -257,3 +257,17 @@ fn an_occluder_whose_vertex_lies_on_anothers_edge_gets_the_plane_of_both_edges()
         7,
     );
 }
+
+#[test]
+fn eee_events_with_a_horizon_edge_of_the_source_are_traced_in_the_receivers_plane() {
+    // A receiver whose plane cuts the light: its effective source has an
+    // edge on its horizon (in the receiver's plane). The EEE events of that
+    // edge and two edges piercing the receiver's plane have critical lines in
+    // that plane, through the two piercing points; the sweep along the source
+    // edge found none of them (purity 0.9877).
+    assert_regression_scene_verifies(
+        include_str!("regressions/random-scene-purity.json"),
+        "random-scene-purity.json",
+        9,
+    );
+}

@@ -12,6 +12,7 @@
 use glam::{DVec2, DVec3};
 
 use super::{Event, Receiver, Trace};
+use crate::backprojection::SourceVertex;
 use crate::geometry::polygon2d::winding_number;
 use crate::geometry::predicates::collinear;
 use crate::geometry::tolerance::{DEGENERATE_SOLVE_SINE2, TRACE_BOX_PAD};
@@ -221,6 +222,14 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event) -> Vec<Trace> {
     };
     let tol = CURVE_TOLERANCE * (hi - lo).length();
     match *event {
+        Event::SourceEdgeEdgeEdge {
+            source_edge,
+            edges: [e1, e2],
+        } if horizon_edge(source, source_edge) => {
+            horizon_edge_trace(scene, r, source, source_edge, e1, e2)
+                .into_iter()
+                .collect()
+        }
         Event::SourceEdgeEdgeEdge { source_edge, .. } => {
             let src = &source.vertices;
             let j = source_edge as usize;
@@ -330,6 +339,56 @@ fn subdivide(
         a: p0,
         b: p1,
     });
+}
+
+/// Whether source edge `j` joins two horizon vertices (it lies in the receiver's plane).
+fn horizon_edge(source: &crate::backprojection::EffectiveSource, j: u32) -> bool {
+    let n = source.kinds.len();
+    let j = j as usize % n;
+    [j, (j + 1) % n]
+        .iter()
+        .all(|&k| matches!(source.kinds[k], SourceVertex::Horizon(_)))
+}
+
+/// EEE of a horizon edge of the effective source (lying in the receiver's
+/// plane) and two scene edges: its critical lines lie in the receiver's plane
+/// too, on the line through the points `z1`, `z2` where the edges meet it,
+/// which crosses the horizon edge at `x`. The projections of both edges pass
+/// through `x` from every receiver point of that line beyond both `z` (seen
+/// from `x`): the trace is that ray, like the horizon vertex's EV traces.
+fn horizon_edge_trace(
+    scene: &Scene,
+    r: &Receiver,
+    source: &crate::backprojection::EffectiveSource,
+    j: u32,
+    e1: u32,
+    e2: u32,
+) -> Option<Trace> {
+    let src = &source.vertices;
+    let j = j as usize % src.len();
+    let (h0, h1) = (src[j], src[(j + 1) % src.len()]);
+    let z1 = super::receiver_plane_point(scene, r, e1)?;
+    let z2 = super::receiver_plane_point(scene, r, e2)?;
+    let (s, x) = meet(z1, z2 - z1, h0, h1)?;
+    if !(0.0..=1.0).contains(&s) || (z1 - x).dot(z2 - x) <= 0.0 {
+        return None;
+    }
+    let far = if z1.distance(x) >= z2.distance(x) {
+        z1
+    } else {
+        z2
+    };
+    let bbox = super::receiver_box(r);
+    let reach = (bbox[0] - bbox[2]).length() + far.distance(bbox[0]) + far.distance(bbox[2]);
+    let b = far + (far - x).normalize_or_zero() * reach;
+    Some(Trace {
+        event: Event::SourceEdgeEdgeEdge {
+            source_edge: j as u32,
+            edges: [e1.min(e2), e1.max(e2)],
+        },
+        a: r.frame.to_local(far),
+        b: r.frame.to_local(b),
+    })
 }
 
 /// The plane of two parallel or meeting edges on the receiver, if it cuts the source.

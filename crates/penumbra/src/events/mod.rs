@@ -611,22 +611,8 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             continue;
         }
         for &e in &edges {
-            let [va, vb] = topo.edge(e);
-            let (a, b) = (topo.vertex(va), topo.vertex(vb));
-            let (da, db) = (d(a), d(b));
             counts.of("EV(source vertex, edge)").enumerated += 1;
-            // The edge meets the receiver's plane at `z`: crossing it, or
-            // touching it with one end (an object standing on the receiver).
-            let touching = |x: f64, y: f64| x.abs() <= tol.planarity && y > tol.planarity;
-            let crossing = (da > tol.planarity && db < -tol.planarity)
-                || (da < -tol.planarity && db > tol.planarity);
-            let z = if crossing {
-                a + (b - a) * (da / (da - db))
-            } else if touching(da, db) {
-                a
-            } else if touching(db, da) {
-                b
-            } else {
+            let Some(z) = receiver_plane_point(scene, r, e) else {
                 counts.of("EV(source vertex, edge)").culled += 1;
                 continue;
             };
@@ -761,6 +747,28 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         });
     }
     (traces, counts)
+}
+
+/// Where scene edge `e` meets the receiver's plane: crossing it, or touching
+/// it with one end (an object standing on the receiver), the other end above
+/// it; heights within the planarity tolerance are on the plane.
+pub(crate) fn receiver_plane_point(scene: &Scene, r: &Receiver, e: EdgeId) -> Option<DVec3> {
+    let topo = scene.topology();
+    let planarity = scene.tolerance().planarity;
+    let [va, vb] = topo.edge(e);
+    let (a, b) = (topo.vertex(va), topo.vertex(vb));
+    let (da, db) = (r.plane.signed_distance(a), r.plane.signed_distance(b));
+    let touching = |x: f64, y: f64| x.abs() <= planarity && y > planarity;
+    let crossing = (da > planarity && db < -planarity) || (da < -planarity && db > planarity);
+    if crossing {
+        Some(a + (b - a) * (da / (da - db)))
+    } else if touching(da, db) {
+        Some(a)
+    } else if touching(db, da) {
+        Some(b)
+    } else {
+        None
+    }
 }
 
 /// The pieces, inside the effective source, of the trace of polygon `f` on
