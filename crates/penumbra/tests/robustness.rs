@@ -204,7 +204,7 @@ fn assert_meshes_exactly(s: &Scene, seed: u64) {
     let m = mesh::mesh_scene(s);
     assert!(m.failures.is_empty(), "{:?}", m.failures);
     let v = mesh::verify(s, &m, 20_000, seed).unwrap();
-    assert!(v.passed, "{v:?}");
+    assert!(v.passed && v.purity == 1.0, "{v:?}");
     let sampler = penumbra::scene::SurfaceSampler::new(s).unwrap();
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
     let tol = s.tolerance().point_on_polygon;
@@ -267,4 +267,54 @@ fn a_vertex_touching_the_light_is_a_fixed_point_of_its_events() {
         );
         assert_meshes_exactly(&s, 7);
     }
+}
+
+#[test]
+fn a_blade_touching_the_light_along_an_edge_gets_the_events_of_its_vertex_there() {
+    // A triangle standing on the light's plane with one edge lying in it, the
+    // edge's inner vertex inside the light: that vertex is fixed on the source,
+    // like a source vertex. The EV events of it and the plate's edges were
+    // discovered but never traced (their critical lines were required to pass
+    // strictly below the vertex), so faces on both sides of them merged
+    // (purity 0.9927).
+    assert_meshes_exactly(
+        &regression_scene(
+            "blade-touching-plate-purity.json",
+            include_str!("regressions/blade-touching-plate-purity.json"),
+        ),
+        5,
+    );
+}
+
+#[test]
+fn an_occluder_whose_vertex_lies_on_anothers_edge_gets_the_plane_of_both_edges() {
+    // A wall's top corner lies on an edge of a triangle (a T-junction between
+    // two objects, no shared vertex): the two edges meet, so the EEE event of
+    // them and a source edge degenerates into the EV event of the corner and
+    // the plane of both edges, across which the wall's edge swings from under
+    // the triangle's shadow into view. Only parallel edges had that plane
+    // traced, so faces on both sides of it merged (purity 0.998).
+    assert_meshes_exactly(
+        &regression_scene(
+            "touching-occluder-mesh-vs-exact.json",
+            include_str!("regressions/touching-occluder-mesh-vs-exact.json"),
+        ),
+        7,
+    );
+}
+
+#[test]
+fn eee_events_with_a_horizon_edge_of_the_source_are_traced_in_the_receivers_plane() {
+    // A receiver whose plane cuts the light: its effective source has an
+    // edge on its horizon (in the receiver's plane). The EEE events of that
+    // edge and two edges piercing the receiver's plane have critical lines in
+    // that plane, through the two piercing points; the sweep along the source
+    // edge found none of them (purity 0.9877).
+    assert_meshes_exactly(
+        &regression_scene(
+            "random-scene-purity.json",
+            include_str!("regressions/random-scene-purity.json"),
+        ),
+        9,
+    );
 }

@@ -12,8 +12,9 @@
 use glam::{DVec2, DVec3};
 
 use super::{Event, Receiver, Trace};
+use crate::backprojection::SourceVertex;
 use crate::geometry::polygon2d::winding_number;
-use crate::geometry::predicates::{collinear, snap_to_plane};
+use crate::geometry::predicates::collinear;
 use crate::geometry::tolerance::{
     CURVE_COARSENING, DEGENERATE_SOLVE_SINE2, MAX_TRACE_PIECES, TRACE_BOX_PAD,
 };
@@ -77,20 +78,27 @@ impl Critical<'_> {
         }
         let p = from - d * (plane.signed_distance(from) / denom);
         let top = plane.signed_distance(source_side);
-        // A generator point in the light's plane (within the planarity
-        // tolerance, as in `backprojection`) is where the line meets the
-        // source: a vertex or edge touching the light is a fixed point or
-        // segment of it, between the source and the receiver like any other.
-        let in_light_plane = self.scene.tolerance().planarity;
+        // A generator lying in the light's plane (a vertex or edge of a
+        // polygon touching the light) is fixed on the source, like a source
+        // vertex or edge: its critical lines start there, not below it.
         for &y in between {
             let h = plane.signed_distance(y);
-            let ahead = snap_to_plane(light.signed_distance(y), in_light_plane);
-            if !(h > 0.0) || ahead < 0.0 || (!(h < top) && ahead != 0.0) {
+            let ordered = if self.on_light(y) {
+                h > 0.0
+            } else {
+                h > 0.0 && h < top && light.signed_distance(y) >= 0.0
+            };
+            if !ordered {
                 return None;
             }
         }
         let q = self.r.frame.to_local(p);
         (q.cmpge(self.lo).all() && q.cmple(self.hi).all()).then_some(q)
+    }
+
+    /// Whether scene point `y` lies in the light's plane (within the planarity tolerance).
+    fn on_light(&self, y: DVec3) -> bool {
+        self.scene.light().plane.signed_distance(y).abs() <= self.scene.tolerance().planarity
     }
 
     /// Where the line through `x` along `d` meets the light's plane, if inside the effective source.
@@ -114,8 +122,23 @@ impl Critical<'_> {
                 edges: [e1, e2], ..
             } => {
                 let (w0, w1) = self.segment?;
-                let x = w0 + (w1 - w0) * t;
                 let (l1, l2) = (self.edge(e1), self.edge(e2));
+                // An edge lying in the light's plane crosses the light segment
+                // at a fixed point: the event is EV of that point and the
+                // other edge, followed along the other edge.
+                let fixed = [(l1, l2), (l2, l1)]
+                    .into_iter()
+                    .find(|(l, _)| self.on_light(l[0]) && self.on_light(l[1]));
+                if let Some((l, other)) = fixed {
+                    let (s, w) = meet(l[0], l[1] - l[0], w0, w1)?;
+                    let (u, _) = meet(w0, w1 - w0, l[0], l[1])?;
+                    if !((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u)) {
+                        return None;
+                    }
+                    let y = other[0] + (other[1] - other[0]) * t;
+                    return self.land(w, w - y, w, &[y]);
+                }
+                let x = w0 + (w1 - w0) * t;
                 let d = transversal(x, l1, l2)?;
                 let (s1, y1) = meet(x, d, l1[0], l1[1])?;
                 let (s2, y2) = meet(x, d, l2[0], l2[1])?;
@@ -216,6 +239,14 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event, coarsening: f64) 
     };
     let tol = CURVE_TOLERANCE * coarsening * (hi - lo).length();
     match *event {
+        Event::SourceEdgeEdgeEdge {
+            source_edge,
+            edges: [e1, e2],
+        } if horizon_edge(source, source_edge) => {
+            horizon_edge_trace(scene, r, source, source_edge, e1, e2)
+                .into_iter()
+                .collect()
+        }
         Event::SourceEdgeEdgeEdge { source_edge, .. } => {
             let src = &source.vertices;
             let j = source_edge as usize;
@@ -327,7 +358,57 @@ fn subdivide(
     });
 }
 
-/// The plane of two parallel edges on the receiver, if it cuts the source.
+/// Whether source edge `j` joins two horizon vertices (it lies in the receiver's plane).
+fn horizon_edge(source: &crate::backprojection::EffectiveSource, j: u32) -> bool {
+    let n = source.kinds.len();
+    let j = j as usize % n;
+    [j, (j + 1) % n]
+        .iter()
+        .all(|&k| matches!(source.kinds[k], SourceVertex::Horizon(_)))
+}
+
+/// EEE of a horizon edge of the effective source (lying in the receiver's
+/// plane) and two scene edges: its critical lines lie in the receiver's plane
+/// too, on the line through the points `z1`, `z2` where the edges meet it,
+/// which crosses the horizon edge at `x`. The projections of both edges pass
+/// through `x` from every receiver point of that line beyond both `z` (seen
+/// from `x`): the trace is that ray, like the horizon vertex's EV traces.
+fn horizon_edge_trace(
+    scene: &Scene,
+    r: &Receiver,
+    source: &crate::backprojection::EffectiveSource,
+    j: u32,
+    e1: u32,
+    e2: u32,
+) -> Option<Trace> {
+    let src = &source.vertices;
+    let j = j as usize % src.len();
+    let (h0, h1) = (src[j], src[(j + 1) % src.len()]);
+    let z1 = super::receiver_plane_point(scene, r, e1)?;
+    let z2 = super::receiver_plane_point(scene, r, e2)?;
+    let (s, x) = meet(z1, z2 - z1, h0, h1)?;
+    if !(0.0..=1.0).contains(&s) || (z1 - x).dot(z2 - x) <= 0.0 {
+        return None;
+    }
+    let far = if z1.distance(x) >= z2.distance(x) {
+        z1
+    } else {
+        z2
+    };
+    let bbox = super::receiver_box(r);
+    let reach = (bbox[0] - bbox[2]).length() + far.distance(bbox[0]) + far.distance(bbox[2]);
+    let b = far + (far - x).normalize_or_zero() * reach;
+    Some(Trace {
+        event: Event::SourceEdgeEdgeEdge {
+            source_edge: j as u32,
+            edges: [e1.min(e2), e1.max(e2)],
+        },
+        a: r.frame.to_local(far),
+        b: r.frame.to_local(b),
+    })
+}
+
+/// The plane of two parallel or meeting edges on the receiver, if it cuts the source.
 fn parallel_edges_trace(
     scene: &Scene,
     r: &Receiver,
@@ -337,8 +418,17 @@ fn parallel_edges_trace(
 ) -> Option<Trace> {
     let topo = scene.topology();
     let [a, b] = topo.edge(e1);
-    let [c, _] = topo.edge(e2);
-    let (a, b, c) = (topo.vertex(a), topo.vertex(b), topo.vertex(c));
+    let (a, b) = (topo.vertex(a), topo.vertex(b));
+    // The end of `e2` further from the line of `e1` (the other may lie on it).
+    let c = topo
+        .edge(e2)
+        .map(|v| topo.vertex(v))
+        .into_iter()
+        .max_by(|p, q| {
+            let off = |x: DVec3| (b - a).cross(x - a).length_squared();
+            off(*p).total_cmp(&off(*q))
+        })
+        .expect("an edge has two ends");
     if collinear(a, b, c) {
         return None; // no plane
     }
