@@ -3,8 +3,11 @@
 //! The discontinuity mesh of a receiver is the arrangement of the traces of
 //! visual events and the receiver's boundary (CONCEPTS.md section 4). Segments
 //! are split where they cross or touch (orientation signs from exact
-//! predicates), split points closer than a merge distance become one node,
-//! overlapping collinear pieces become one edge carrying every tag, and faces
+//! predicates), points closer than a merge distance become one node, and
+//! every segment is snap-rounded: it becomes the chain of nodes it passes,
+//! made to go through every node that lies within the merge distance of it,
+//! until no edge runs by a node it does not end at. Overlapping collinear
+//! pieces become one edge carrying every tag, and faces
 //! are traced on the half-edge structure (each face on the left of its
 //! half-edges), with hole cycles assigned to the faces that contain them.
 //!
@@ -35,7 +38,7 @@ use glam::DVec2;
 
 use crate::geometry::polygon2d::{orient, project_on_segment, signed_area, winding_number};
 use crate::geometry::predicates::angular_cmp;
-use crate::geometry::tolerance::{HOLE_PROBE, TINY};
+use crate::geometry::tolerance::{HOLE_PROBE, SNAP_REACH, TINY};
 
 /// An input segment with a payload.
 #[derive(Clone, Debug, PartialEq)]
@@ -185,10 +188,29 @@ impl<T: Clone + PartialEq> Arrangement<T> {
             .iter()
             .map(|s| [endpoint(s.a, &mut nodes), endpoint(s.b, &mut nodes)])
             .collect();
+        // From here on every segment runs between its snapped endpoints, so
+        // that crossings and touches are decided on what the edges will be.
+        let segments: Vec<Segment<T>> = segments
+            .into_iter()
+            .zip(&ends)
+            .map(|(s, e)| Segment {
+                a: nodes[e[0] as usize],
+                b: nodes[e[1] as usize],
+                tag: s.tag,
+            })
+            .collect();
+        // Crossings (with their parameter along the segment) and the
+        // endpoints of other segments that touch it.
         let mut splits: Vec<Vec<(f64, u32)>> = vec![Vec::new(); segments.len()];
+        let mut touches: Vec<Vec<u32>> = vec![Vec::new(); segments.len()];
         let boxes: Vec<(DVec2, DVec2)> = segments
             .iter()
-            .map(|s| (s.a.min(s.b) - merge, s.a.max(s.b) + merge))
+            .map(|s| {
+                (
+                    s.a.min(s.b) - SNAP_REACH * merge,
+                    s.a.max(s.b) + SNAP_REACH * merge,
+                )
+            })
             .collect();
         let grid = Grid::new(&boxes);
         let mut tested = std::collections::HashSet::new();
@@ -203,32 +225,116 @@ impl<T: Clone + PartialEq> Arrangement<T> {
                     if !tested.insert((i as u32, j as u32)) {
                         continue;
                     }
-                    intersect(&segments, &ends, i, j, merge, &mut nodes, &mut splits);
+                    intersect(
+                        &segments,
+                        &ends,
+                        (i, j),
+                        merge,
+                        &mut nodes,
+                        &mut splits,
+                        &mut touches,
+                    );
                 }
             }
         }
+        // Snap rounding. Points closer than `merge` are one node (clusters of
+        // a union-find over every pair, the smallest id, an endpoint if any,
+        // placing the cluster); each segment becomes the chain of the nodes it
+        // passes, and every node within `merge` of a piece of a chain it does
+        // not belong to is made a split point of that piece, until no piece
+        // passes within `merge` of a node it does not go through. Distinct
+        // nodes are then more than `merge` apart and no edge runs by a node it
+        // does not end at, so the half-edge order around every node is exact
+        // and the face cycles are consistent.
         let mut uf = UnionFind((0..nodes.len() as u32).collect());
-        let mut pieces: Vec<([u32; 2], T)> = Vec::new();
-        for (k, seg) in segments.iter().enumerate() {
-            let mut chain = std::mem::take(&mut splits[k]);
-            chain.push((0.0, ends[k][0]));
-            chain.push((1.0, ends[k][1]));
-            chain.sort_by(|x, y| x.0.total_cmp(&y.0));
-            for w in 1..chain.len() {
-                let (p, q) = (chain[w - 1].1, chain[w].1);
-                if nodes[p as usize].distance(nodes[q as usize]) <= merge {
-                    uf.union(p, q);
+        let mut near: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
+        for (id, p) in nodes.iter().enumerate() {
+            let k = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    if let Some(list) = near.get(&(k.0 + dx, k.1 + dy)) {
+                        for &other in list {
+                            if nodes[other as usize].distance(*p) <= merge {
+                                uf.union(other, id as u32);
+                            }
+                        }
+                    }
                 }
             }
+            near.entry(k).or_default().push(id as u32);
+        }
+        // Each chain runs from its start to its end through its crossings in
+        // order; a touching endpoint joins the piece of the chain nearest to
+        // it (its parameter along the unsnapped segment may order it wrongly:
+        // near an end it is clamped).
+        let mut chains: Vec<Vec<u32>> = Vec::with_capacity(segments.len());
+        for k in 0..segments.len() {
+            let mut crossings = std::mem::take(&mut splits[k]);
+            crossings.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut ids: Vec<u32> = Vec::with_capacity(crossings.len() + 2);
+            let ordered = std::iter::once(ends[k][0])
+                .chain(crossings.into_iter().map(|c| c.1))
+                .chain(std::iter::once(ends[k][1]));
+            for n in ordered {
+                let n = uf.find(n);
+                if ids.last() != Some(&n) {
+                    ids.push(n);
+                }
+            }
+            for n in std::mem::take(&mut touches[k]) {
+                let n = uf.find(n);
+                if !ids.contains(&n) {
+                    insert_nearest(&mut ids, n, &nodes);
+                }
+            }
+            chains.push(ids);
+        }
+        let reps: Vec<u32> = (0..nodes.len() as u32)
+            .filter(|&n| uf.find(n) == n)
+            .collect();
+        let mut on_chain: std::collections::HashSet<(u32, u32)> = chains
+            .iter()
+            .enumerate()
+            .flat_map(|(k, c)| c.iter().map(move |&n| (k as u32, n)))
+            .collect();
+        loop {
+            let mut changed = false;
+            for &n in &reps {
+                let p = nodes[n as usize];
+                let (x, y) = grid.index(p);
+                for &k in &grid.cells[y * grid.nx + x] {
+                    if on_chain.contains(&(k, n)) {
+                        continue;
+                    }
+                    let (lo, hi) = boxes[k as usize];
+                    if p.cmplt(lo).any() || p.cmpgt(hi).any() {
+                        continue;
+                    }
+                    let chain = &mut chains[k as usize];
+                    let hit = chain.windows(2).any(|w| {
+                        project_on_segment(p, nodes[w[0] as usize], nodes[w[1] as usize]).1 <= merge
+                    });
+                    if hit {
+                        insert_nearest(chain, n, &nodes);
+                        on_chain.insert((k, n));
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let mut pieces: Vec<([u32; 2], T)> = Vec::new();
+        for (seg, chain) in segments.iter().zip(&chains) {
             for w in chain.windows(2) {
-                pieces.push(([w[0].1, w[1].1], seg.tag.clone()));
+                pieces.push(([w[0], w[1]], seg.tag.clone()));
             }
         }
         // Unique undirected edges between distinct merged nodes.
         let mut index: HashMap<[u32; 2], usize> = HashMap::new();
         let mut edges: Vec<Edge<T>> = Vec::new();
         for ([p, q], tag) in pieces {
-            let (p, q) = (uf.find(p), uf.find(q));
             if p == q {
                 continue;
             }
@@ -301,7 +407,7 @@ impl<T: Clone + PartialEq> Arrangement<T> {
                 .map(|&h| self.nodes[origin(h, &self.edges) as usize])
                 .collect()
         };
-        let areas: Vec<f64> = cycles.iter().map(|c| signed_area(&poly(c))).collect();
+        let areas: Vec<f64> = cycles.iter().map(|c| cycle_area(&poly(c))).collect();
         // Positive cycles bound faces; each non-positive one is a hole of the
         // smallest positive cycle containing it (or of the unbounded face).
         let mut face_of_cycle = vec![None; cycles.len()];
@@ -435,6 +541,38 @@ impl<T: Clone + PartialEq> Arrangement<T> {
     }
 }
 
+/// Signed area of a face cycle. The magnitude is the shoelace sum about the
+/// cycle's first point (not the origin: a face far smaller than its distance
+/// from the origin keeps its digits); the sign, where the cycle passes its
+/// lowest-leftmost point once without a straight angle, is the exact
+/// orientation of the turn there (the turn at an extreme point of a polygon
+/// has the polygon's orientation), so that no sliver face is taken for a hole.
+fn cycle_area(pts: &[DVec2]) -> f64 {
+    let n = pts.len();
+    let o = pts[0];
+    let area = signed_area(&pts.iter().map(|&p| p - o).collect::<Vec<_>>());
+    let lowest = (0..n)
+        .min_by(|&i, &j| {
+            (pts[i].x, pts[i].y)
+                .partial_cmp(&(pts[j].x, pts[j].y))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .unwrap_or(0);
+    if pts.iter().filter(|&&p| p == pts[lowest]).count() != 1 {
+        return area;
+    }
+    let turn = orient(
+        pts[(lowest + n - 1) % n],
+        pts[lowest],
+        pts[(lowest + 1) % n],
+    );
+    if turn == 0.0 {
+        area
+    } else {
+        area.abs().copysign(turn)
+    }
+}
+
 /// A point on the left of a cycle's first edge, close to its midpoint.
 fn hole_probe(pts: &[DVec2]) -> DVec2 {
     let (a, b) = (pts[0], pts[1 % pts.len()]);
@@ -443,15 +581,33 @@ fn hole_probe(pts: &[DVec2]) -> DVec2 {
     mid + DVec2::new(-d.y, d.x) * HOLE_PROBE
 }
 
-/// Record where segments `i` and `j` cross or touch.
+/// Insert node `n` into `chain` within the piece nearest to it (a chain of
+/// one node, a segment shorter than the merge distance, has no piece).
+fn insert_nearest(chain: &mut Vec<u32>, n: u32, nodes: &[DVec2]) {
+    let p = nodes[n as usize];
+    let best = chain
+        .windows(2)
+        .enumerate()
+        .map(|(w, pair)| {
+            let d = project_on_segment(p, nodes[pair[0] as usize], nodes[pair[1] as usize]).1;
+            (d, w)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((_, w)) = best {
+        chain.insert(w + 1, n);
+    }
+}
+
+/// Record where segments `i` and `j` cross (a new node, in `splits`) or an
+/// endpoint of one touches the other (in `touches`).
 fn intersect<T>(
     segments: &[Segment<T>],
     ends: &[[u32; 2]],
-    i: usize,
-    j: usize,
+    (i, j): (usize, usize),
     merge: f64,
     nodes: &mut Vec<DVec2>,
     splits: &mut [Vec<(f64, u32)>],
+    touches: &mut [Vec<u32>],
 ) {
     let (si, sj) = (&segments[i], &segments[j]);
     let mut touched = false;
@@ -466,10 +622,10 @@ fn intersect<T>(
             continue;
         }
         let o = &segments[other];
-        let (t, d) = project_on_segment(p, o.a, o.b);
+        let (_, d) = project_on_segment(p, o.a, o.b);
         if d <= merge {
             touched = true;
-            splits[if k { i } else { j }].push((t, np));
+            touches[if k { i } else { j }].push(np);
         }
     }
     if touched {
@@ -590,5 +746,154 @@ mod tests {
         assert_eq!(arr.faces.len(), 1);
         assert_eq!(witness.len(), 1);
         assert!((arr.faces[0].area - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_tiny_face_of_nearly_concurrent_chords_is_kept() {
+        // Three chords through (0.1, 0.1), off by up to 1e-9 (merge 1e-10),
+        // bound a triangle of area 4e-19: its shoelace sum about the origin
+        // lost its sign to cancellation, and it was taken for a hole of no
+        // face, leaving edges inside the square with a face on one side only.
+        let mut s = square(0, 0.0, 1.0);
+        s.push(seg((0.0, 0.100000001), (1.0, 0.1), 1));
+        s.push(seg(
+            (0.08847673750768396, -2.946831745827453e-12),
+            (0.20370936266100034, 1.0),
+            2,
+        ));
+        s.push(seg(
+            (0.11756747818752468, -3.756262000862588e-11),
+            (-1.3877787807814457e-17, 0.6692336584421298),
+            3,
+        ));
+        let arr = Arrangement::build(s, 1e-10);
+        assert_eq!(arr.faces.len(), 7);
+        assert!(arr.faces.iter().any(|f| f.area < 1e-18));
+        for e in &arr.edges {
+            if !e.tags.contains(&0) {
+                assert!(e.faces.iter().all(Option::is_some), "{e:?}");
+            }
+        }
+        let area: f64 = arr.faces.iter().map(|f| f.area).sum();
+        assert!((area - 1.0).abs() < 1e-9, "area {area}");
+    }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        /// A random segment in the unit square: free, beside an earlier one
+        /// (or a side of the square), or a chord through a common centre,
+        /// the last two off by tiny amounts at their ends (so that they may
+        /// leave the square by as much).
+        #[derive(Clone, Debug)]
+        enum Piece {
+            Free(DVec2, DVec2),
+            Beside { of: usize, t: [f64; 2], e: [f64; 2] },
+            Through { angle: f64, e: f64 },
+        }
+
+        /// A signed length in `1e-13..1e-9`, log-uniform.
+        fn tiny() -> impl Strategy<Value = f64> {
+            (-13.0f64..-9.0, any::<bool>()).prop_map(|(x, s)| {
+                if s {
+                    10f64.powf(x)
+                } else {
+                    -(10f64.powf(x))
+                }
+            })
+        }
+
+        fn point() -> impl Strategy<Value = DVec2> {
+            (0.0f64..=1.0, 0.0f64..=1.0).prop_map(|(x, y)| DVec2::new(x, y))
+        }
+
+        /// A parameter along a segment: often exactly an end (a shared endpoint).
+        fn param() -> impl Strategy<Value = f64> {
+            prop_oneof![Just(0.0), Just(1.0), 0.0f64..1.0]
+        }
+
+        fn piece() -> impl Strategy<Value = Piece> {
+            prop_oneof![
+                (point(), point()).prop_map(|(a, b)| Piece::Free(a, b)),
+                (0usize..64, param(), param(), tiny(), tiny()).prop_map(|(of, t0, t1, e0, e1)| {
+                    Piece::Beside {
+                        of,
+                        t: [t0, t1],
+                        e: [e0, e1],
+                    }
+                }),
+                (0.0f64..std::f64::consts::PI, tiny())
+                    .prop_map(|(angle, e)| Piece::Through { angle, e }),
+            ]
+        }
+
+        /// The unit square (tag 0) and the pieces (tags from 1), in order.
+        fn segments(pieces: &[Piece], centre: DVec2) -> Vec<Segment<u32>> {
+            let mut s = square(0, 0.0, 1.0);
+            for (k, piece) in pieces.iter().enumerate() {
+                let (a, b) = match *piece {
+                    Piece::Free(a, b) => (a, b),
+                    Piece::Beside { of, t, e } => {
+                        let base = &s[of % s.len()];
+                        let d = base.b - base.a;
+                        let n = d.perp().normalize_or_zero();
+                        let at = |t: f64, e: f64| base.a + d * t + n * e;
+                        (at(t[0], e[0]), at(t[1], e[1]))
+                    }
+                    Piece::Through { angle, e } => {
+                        // The chord of the square through the centre.
+                        let u = DVec2::new(angle.cos(), angle.sin());
+                        let reach = |c: f64, u: f64| {
+                            if u > 0.0 {
+                                (1.0 - c) / u
+                            } else if u < 0.0 {
+                                -c / u
+                            } else {
+                                f64::INFINITY
+                            }
+                        };
+                        let ahead = reach(centre.x, u.x).min(reach(centre.y, u.y));
+                        let back = reach(centre.x, -u.x).min(reach(centre.y, -u.y));
+                        (centre - back * u + u.perp() * e, centre + ahead * u)
+                    }
+                };
+                s.push(seg((a.x, a.y), (b.x, b.y), k as u32 + 1));
+            }
+            s
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(512))]
+
+            #[test]
+            fn faces_tile_the_square(
+                pieces in prop::collection::vec(piece(), 1..24),
+                cx in 0.1f64..0.9,
+                cy in 0.1f64..0.9,
+            ) {
+                let arr = Arrangement::build(segments(&pieces, DVec2::new(cx, cy)), 1e-10);
+                // Face areas sum to the square's (nodes move by at most the
+                // merge distance, a few times around the boundary).
+                let area: f64 = arr.faces.iter().map(|f| f.area).sum();
+                prop_assert!((area - 1.0).abs() <= 1e-8, "area {}", area);
+                prop_assert!(arr.faces.iter().all(|f| f.area > 0.0));
+                // Every edge inside the square has a face on both sides (no
+                // face lost); edges on or outside it have at most one.
+                for e in &arr.edges {
+                    let (p, q) = (arr.nodes[e.nodes[0] as usize], arr.nodes[e.nodes[1] as usize]);
+                    let m = 0.5 * (p + q);
+                    let margin = 1e-6;
+                    let inside = m.cmpgt(DVec2::splat(margin)).all()
+                        && m.cmplt(DVec2::splat(1.0 - margin)).all();
+                    if inside {
+                        prop_assert!(
+                            e.faces[0].is_some() && e.faces[1].is_some(),
+                            "edge {:?} at {} has faces {:?}", e.nodes, m, e.faces
+                        );
+                    }
+                }
+            }
+        }
     }
 }

@@ -200,3 +200,51 @@ fn a_contact_vertex_off_the_receivers_plane_within_tolerance_closes_its_faces() 
     let v = mesh::verify(&s, &m, 20_000, 3).unwrap();
     assert!(v.passed && v.purity == 1.0, "{v:?}");
 }
+
+/// A scene of `tests/regressions`, meshed: no receiver fails and the mesh
+/// verifies at 20,000 points.
+fn assert_regression_verifies(text: &str, name: &str, seed: u64) {
+    let desc = penumbra::scene::json::parse(text, name).unwrap();
+    let s = Scene::build(desc, name).unwrap();
+    let m = mesh::mesh_scene(&s);
+    assert!(m.failures.is_empty(), "{name}: {:?}", m.failures);
+    let v = mesh::verify(&s, &m, 20_000, seed).unwrap();
+    assert!(v.passed, "{name}: {v:?}");
+}
+
+#[test]
+fn a_trace_along_the_receivers_boundary_loses_no_face() {
+    // An EV trace runs along a side of the receiver, its start snapped to the
+    // corner and its end 1.4e-10 from the next corner (merge distance 7e-11),
+    // where another trace ends between the two. The endpoint within the merge
+    // distance of both once split the boundary at a node off it, and the
+    // faces traced on the inconsistent edges lost a third of the receiver.
+    assert_regression_verifies(
+        include_str!("regressions/trace-along-boundary-coverage.json"),
+        "trace-along-boundary-coverage",
+        5,
+    );
+}
+
+#[test]
+fn a_tilted_box_covers_its_receivers() {
+    // Receiver 1's faces once covered a third of it (a face lost by the
+    // arrangement on nearly collinear traces sharing an endpoint).
+    assert_regression_verifies(
+        include_str!("regressions/tilted-box-coverage.json"),
+        "tilted-box-coverage",
+        6,
+    );
+}
+
+#[test]
+fn a_perturbed_box_face_leaves_no_edge_between_equal_faces() {
+    // Six edges between faces of equal structure once remained: nearly
+    // coincident nodes split into inconsistent chains left faces whose
+    // cycles could not be merged.
+    assert_regression_verifies(
+        include_str!("regressions/perturbed-box-face-spurious-edges.json"),
+        "perturbed-box-face-spurious-edges",
+        7,
+    );
+}

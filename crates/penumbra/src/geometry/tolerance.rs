@@ -43,6 +43,10 @@ pub struct DiameterError {
 
 /// Points of a receiver's arrangement closer than this are one node.
 pub const ARRANGEMENT_MERGE: f64 = 1e-10;
+/// The bounding box of a segment of an arrangement is grown by this many
+/// merge distances: how far snap rounding may move its chain of nodes off it
+/// (a multiple, not a length).
+pub const SNAP_REACH: f64 = 4.0;
 /// Largest distance of a curved (EEE) trace from its polyline.
 pub const CURVE: f64 = 1e-7;
 /// Traces are computed in the receiver's bounding box grown by this (relative
