@@ -248,3 +248,19 @@ fn a_perturbed_box_face_leaves_no_edge_between_equal_faces() {
         7,
     );
 }
+
+#[test]
+fn an_edge_nearly_in_the_receivers_plane_traces_its_horizon_events() {
+    // A wall (receiver) whose vertex is moved 3e-6 off the neighbouring
+    // wall's edge: that edge touches the receiver at their shared vertex and
+    // rises within the planarity tolerance to its lit side, so it is a contact
+    // edge, yet it hides a sliver of the source next to the horizon from a
+    // wedge of the receiver (the from-point backprojection clips occluders
+    // exactly). The wedge's boundary, the EV event of the horizon vertex and
+    // that edge, was once not traced (purity 0.93).
+    assert_regression_verifies(
+        include_str!("regressions/edge-nearly-in-receiver-plane-purity.json"),
+        "edge-nearly-in-receiver-plane-purity",
+        8,
+    );
+}

@@ -618,11 +618,19 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             let touching = |x: f64, y: f64| x.abs() <= tol.planarity && y > tol.planarity;
             let crossing = (da > tol.planarity && db < -tol.planarity)
                 || (da < -tol.planarity && db > tol.planarity);
-            let z = if crossing {
+            // A contact edge (both ends within the tolerance) that is not
+            // exactly in the plane still hides a sliver of the source next to
+            // the horizon from the points beyond it (the from-point
+            // backprojection clips occluders exactly): it meets the plane
+            // where its exact heights change sign, or at its lower end when
+            // it rises to the lit side (the receiver's own edges lie in it).
+            let contact =
+                da.abs() <= tol.planarity && db.abs() <= tol.planarity && !redges.contains(&e);
+            let z = if crossing || (contact && da * db < 0.0) {
                 a + (b - a) * (da / (da - db))
-            } else if touching(da, db) {
+            } else if touching(da, db) || (contact && db > 0.0 && da.abs() < db) {
                 a
-            } else if touching(db, da) {
+            } else if touching(db, da) || (contact && da > 0.0 && db.abs() < da) {
                 b
             } else {
                 counts.of("EV(source vertex, edge)").culled += 1;
