@@ -303,11 +303,15 @@ impl<T: Clone + PartialEq> Arrangement<T> {
                 let p = nodes[n as usize];
                 let (x, y) = grid.index(p);
                 for &k in &grid.cells[y * grid.nx + x] {
-                    if on_chain.contains(&(k, n)) {
-                        continue;
-                    }
+                    // A chain stays within the snapping reach of its segment.
                     let (lo, hi) = boxes[k as usize];
                     if p.cmplt(lo).any() || p.cmpgt(hi).any() {
+                        continue;
+                    }
+                    let s = &segments[k as usize];
+                    if project_on_segment(p, s.a, s.b).1 > SNAP_REACH * merge
+                        || on_chain.contains(&(k, n))
+                    {
                         continue;
                     }
                     let chain = &mut chains[k as usize];
