@@ -764,11 +764,20 @@ pub(crate) fn receiver_plane_point(scene: &Scene, r: &Receiver, e: EdgeId) -> Op
     let (da, db) = (r.plane.signed_distance(a), r.plane.signed_distance(b));
     let touching = |x: f64, y: f64| x.abs() <= planarity && y > planarity;
     let crossing = (da > planarity && db < -planarity) || (da < -planarity && db > planarity);
-    if crossing {
+    // A contact edge (both ends within the tolerance) that is not exactly in
+    // the plane still hides a sliver of the source next to the horizon from
+    // the points beyond it (the from-point backprojection clips occluders
+    // exactly): it meets the plane where its exact heights change sign, or at
+    // its lower end when it rises to the lit side (the receiver's own edges
+    // lie in it).
+    let contact = da.abs() <= planarity
+        && db.abs() <= planarity
+        && !topo.polygon_edges(r.polygon).contains(&e);
+    if crossing || (contact && da * db < 0.0) {
         Some(a + (b - a) * (da / (da - db)))
-    } else if touching(da, db) {
+    } else if touching(da, db) || (contact && db > 0.0 && da.abs() < db) {
         Some(a)
-    } else if touching(db, da) {
+    } else if touching(db, da) || (contact && da > 0.0 && db.abs() < da) {
         Some(b)
     } else {
         None
