@@ -180,11 +180,13 @@ fn clip_and_project(
         })
         .collect();
     let last = planes.len() - 1;
-    // Scene points within the planarity tolerance of the light's plane lie in
-    // it, as when events are traced (`events::trace_pieces`): a polygon
-    // touching the light from the front keeps those vertices, and pierces it
-    // only with vertices beyond the tolerance behind it.
-    let in_light_plane = scene.tolerance().planarity;
+    // Scene points within the weld distance of the light's plane lie in it: a
+    // polygon touching the light from the front (a vertex a rounding error
+    // behind its plane) keeps those vertices, and pierces it only with
+    // vertices beyond that behind it. (The planarity tolerance, used for
+    // events, is too coarse here: an occluder a few of them from the light
+    // would hide, exactly, slivers that no traced event bounds.)
+    let in_light_plane = scene.tolerance().weld;
     for (k, plane) in planes.iter().enumerate() {
         let mut plane = *plane;
         let mut snap = 0.0;
