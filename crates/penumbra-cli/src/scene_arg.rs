@@ -9,7 +9,7 @@ use crate::args::SceneArgs;
 
 /// Load the scene the arguments name.
 pub fn load(args: &SceneArgs) -> Result<Scene> {
-    let is_builtin = builtin::list().iter().any(|b| b.name == args.scene);
+    let is_builtin = builtin::is_builtin(&args.scene);
     if is_builtin {
         if args.radiance.is_some() {
             bail!("--radiance only applies with --light vertices on a scene file; built-in scenes have their own light");

@@ -30,9 +30,13 @@ pub fn run(json: bool) -> Result<()> {
             description: info.description,
         });
     }
+    let families: Vec<serde_json::Value> = builtin::families()
+        .into_iter()
+        .map(|(prefix, description)| serde_json::json!({ "prefix": prefix, "description": description }))
+        .collect();
     if json {
         output::print(&serde_json::to_string_pretty(
-            &serde_json::json!({ "scenes": rows }),
+            &serde_json::json!({ "scenes": rows, "families": families }),
         )?)?;
         return Ok(());
     }
@@ -50,6 +54,13 @@ pub fn run(json: bool) -> Result<()> {
             format!("0..{}", r.light_positions - 1),
             r.views.join(","),
             r.description
+        ))?;
+    }
+    output::print("\ngenerated families (any size; one light position):")?;
+    for f in &families {
+        output::print(&format!(
+            "  {}",
+            f["description"].as_str().unwrap_or_default()
         ))?;
     }
     Ok(())

@@ -31,6 +31,7 @@
 mod chair;
 mod cornell;
 mod desk;
+mod generated;
 mod room;
 mod shapes;
 
@@ -145,6 +146,31 @@ pub fn list() -> Vec<BuiltinInfo> {
     SCENES.iter().map(|e| e.info).collect()
 }
 
+/// The generated families of scenes of any size (`tables-K`, `clutter-N`):
+/// each as its name prefix and a description. Their members are loaded by
+/// name like any built-in scene (`load("tables-8", 0)`), with one light position.
+///
+/// ```
+/// let families = penumbra::scene::builtin::families();
+/// assert!(families.iter().any(|(prefix, _)| *prefix == "tables"));
+/// ```
+pub fn families() -> Vec<(&'static str, &'static str)> {
+    generated::FAMILIES
+        .iter()
+        .map(|f| (f.prefix, f.description))
+        .collect()
+}
+
+/// Whether `name` is a built-in scene or a member of a generated family.
+///
+/// ```
+/// use penumbra::scene::builtin::is_builtin;
+/// assert!(is_builtin("big-scene") && is_builtin("tables-3") && !is_builtin("room.obj"));
+/// ```
+pub fn is_builtin(name: &str) -> bool {
+    SCENES.iter().any(|e| e.info.name == name) || generated::parse(name).is_some()
+}
+
 /// The unvalidated description of built-in scene `name` with its light at
 /// position `light` (`0..light_positions`, see [`list`]).
 ///
@@ -160,6 +186,15 @@ pub fn list() -> Vec<BuiltinInfo> {
 /// assert!(err.to_string().contains("position 12 does not exist"));
 /// ```
 pub fn description(name: &str, light: usize) -> Result<SceneDescription, SceneError> {
+    if let Some(generated) = generated::parse(name) {
+        if light != 0 {
+            return Err(SceneError::invalid(
+                ORIGIN,
+                format!("{name} has one light position (0); position {light} does not exist"),
+            ));
+        }
+        return generated.map_err(|m| SceneError::invalid(ORIGIN, m));
+    }
     let Some(entry) = SCENES.iter().find(|e| e.info.name == name) else {
         let names: Vec<&str> = SCENES.iter().map(|e| e.info.name).collect();
         return Err(SceneError::invalid(
@@ -200,7 +235,7 @@ pub fn load(name: &str, light: usize) -> Result<Scene, SceneError> {
 }
 
 /// A view looking at `target` with the y axis up.
-fn view(name: &str, eye: [f64; 3], target: [f64; 3], fov_y_deg: f64) -> View {
+pub(super) fn view(name: &str, eye: [f64; 3], target: [f64; 3], fov_y_deg: f64) -> View {
     View {
         name: name.into(),
         eye: DVec3::from_array(eye),
