@@ -32,9 +32,9 @@
 //! assert!((arr.faces.iter().map(|f| f.area).sum::<f64>() - 1.0).abs() < 1e-12);
 //! ```
 
-use std::collections::HashMap;
-
 use glam::DVec2;
+use rayon::prelude::*;
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use crate::geometry::polygon2d::{orient, project_on_segment, signed_area, winding_number};
 use crate::geometry::predicates::angular_cmp;
@@ -105,7 +105,10 @@ impl UnionFind {
     }
 }
 
-/// Uniform grid over segment bounding boxes, to find candidate pairs.
+/// Uniform grid over the segments: each cell lists the segments passing
+/// within `pad` of it (each segment is entered row by row, in the cells its
+/// padded piece in that row spans, not in every cell of its bounding box, so
+/// a long diagonal trace costs cells in proportion to its length).
 struct Grid {
     lo: DVec2,
     cell: f64,
@@ -115,11 +118,17 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(boxes: &[(DVec2, DVec2)]) -> Grid {
-        let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
-        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
+    fn new(segments: &[(DVec2, DVec2)], pad: f64) -> Grid {
+        let lo = segments
+            .iter()
+            .fold(DVec2::INFINITY, |a, s| a.min(s.0.min(s.1)))
+            - pad;
+        let hi = segments
+            .iter()
+            .fold(DVec2::NEG_INFINITY, |a, s| a.max(s.0.max(s.1)))
+            + pad;
         let ext = (hi - lo).max(DVec2::splat(TINY));
-        let n = boxes.len().max(1) as f64;
+        let n = segments.len().max(1) as f64;
         let cell = (ext.x * ext.y / n)
             .sqrt()
             .max(ext.max_element() / 1024.0)
@@ -134,10 +143,13 @@ impl Grid {
             ny,
             cells: vec![Vec::new(); nx * ny],
         };
-        for (i, b) in boxes.iter().enumerate() {
-            let (x0, y0) = grid.index(b.0);
-            let (x1, y1) = grid.index(b.1);
+        for (i, &(a, b)) in segments.iter().enumerate() {
+            let (_, y0) = grid.index(a.min(b) - pad);
+            let (_, y1) = grid.index(a.max(b) + pad);
             for y in y0..=y1 {
+                let (xl, xh) = grid.row_span(a, b, y, pad);
+                let (x0, _) = grid.index(DVec2::new(xl, lo.y));
+                let (x1, _) = grid.index(DVec2::new(xh, lo.y));
                 for x in x0..=x1 {
                     grid.cells[y * nx + x].push(i as u32);
                 }
@@ -145,12 +157,54 @@ impl Grid {
         }
         grid
     }
+
+    /// The x extent of the part of segment `ab` within `pad` of row `y`'s band,
+    /// widened by `pad`.
+    fn row_span(&self, a: DVec2, b: DVec2, y: usize, pad: f64) -> (f64, f64) {
+        let band_lo = self.lo.y + y as f64 * self.cell - pad;
+        let band_hi = band_lo + self.cell + 2.0 * pad;
+        let d = b - a;
+        let (t0, t1) = if d.y == 0.0 {
+            (0.0, 1.0)
+        } else {
+            let (u, v) = ((band_lo - a.y) / d.y, (band_hi - a.y) / d.y);
+            (u.min(v).clamp(0.0, 1.0), u.max(v).clamp(0.0, 1.0))
+        };
+        let (x0, x1) = (a.x + d.x * t0, a.x + d.x * t1);
+        (x0.min(x1) - pad, x0.max(x1) + pad)
+    }
+
     fn index(&self, p: DVec2) -> (usize, usize) {
         let q = (p - self.lo) / self.cell;
         (
             (q.x.max(0.0) as usize).min(self.nx - 1),
             (q.y.max(0.0) as usize).min(self.ny - 1),
         )
+    }
+
+    /// Every pair of segments (smaller index first) sharing a cell whose
+    /// padded boxes overlap, once each, in increasing order.
+    fn candidate_pairs(&self, boxes: &[(DVec2, DVec2)]) -> Vec<(u32, u32)> {
+        let mut pairs: Vec<(u32, u32)> = self
+            .cells
+            .par_iter()
+            .flat_map_iter(|cell| {
+                let mut out = Vec::new();
+                for (x, &i) in cell.iter().enumerate() {
+                    for &j in &cell[x + 1..] {
+                        let (i, j) = (i.min(j), i.max(j));
+                        let (bi, bj) = (boxes[i as usize], boxes[j as usize]);
+                        if bj.1.cmpge(bi.0).all() && bj.0.cmple(bi.1).all() {
+                            out.push((i, j));
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        pairs.par_sort_unstable();
+        pairs.dedup();
+        pairs
     }
 }
 
@@ -163,7 +217,7 @@ impl<T: Clone + PartialEq> Arrangement<T> {
             .collect();
         let mut nodes: Vec<DVec2> = Vec::with_capacity(segments.len() * 2);
         // Endpoints: snap coincident ones (within `merge`) to one node.
-        let mut snap: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
+        let mut snap: HashMap<(i64, i64), Vec<u32>> = HashMap::default();
         let cell = (merge * 4.0).max(TINY);
         let mut endpoint = |p: DVec2, nodes: &mut Vec<DVec2>| -> u32 {
             let k = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
@@ -212,28 +266,27 @@ impl<T: Clone + PartialEq> Arrangement<T> {
                 )
             })
             .collect();
-        let grid = Grid::new(&boxes);
-        let mut tested = std::collections::HashSet::new();
-        for cell in &grid.cells {
-            for (x, &i) in cell.iter().enumerate() {
-                for &j in &cell[x + 1..] {
-                    let (i, j) = (i.min(j) as usize, i.max(j) as usize);
-                    let (bi, bj) = (boxes[i], boxes[j]);
-                    if bj.1.x < bi.0.x || bj.0.x > bi.1.x || bj.1.y < bi.0.y || bj.0.y > bi.1.y {
-                        continue;
+        let ab: Vec<(DVec2, DVec2)> = segments.iter().map(|s| (s.a, s.b)).collect();
+        let grid = Grid::new(&ab, SNAP_REACH * merge);
+        // Pairs are tested in parallel and their outcomes applied in pair
+        // order, so node ids do not depend on the thread count.
+        let hits: Vec<Hit> = grid
+            .candidate_pairs(&boxes)
+            .into_par_iter()
+            .filter_map(|(i, j)| intersect(&ab, &ends, (i as usize, j as usize), merge))
+            .collect();
+        for hit in hits {
+            match hit {
+                Hit::Touches(list) => {
+                    for (seg, node) in list.into_iter().flatten() {
+                        touches[seg as usize].push(node);
                     }
-                    if !tested.insert((i as u32, j as u32)) {
-                        continue;
-                    }
-                    intersect(
-                        &segments,
-                        &ends,
-                        (i, j),
-                        merge,
-                        &mut nodes,
-                        &mut splits,
-                        &mut touches,
-                    );
+                }
+                Hit::Cross { i, j, ti, tj, at } => {
+                    nodes.push(at);
+                    let node = nodes.len() as u32 - 1;
+                    splits[i as usize].push((ti, node));
+                    splits[j as usize].push((tj, node));
                 }
             }
         }
@@ -246,53 +299,40 @@ impl<T: Clone + PartialEq> Arrangement<T> {
         // nodes are then more than `merge` apart and no edge runs by a node it
         // does not end at, so the half-edge order around every node is exact
         // and the face cycles are consistent.
-        let mut uf = UnionFind((0..nodes.len() as u32).collect());
-        let mut near: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
-        for (id, p) in nodes.iter().enumerate() {
-            let k = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-            for dx in -1..=1 {
-                for dy in -1..=1 {
-                    if let Some(list) = near.get(&(k.0 + dx, k.1 + dy)) {
-                        for &other in list {
-                            if nodes[other as usize].distance(*p) <= merge {
-                                uf.union(other, id as u32);
-                            }
-                        }
-                    }
-                }
-            }
-            near.entry(k).or_default().push(id as u32);
-        }
+        let rep = cluster_nodes(&nodes, merge);
         // Each chain runs from its start to its end through its crossings in
         // order; a touching endpoint joins the piece of the chain nearest to
         // it (its parameter along the unsnapped segment may order it wrongly:
         // near an end it is clamped).
-        let mut chains: Vec<Vec<u32>> = Vec::with_capacity(segments.len());
-        for k in 0..segments.len() {
-            let mut crossings = std::mem::take(&mut splits[k]);
-            crossings.sort_by(|x, y| x.0.total_cmp(&y.0));
-            let mut ids: Vec<u32> = Vec::with_capacity(crossings.len() + 2);
-            let ordered = std::iter::once(ends[k][0])
-                .chain(crossings.into_iter().map(|c| c.1))
-                .chain(std::iter::once(ends[k][1]));
-            for n in ordered {
-                let n = uf.find(n);
-                if ids.last() != Some(&n) {
-                    ids.push(n);
+        let mut chains: Vec<Vec<u32>> = splits
+            .into_par_iter()
+            .zip(touches)
+            .zip(&ends)
+            .map(|((mut crossings, touching), end)| {
+                crossings.sort_by(|x, y| x.0.total_cmp(&y.0));
+                let mut ids: Vec<u32> = Vec::with_capacity(crossings.len() + 2);
+                let ordered = std::iter::once(end[0])
+                    .chain(crossings.into_iter().map(|c| c.1))
+                    .chain(std::iter::once(end[1]));
+                for n in ordered {
+                    let n = rep[n as usize];
+                    if ids.last() != Some(&n) {
+                        ids.push(n);
+                    }
                 }
-            }
-            for n in std::mem::take(&mut touches[k]) {
-                let n = uf.find(n);
-                if !ids.contains(&n) {
-                    insert_nearest(&mut ids, n, &nodes);
+                for n in touching {
+                    let n = rep[n as usize];
+                    if !ids.contains(&n) {
+                        insert_nearest(&mut ids, n, &nodes);
+                    }
                 }
-            }
-            chains.push(ids);
-        }
-        let reps: Vec<u32> = (0..nodes.len() as u32)
-            .filter(|&n| uf.find(n) == n)
+                ids
+            })
             .collect();
-        let mut on_chain: std::collections::HashSet<(u32, u32)> = chains
+        let reps: Vec<u32> = (0..nodes.len() as u32)
+            .filter(|&n| rep[n as usize] == n)
+            .collect();
+        let mut on_chain: HashSet<(u32, u32)> = chains
             .iter()
             .enumerate()
             .flat_map(|(k, c)| c.iter().map(move |&n| (k as u32, n)))
@@ -336,7 +376,7 @@ impl<T: Clone + PartialEq> Arrangement<T> {
             }
         }
         // Unique undirected edges between distinct merged nodes.
-        let mut index: HashMap<[u32; 2], usize> = HashMap::new();
+        let mut index: HashMap<[u32; 2], usize> = HashMap::default();
         let mut edges: Vec<Edge<T>> = Vec::new();
         for ([p, q], tag) in pieces {
             if p == q {
@@ -587,6 +627,72 @@ fn hole_probe(pts: &[DVec2]) -> DVec2 {
 
 /// Insert node `n` into `chain` within the piece nearest to it (a chain of
 /// one node, a segment shorter than the merge distance, has no piece).
+/// The clusters of nodes closer than `merge`: the connected components of
+/// the graph joining every two nodes at most `merge` apart, each node
+/// mapped to the smallest id of its cluster.
+///
+/// Crossings of many traces through one point make clusters of thousands of
+/// nodes, so pairs are not enumerated: nodes are sorted into cells of side
+/// `merge / 2` (any two in one cell are close: a clique, joined in one
+/// sweep), and two cells at most two apart are joined by the first close
+/// pair found between them, skipped once they are one cluster already.
+fn cluster_nodes(nodes: &[DVec2], merge: f64) -> Vec<u32> {
+    let side = (0.5 * merge).max(TINY);
+    let key = |p: DVec2| ((p.x / side).floor() as i64, (p.y / side).floor() as i64);
+    let mut keyed: Vec<((i64, i64), u32)> = nodes
+        .par_iter()
+        .enumerate()
+        .map(|(id, &p)| (key(p), id as u32))
+        .collect();
+    keyed.par_sort_unstable();
+    // Runs of equal keys: the occupied cells, in key order.
+    let mut cells: Vec<((i64, i64), std::ops::Range<usize>)> = Vec::new();
+    for (k, &(key, _)) in keyed.iter().enumerate() {
+        match cells.last_mut() {
+            Some((last, run)) if *last == key => run.end = k + 1,
+            _ => cells.push((key, k..k + 1)),
+        }
+    }
+    let mut uf = UnionFind((0..nodes.len() as u32).collect());
+    for (_, run) in &cells {
+        for e in &keyed[run.start + 1..run.end] {
+            uf.union(keyed[run.start].1, e.1);
+        }
+    }
+    let cell_at: HashMap<(i64, i64), usize> = cells
+        .iter()
+        .enumerate()
+        .map(|(c, (k, _))| (*k, c))
+        .collect();
+    for (c, ((kx, ky), run)) in cells.iter().enumerate() {
+        for dx in -2..=2 {
+            for dy in -2..=2 {
+                let Some(&d) = cell_at.get(&(kx + dx, ky + dy)) else {
+                    continue;
+                };
+                // Each unordered pair of cells once.
+                if d <= c {
+                    continue;
+                }
+                let (a, b) = (keyed[run.start].1, keyed[cells[d].1.start].1);
+                if uf.find(a) == uf.find(b) {
+                    continue;
+                }
+                let other = &keyed[cells[d].1.clone()];
+                let close = keyed[run.clone()].iter().any(|p| {
+                    other
+                        .iter()
+                        .any(|q| nodes[p.1 as usize].distance(nodes[q.1 as usize]) <= merge)
+                });
+                if close {
+                    uf.union(a, b);
+                }
+            }
+        }
+    }
+    (0..nodes.len() as u32).map(|n| uf.find(n)).collect()
+}
+
 fn insert_nearest(chain: &mut Vec<u32>, n: u32, nodes: &[DVec2]) {
     let p = nodes[n as usize];
     let best = chain
@@ -602,56 +708,79 @@ fn insert_nearest(chain: &mut Vec<u32>, n: u32, nodes: &[DVec2]) {
     }
 }
 
-/// Record where segments `i` and `j` cross (a new node, in `splits`) or an
-/// endpoint of one touches the other (in `touches`).
-fn intersect<T>(
-    segments: &[Segment<T>],
+/// What two segments have in common: endpoints of one touching the other
+/// (segment, touching node; up to four), or a proper crossing at `at`, at
+/// parameters `ti`, `tj` along `i` and `j`.
+enum Hit {
+    Touches([Option<(u32, u32)>; 4]),
+    Cross {
+        i: u32,
+        j: u32,
+        ti: f64,
+        tj: f64,
+        at: DVec2,
+    },
+}
+
+/// Where segments `i` and `j` cross, or which endpoints of one touch the
+/// other; `None` if they are apart or only share endpoints.
+fn intersect(
+    segments: &[(DVec2, DVec2)],
     ends: &[[u32; 2]],
     (i, j): (usize, usize),
     merge: f64,
-    nodes: &mut Vec<DVec2>,
-    splits: &mut [Vec<(f64, u32)>],
-    touches: &mut [Vec<u32>],
-) {
-    let (si, sj) = (&segments[i], &segments[j]);
+) -> Option<Hit> {
+    let ((ia, ib), (ja, jb)) = (segments[i], segments[j]);
     let mut touched = false;
-    for (p, np, other, k) in [
-        (sj.a, ends[j][0], i, true),
-        (sj.b, ends[j][1], i, true),
-        (si.a, ends[i][0], j, false),
-        (si.b, ends[i][1], j, false),
-    ] {
+    let mut touches = [None; 4];
+    for (slot, (p, np, other, on)) in [
+        (ja, ends[j][0], i, i),
+        (jb, ends[j][1], i, i),
+        (ia, ends[i][0], j, j),
+        (ib, ends[i][1], j, j),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         if np == ends[other][0] || np == ends[other][1] {
             touched = true;
             continue;
         }
-        let o = &segments[other];
-        let (_, d) = project_on_segment(p, o.a, o.b);
+        let (oa, ob) = segments[other];
+        let (_, d) = project_on_segment(p, oa, ob);
         if d <= merge {
             touched = true;
-            touches[if k { i } else { j }].push(np);
+            touches[slot] = Some((on as u32, np));
         }
     }
     if touched {
-        return;
+        return touches
+            .iter()
+            .any(Option::is_some)
+            .then_some(Hit::Touches(touches));
     }
-    let (o1, o2) = (orient(si.a, si.b, sj.a), orient(si.a, si.b, sj.b));
-    let (o3, o4) = (orient(sj.a, sj.b, si.a), orient(sj.a, sj.b, si.b));
-    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
-        let (di, dj) = (si.b - si.a, sj.b - sj.a);
-        let denom = di.perp_dot(dj);
-        let ti = ((sj.a - si.a).perp_dot(dj) / denom).clamp(0.0, 1.0);
-        let tj = ((sj.a - si.a).perp_dot(di) / denom).clamp(0.0, 1.0);
-        // From the nearer endpoint: less cancellation on long segments.
-        nodes.push(if ti <= 0.5 {
-            si.a + di * ti
-        } else {
-            si.b - di * (1.0 - ti)
-        });
-        let node = nodes.len() as u32 - 1;
-        splits[i].push((ti, node));
-        splits[j].push((tj, node));
+    let (o1, o2) = (orient(ia, ib, ja), orient(ia, ib, jb));
+    let (o3, o4) = (orient(ja, jb, ia), orient(ja, jb, ib));
+    if !(o1 * o2 < 0.0 && o3 * o4 < 0.0) {
+        return None;
     }
+    let (di, dj) = (ib - ia, jb - ja);
+    let denom = di.perp_dot(dj);
+    let ti = ((ja - ia).perp_dot(dj) / denom).clamp(0.0, 1.0);
+    let tj = ((ja - ia).perp_dot(di) / denom).clamp(0.0, 1.0);
+    // From the nearer endpoint: less cancellation on long segments.
+    let at = if ti <= 0.5 {
+        ia + di * ti
+    } else {
+        ib - di * (1.0 - ti)
+    };
+    Some(Hit::Cross {
+        i: i as u32,
+        j: j as u32,
+        ti,
+        tj,
+        at,
+    })
 }
 
 #[cfg(test)]
