@@ -21,7 +21,7 @@
 //! need no separate trimming: they separate equal structures and are merged
 //! away.
 
-use std::collections::HashSet;
+use rustc_hash::FxHashSet as HashSet;
 use std::time::Instant;
 
 use glam::DVec2;
@@ -103,19 +103,28 @@ struct FaceIndex {
     cells: Vec<Vec<u32>>,
 }
 
+/// The bounding box of a ring of points.
+fn ring_box(ring: impl IntoIterator<Item = DVec2>) -> (DVec2, DVec2) {
+    ring.into_iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        })
+}
+
 impl FaceIndex {
     fn new(faces: &[MeshFace]) -> FaceIndex {
         let boxes: Vec<(DVec2, DVec2)> = faces
             .iter()
-            .map(|f| {
-                let lo = f.outer.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-                let hi = f.outer.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
-                (lo, hi)
-            })
+            .map(|f| ring_box(f.outer.iter().copied()))
             .collect();
+        FaceIndex::from_boxes(&boxes)
+    }
+
+    /// The index of faces with bounding boxes `boxes`.
+    fn from_boxes(boxes: &[(DVec2, DVec2)]) -> FaceIndex {
         let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
         let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
-        let n = ((faces.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
+        let n = ((boxes.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
         let cell = ((hi - lo) / n as f64).max(DVec2::splat(TINY));
         let mut index = FaceIndex {
             lo,
@@ -318,11 +327,16 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
     // Points closer than this are one node: a tiny fraction of the receiver's
     // size, far above the round-off of trace crossings.
     let merge = ARRANGEMENT_MERGE * (hi - lo).length();
-    let mut traced: HashSet<Event> = HashSet::new();
+    let mut traced: HashSet<Event> = HashSet::default();
     let (mut t_mesh, mut t_bp) = (0.0, 0.0);
     // Arrange, read the structure of every face, and trace the events those
     // structures can meet in; repeat until no new event turns up.
     let mut start_arr = start;
+    // The previous pass's faces, whose backprojections are reused where no
+    // newly traced event touches a face (such a face is an old one, up to
+    // snapping), and the events traced since.
+    let mut previous: Option<PassFaces> = None;
+    let mut fresh: HashSet<Event> = HashSet::default();
     let (mut arr, inside, instances) = loop {
         let segments: Vec<Segment<Event>> = traces
             .iter()
@@ -338,12 +352,30 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         let arr = Arrangement::build(segments, merge);
         t_mesh += start_arr.elapsed().as_secs_f64();
         let start_bp = Instant::now();
-        let inside: Vec<bool> = (0..arr.faces.len())
-            .map(|f| winding_number(&receiver.local, arr.interior_point(f)) != 0)
+        let samples: Vec<DVec2> = (0..arr.faces.len())
+            .into_par_iter()
+            .map(|f| arr.interior_point(f))
             .collect();
+        let inside: Vec<bool> = samples
+            .iter()
+            .map(|&p| winding_number(&receiver.local, p) != 0)
+            .collect();
+        let dirty = match &previous {
+            None => vec![true; arr.faces.len()],
+            Some(_) => faces_touched_by(&arr, &fresh),
+        };
         let instances: Vec<Option<Instance>> = (0..arr.faces.len())
             .into_par_iter()
-            .map(|f| inside[f].then(|| from_point(scene, &receiver.query(arr.interior_point(f)))))
+            .map(|f| {
+                if !inside[f] {
+                    return None;
+                }
+                let reused = previous
+                    .as_ref()
+                    .filter(|_| !dirty[f])
+                    .and_then(|prev| prev.instance_at(samples[f]));
+                Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(samples[f]))))
+            })
             .collect();
         t_bp += start_bp.elapsed().as_secs_f64();
         let source_len = receiver.source.as_ref().map_or(0, |s| s.vertices.len());
@@ -358,7 +390,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                 message: format!(
                     "the backprojection at {} names a source vertex the receiver's \
                      effective source ({source_len} vertices) lacks",
-                    arr.interior_point(f)
+                    samples[f]
                 ),
             });
             return (
@@ -372,9 +404,11 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         }
         // Every event a face's boundary can meet: with its own features, and
         // with the hidden edges whose projections reach the source.
+        // Faces no new event touches were asked already, as the old faces they are.
         let mut candidates: Vec<Event> = instances
             .par_iter()
-            .flatten()
+            .zip(&dirty)
+            .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
             .flat_map_iter(|inst| {
                 let st = inst.structure();
                 let mut out = Vec::new();
@@ -394,6 +428,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         if candidates.is_empty() {
             break (arr, inside, instances);
         }
+
         if traced.len() > MAX_DISCOVERED_EVENTS {
             failures.push(MeshFailure {
                 polygon: id,
@@ -404,7 +439,9 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
             });
             break (arr, inside, instances);
         }
+        previous = Some(PassFaces::new(arr, instances));
         let start_tr = Instant::now();
+        fresh.clear();
         let fault = injected_fault() == Some(id);
         let new: Vec<Result<Vec<events::Trace>, String>> = candidates
             .par_iter()
@@ -431,6 +468,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                 c.culled += 1;
             } else {
                 c.traced += 1;
+                fresh.insert(*e);
             }
             traces.extend(t);
         }
@@ -494,7 +532,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         f.outer = drop_collinear(&f.outer);
         f.holes = f.holes.iter().map(|h| drop_collinear(h)).collect();
     }
-    let mut kept: HashSet<Event> = HashSet::new();
+    let mut kept: HashSet<Event> = HashSet::default();
     for e in &edges {
         kept.extend(e.events.iter().copied());
     }
@@ -517,6 +555,51 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         t_bp,
     };
     (timed, failures)
+}
+
+/// One discovery pass's faces with their backprojections and an index to
+/// find the face containing a point.
+struct PassFaces {
+    arr: Arrangement<Event>,
+    instances: Vec<Option<Instance>>,
+    index: FaceIndex,
+}
+
+impl PassFaces {
+    fn new(arr: Arrangement<Event>, instances: Vec<Option<Instance>>) -> PassFaces {
+        let boxes: Vec<(DVec2, DVec2)> = (0..arr.faces.len())
+            .map(|f| ring_box(arr.faces[f].outer.iter().map(|&n| arr.nodes[n as usize])))
+            .collect();
+        PassFaces {
+            index: FaceIndex::from_boxes(&boxes),
+            arr,
+            instances,
+        }
+    }
+
+    /// The backprojection of the face containing `p`, if it has one.
+    fn instance_at(&self, p: DVec2) -> Option<Instance> {
+        let f = self
+            .index
+            .candidates(p)
+            .iter()
+            .map(|&f| f as usize)
+            .find(|&f| self.arr.face_contains(f, p))?;
+        self.instances[f].clone()
+    }
+}
+
+/// Faces with an edge carrying one of `events`.
+fn faces_touched_by(arr: &Arrangement<Event>, events: &HashSet<Event>) -> Vec<bool> {
+    let mut touched = vec![false; arr.faces.len()];
+    for e in &arr.edges {
+        if e.tags.iter().any(|t| events.contains(t)) {
+            for f in e.faces.iter().flatten() {
+                touched[*f as usize] = true;
+            }
+        }
+    }
+    touched
 }
 
 /// Join edges meeting at a node of degree two when they are collinear and
