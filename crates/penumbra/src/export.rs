@@ -15,7 +15,6 @@ use serde_json::json;
 use crate::backprojection::{BackprojectionType, FaceClass};
 use crate::events::{Event, EventCounts};
 use crate::geometry::tolerance::{EXPORT_LIFT, TINY};
-use crate::irradiance::{self, real::V3};
 use crate::mesh::{MeshFace, ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 
@@ -93,9 +92,9 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
                 .set("height", h + 20.0)
                 .set("fill", "white"),
         );
-    for f in &m.faces {
+    for (k, f) in m.faces.iter().enumerate() {
         let mut d = String::new();
-        for ring in std::iter::once(&f.outer).chain(f.holes.iter()) {
+        for ring in &m.face_rings(k) {
             for (k, p) in ring.iter().enumerate() {
                 let (x, y) = map(*p);
                 d.push_str(&format!("{}{x:.3},{y:.3} ", if k == 0 { "M" } else { "L" }));
@@ -128,27 +127,12 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
     doc.to_string()
 }
 
-/// Irradiance at local point `p` of face `f`, from the face's backprojection.
-fn face_irradiance(scene: &Scene, m: &ReceiverMesh, f: &MeshFace, p: DVec2) -> f64 {
-    let Some(source) = &m.receiver.source else {
-        return 0.0;
-    };
-    let q = m.receiver.query(p);
-    irradiance::from_structure(
-        scene,
-        source,
-        &f.structure,
-        &V3::<f64>::constant(q.point),
-        q.normal,
-    )
-    .max(0.0)
-}
-
 /// Triangles of a face (earcut over its outer ring and holes), as local points.
-fn triangulate(f: &MeshFace) -> Vec<[DVec2; 3]> {
-    let mut pts: Vec<[f64; 2]> = f.outer.iter().map(|p| [p.x, p.y]).collect();
+fn triangulate(m: &ReceiverMesh, f: usize) -> Vec<[DVec2; 3]> {
+    let rings = m.face_rings(f);
+    let mut pts: Vec<[f64; 2]> = rings[0].iter().map(|p| [p.x, p.y]).collect();
     let mut holes: Vec<u32> = Vec::new();
-    for h in &f.holes {
+    for h in &rings[1..] {
         holes.push(pts.len() as u32);
         pts.extend(h.iter().map(|p| [p.x, p.y]));
     }
@@ -179,10 +163,10 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
         // Lift the drawing off the surface a hair towards the light, so the
         // receiver's two sides do not fight in a viewer.
         let lift = m.receiver.plane.normal * (EXPORT_LIFT * scene.tolerance().diameter);
-        for f in &m.faces {
-            for tri in triangulate(f) {
+        for f in 0..m.faces.len() {
+            for tri in triangulate(m, f) {
                 for p in tri {
-                    let e = face_irradiance(scene, m, f, p);
+                    let e = m.face_irradiance::<f64>(scene, f, p).max(0.0);
                     let w = m.receiver.frame.to_world(p) + lift;
                     positions.push([w.x as f32, w.y as f32, w.z as f32]);
                     let k = std::f64::consts::FRAC_1_PI * e;
@@ -320,10 +304,18 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh) -> serde_json::Value {
             let faces: Vec<_> = m
                 .faces
                 .iter()
-                .map(|f| {
+                .enumerate()
+                .map(|(k, f)| {
+                    let rings: Vec<Vec<_>> = m
+                        .face_rings(k)
+                        .into_iter()
+                        .map(|r| r.into_iter().map(|p| world(scene, m, p)).collect())
+                        .collect();
                     json!({
-                        "outer": f.outer.iter().map(|&p| world(scene, m, p)).collect::<Vec<_>>(),
-                        "holes": f.holes.iter().map(|h| h.iter().map(|&p| world(scene, m, p)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                        "outer": rings[0],
+                        "holes": rings[1..],
+                        "outer_edges": f.outer,
+                        "hole_edges": f.holes,
                         "area": f.area,
                         "class": f.class,
                         "backprojection_type": f.backprojection_type,

@@ -16,7 +16,7 @@ use glam::{DVec2, DVec3};
 use serde::Serialize;
 
 use crate::backprojection::{BackprojectionType, FaceClass};
-use crate::irradiance::{self, real::point_variable};
+use crate::irradiance::real::Dual3;
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 
@@ -28,17 +28,7 @@ const ZERO: f64 = crate::geometry::tolerance::ZERO_DERIVATIVE;
 /// Irradiance and its derivative along the unit direction of `a -> b`
 /// (receiver frame) at `a + t (b - a)`, from face `f`'s backprojection.
 pub fn along(scene: &Scene, m: &ReceiverMesh, f: usize, a: DVec2, b: DVec2, t: f64) -> (f64, f64) {
-    let Some(source) = &m.receiver.source else {
-        return (0.0, 0.0);
-    };
-    let q = m.receiver.query(a + (b - a) * t);
-    let e = irradiance::from_structure(
-        scene,
-        source,
-        &m.faces[f].structure,
-        &point_variable(q.point),
-        q.normal,
-    );
+    let e: Dual3 = m.face_irradiance(scene, f, a + (b - a) * t);
     let d = b - a;
     let dir: DVec3 = (m.receiver.frame.u * d.x + m.receiver.frame.v * d.y).normalize_or_zero();
     (e.v, e.d.dot(dir))
@@ -199,8 +189,7 @@ fn category(m: &ReceiverMesh, faces: &[usize]) -> Option<u8> {
 /// rings and its middle is inside).
 fn inside_face(m: &ReceiverMesh, f: usize, a: DVec2, b: DVec2) -> bool {
     use crate::geometry::polygon2d::orient;
-    let face = &m.faces[f];
-    for ring in std::iter::once(&face.outer).chain(face.holes.iter()) {
+    for ring in &m.face_rings(f) {
         let n = ring.len();
         for i in 0..n {
             let (p, q) = (ring[i], ring[(i + 1) % n]);
@@ -259,10 +248,9 @@ pub fn study_receiver(scene: &Scene, m: &ReceiverMesh) -> Study {
         if face.class != FaceClass::Penumbra {
             continue;
         }
-        let ring: Vec<DVec2> = face
-            .outer
-            .iter()
-            .copied()
+        let ring: Vec<DVec2> = m
+            .ring(&face.outer)
+            .into_iter()
             .filter(|p| corner.contains(&(p.x.to_bits(), p.y.to_bits())))
             .collect();
         let ring = &ring;

@@ -882,7 +882,7 @@ pub(crate) fn plane_line_in_box(
         frame.to_local(corners[0]).min(frame.to_local(corners[2])),
         frame.to_local(corners[0]).max(frame.to_local(corners[2])),
     );
-    crate::mesh::clip_to_box(frame.to_local(p - d), frame.to_local(p + d), lo, hi)
+    crate::geometry::clip::clip_to_box(frame.to_local(p - d), frame.to_local(p + d), lo, hi)
 }
 
 /// The part of segment `ab` where `f >= 0` (`f` affine along the segment).

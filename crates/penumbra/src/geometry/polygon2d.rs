@@ -69,19 +69,20 @@ pub fn signed_area(points: &[DVec2]) -> f64 {
 /// Points exactly on the boundary get the winding number of one of the two sides.
 pub fn winding_number(points: &[DVec2], p: DVec2) -> i32 {
     let n = points.len();
-    let mut w = 0;
-    for i in 0..n {
-        let a = points[i];
-        let b = points[(i + 1) % n];
-        if a.y <= p.y {
-            if b.y > p.y && orient(a, b, p) > 0.0 {
-                w += 1;
-            }
-        } else if b.y <= p.y && orient(a, b, p) < 0.0 {
-            w -= 1;
-        }
+    (0..n)
+        .map(|i| crossing(points[i], points[(i + 1) % n], p))
+        .sum()
+}
+
+/// The contribution of the directed edge `a -> b` to the winding number
+/// around `p`: +1 if it crosses the horizontal ray right of `p` upwards with
+/// `p` on its left, -1 downwards with `p` on its right, 0 otherwise.
+pub fn crossing(a: DVec2, b: DVec2, p: DVec2) -> i32 {
+    if a.y <= p.y {
+        i32::from(b.y > p.y && orient(a, b, p) > 0.0)
+    } else {
+        -i32::from(b.y <= p.y && orient(a, b, p) < 0.0)
     }
-    w
 }
 
 /// Whether the polygon is strictly convex or convex with collinear vertices,

@@ -31,6 +31,9 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// `atan2(self, x)`.
     fn atan2(self, x: Self) -> Self;
+    /// The receiver point in this number type: a constant for the value
+    /// alone, the differentiation variable for [`Dual3`].
+    fn point(p: DVec3) -> V3<Self>;
 }
 
 impl Real for f64 {
@@ -49,6 +52,10 @@ impl Real for f64 {
     #[inline]
     fn atan2(self, x: Self) -> Self {
         f64::atan2(self, x)
+    }
+    #[inline]
+    fn point(p: DVec3) -> V3<Self> {
+        V3::constant(p)
     }
 }
 
@@ -181,6 +188,10 @@ impl Real for Dual3 {
             v: self.v.atan2(x.v),
             d: (self.d * x.v - x.d * self.v) * k,
         }
+    }
+    #[inline]
+    fn point(p: DVec3) -> V3<Self> {
+        point_variable(p)
     }
 }
 

@@ -1,0 +1,507 @@
+//! The mesh of a receiver as a planar map (paper Sec. II-B): nodes with
+//! ids, edges that know their two faces, their events and their
+//! discontinuity order, and faces as cycles of half-edges (holes included),
+//! each with the backprojection structure it keeps constant. Every later
+//! stage (the study, export, interpolants) walks this map; one function,
+//! [`ReceiverMesh::face_irradiance`], evaluates a face anywhere.
+//!
+//! ```
+//! use penumbra::{mesh, scene::builtin};
+//! let scene = builtin::load("simple-desk", 4).unwrap();
+//! let m = mesh::mesh_receiver(&scene, 0);
+//! // Every side of every face cycle has that face on its left.
+//! for (f, face) in m.faces.iter().enumerate() {
+//!     for h in face.outer.iter().chain(face.holes.iter().flatten()) {
+//!         assert_eq!(h.face(&m.edges), Some(f as u32));
+//!     }
+//! }
+//! ```
+
+use glam::DVec2;
+use serde::Serialize;
+
+use crate::arrangement::Arrangement;
+use crate::backprojection::{BackprojectionType, FaceClass, Structure};
+use crate::events::{Event, EventCounts, Receiver};
+use crate::geometry::polygon2d::project_on_segment;
+use crate::geometry::predicates::straight_through;
+use crate::geometry::tolerance::TINY;
+use crate::irradiance::{
+    self,
+    real::{Dual3, Real},
+};
+use crate::scene::Scene;
+use crate::topology::PolygonId;
+
+/// A face of a receiver's mesh.
+#[derive(Clone, Debug)]
+pub struct MeshFace {
+    /// Outer boundary: a counter-clockwise cycle of half-edges, the face on
+    /// the left of each.
+    pub outer: Vec<HalfEdge>,
+    /// Holes: clockwise cycles of half-edges, the face on the left of each.
+    pub holes: Vec<Vec<HalfEdge>>,
+    /// Area.
+    pub area: f64,
+    /// The backprojection structure, constant over the face.
+    pub structure: Structure,
+    /// Umbra, penumbra or light.
+    pub class: FaceClass,
+    /// Shape of a penumbral backprojection.
+    pub backprojection_type: Option<BackprojectionType>,
+    /// A point well inside the face.
+    pub sample: DVec2,
+}
+
+/// An edge of a receiver's mesh.
+#[derive(Clone, Debug)]
+pub struct MeshEdge {
+    /// End nodes.
+    pub nodes: [u32; 2],
+    /// The events whose traces cover it.
+    pub events: Vec<Event>,
+    /// Discontinuity order (0, 1, 2; the smallest of its events'), `None` on
+    /// the receiver's boundary or the light's plane.
+    pub order: Option<u8>,
+    /// Faces on its left and right, going from `nodes[0]` to `nodes[1]`
+    /// (`None`: outside the receiver).
+    pub faces: [Option<u32>; 2],
+}
+
+/// The mesh of one receiver.
+#[derive(Clone, Debug)]
+pub struct ReceiverMesh {
+    /// The receiver.
+    pub receiver: Receiver,
+    /// Node positions (receiver frame).
+    pub nodes: Vec<DVec2>,
+    /// Edges.
+    pub edges: Vec<MeshEdge>,
+    /// Faces.
+    pub faces: Vec<MeshFace>,
+    /// Events considered for this receiver.
+    pub counts: EventCounts,
+    /// Faces of the arrangement before merging equal structures.
+    pub arrangement_faces: usize,
+    /// Spatial index of the faces, for point location.
+    pub(super) index: FaceIndex,
+}
+
+/// One side of a mesh edge: the edge walked from `nodes[0]` to `nodes[1]`
+/// (`forward`) or back; the face on its left is `faces[0]` or `faces[1]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct HalfEdge {
+    /// The edge (index into [`ReceiverMesh::edges`]).
+    pub edge: u32,
+    /// Whether it is walked from `nodes[0]` to `nodes[1]`.
+    pub forward: bool,
+}
+
+impl HalfEdge {
+    /// The node it starts from.
+    pub fn origin(self, edges: &[MeshEdge]) -> u32 {
+        edges[self.edge as usize].nodes[usize::from(!self.forward)]
+    }
+    /// The node it ends at.
+    pub fn destination(self, edges: &[MeshEdge]) -> u32 {
+        edges[self.edge as usize].nodes[usize::from(self.forward)]
+    }
+    /// The face on its left.
+    pub fn face(self, edges: &[MeshEdge]) -> Option<u32> {
+        edges[self.edge as usize].faces[usize::from(!self.forward)]
+    }
+    /// The other side of the same edge.
+    pub fn twin(self) -> HalfEdge {
+        HalfEdge {
+            edge: self.edge,
+            forward: !self.forward,
+        }
+    }
+}
+
+/// A uniform grid over the receiver: each cell lists the faces whose bounding
+/// boxes overlap it.
+#[derive(Clone, Debug, Default)]
+pub(super) struct FaceIndex {
+    lo: DVec2,
+    cell: DVec2,
+    n: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+/// The bounding box of a ring of points.
+pub(super) fn ring_box(ring: impl IntoIterator<Item = DVec2>) -> (DVec2, DVec2) {
+    ring.into_iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        })
+}
+
+impl FaceIndex {
+    /// The index of faces with bounding boxes `boxes`.
+    pub(super) fn from_boxes(boxes: &[(DVec2, DVec2)]) -> FaceIndex {
+        let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
+        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
+        let n = ((boxes.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
+        let cell = ((hi - lo) / n as f64).max(DVec2::splat(TINY));
+        let mut index = FaceIndex {
+            lo,
+            cell,
+            n,
+            cells: vec![Vec::new(); n * n],
+        };
+        for (f, (a, b)) in boxes.iter().enumerate() {
+            let (x0, y0) = index.cell_of(*a);
+            let (x1, y1) = index.cell_of(*b);
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    index.cells[y * n + x].push(f as u32);
+                }
+            }
+        }
+        index
+    }
+    fn cell_of(&self, p: DVec2) -> (usize, usize) {
+        let q = (p - self.lo) / self.cell;
+        (
+            (q.x.max(0.0) as usize).min(self.n - 1),
+            (q.y.max(0.0) as usize).min(self.n - 1),
+        )
+    }
+    pub(super) fn candidates(&self, p: DVec2) -> &[u32] {
+        if self.cells.is_empty() {
+            return &[];
+        }
+        let (x, y) = self.cell_of(p);
+        &self.cells[y * self.n + x]
+    }
+}
+
+/// What a face of the merged arrangement becomes in the mesh.
+pub(super) struct FaceData {
+    pub(super) structure: Structure,
+    pub(super) class: FaceClass,
+    pub(super) backprojection_type: Option<BackprojectionType>,
+    pub(super) sample: DVec2,
+}
+
+/// The planar map of a receiver from its arrangement after equal
+/// structures were merged: `data[f]` for every arrangement face in the
+/// receiver (`None` outside it), `order` the discontinuity order of an
+/// event. Collinear edges meeting at a node of degree two are joined, nodes
+/// no edge uses dropped, and every face's cycles rewritten as half-edges of
+/// the joined edges.
+pub(super) fn planar_map(
+    arr: &Arrangement<Event>,
+    data: Vec<Option<FaceData>>,
+    order: impl Fn(&Event) -> Option<u8>,
+) -> (Vec<DVec2>, Vec<MeshEdge>, Vec<MeshFace>) {
+    let mut face_index = vec![None; arr.faces.len()];
+    let mut faces: Vec<(usize, FaceData)> = Vec::new();
+    for (f, d) in data.into_iter().enumerate() {
+        if let Some(d) = d {
+            face_index[f] = Some(faces.len() as u32);
+            faces.push((f, d));
+        }
+    }
+    let edges: Vec<MeshEdge> = arr
+        .edges
+        .iter()
+        .map(|e| MeshEdge {
+            nodes: e.nodes,
+            order: e.tags.iter().filter_map(&order).min(),
+            events: e.tags.clone(),
+            faces: e.faces.map(|f| f.and_then(|f| face_index[f as usize])),
+        })
+        .collect();
+    let (edges, became) = merge_collinear_edges(&arr.nodes, edges);
+    let old_nodes: Vec<[u32; 2]> = edges.iter().map(|e| e.nodes).collect();
+    let (nodes, edges) = compact_nodes(&arr.nodes, edges);
+    let edge_of: rustc_hash::FxHashMap<[u32; 2], u32> = arr
+        .edges
+        .iter()
+        .enumerate()
+        .map(|(k, e)| (e.nodes, k as u32))
+        .collect();
+    // A piece a -> b of the arrangement walks its (straight) joined edge
+    // forwards when it points the same way.
+    let half_edge = |a: u32, b: u32| -> HalfEdge {
+        let edge = became[edge_of[&[a.min(b), a.max(b)]] as usize];
+        let [s, t] = old_nodes[edge as usize];
+        let along = arr.nodes[t as usize] - arr.nodes[s as usize];
+        let piece = arr.nodes[b as usize] - arr.nodes[a as usize];
+        HalfEdge {
+            edge,
+            forward: along.dot(piece) > 0.0,
+        }
+    };
+    let cycle = |ring: &[u32]| -> Vec<HalfEdge> {
+        let n = ring.len();
+        let mut out: Vec<HalfEdge> = (0..n)
+            .map(|k| half_edge(ring[k], ring[(k + 1) % n]))
+            .collect();
+        out.dedup();
+        while out.len() > 1 && out.first() == out.last() {
+            out.pop();
+        }
+        out
+    };
+    let faces = faces
+        .into_iter()
+        .map(|(f, d)| {
+            let face = &arr.faces[f];
+            MeshFace {
+                outer: cycle(&face.outer),
+                holes: face.holes.iter().map(|h| cycle(h)).collect(),
+                area: face.area,
+                structure: d.structure,
+                class: d.class,
+                backprojection_type: d.backprojection_type,
+                sample: d.sample,
+            }
+        })
+        .collect();
+    (nodes, edges, faces)
+}
+
+/// The index of a mesh's faces, from the bounding boxes of their outer cycles.
+pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]) -> FaceIndex {
+    let boxes: Vec<(DVec2, DVec2)> = faces
+        .iter()
+        .map(|f| ring_box(f.outer.iter().map(|h| nodes[h.origin(edges) as usize])))
+        .collect();
+    FaceIndex::from_boxes(&boxes)
+}
+
+/// Join edges meeting at a node of degree two when they are collinear and
+/// separate the same faces: split points of traces that were merged away.
+/// Returns the edges left and, for every input edge, the one it became part of.
+fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<MeshEdge>, Vec<u32>) {
+    let mut merged_into: Vec<u32> = (0..edges.len() as u32).collect();
+    let mut incident: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+    for (k, e) in edges.iter().enumerate() {
+        incident[e.nodes[0] as usize].push(k);
+        incident[e.nodes[1] as usize].push(k);
+    }
+    let mut alive = vec![true; edges.len()];
+    for n in 0..nodes.len() {
+        let live: Vec<usize> = incident[n].iter().copied().filter(|&k| alive[k]).collect();
+        let [e1, e2] = live[..] else { continue };
+        // Orient e1 into n and e2 out of n.
+        let into = |e: &MeshEdge| {
+            if e.nodes[1] as usize == n {
+                (e.nodes[0], e.faces)
+            } else {
+                (e.nodes[1], [e.faces[1], e.faces[0]])
+            }
+        };
+        let (a, faces_a) = into(&edges[e1]);
+        let (b, faces_b_rev) = into(&edges[e2]);
+        let faces_b = [faces_b_rev[1], faces_b_rev[0]];
+        let (pa, pn, pb) = (nodes[a as usize], nodes[n], nodes[b as usize]);
+        let collinear = straight_through(pa, pn, pb);
+        let kinds = |e: &MeshEdge| e.events.iter().any(|ev| ev.kind() == "D0");
+        // Keep nodes where the kind of discontinuity changes (a D0 contact
+        // ending where an EV trace continues along the same line).
+        if a == b || faces_a != faces_b || !collinear || kinds(&edges[e1]) != kinds(&edges[e2]) {
+            continue;
+        }
+        let mut events = edges[e1].events.clone();
+        for ev in &edges[e2].events {
+            if !events.contains(ev) {
+                events.push(*ev);
+            }
+        }
+        let order = edges[e1].order.into_iter().chain(edges[e2].order).min();
+        edges[e1] = MeshEdge {
+            nodes: [a, b],
+            events,
+            faces: faces_a,
+            order,
+        };
+        alive[e2] = false;
+        merged_into[e2] = e1 as u32;
+        incident[b as usize].retain(|&k| k != e2);
+        incident[b as usize].push(e1);
+    }
+    // Follow the merges to the surviving edge, then number the survivors.
+    let mut new_id = vec![u32::MAX; edges.len()];
+    let mut kept = Vec::new();
+    for (k, (e, keep)) in edges.into_iter().zip(&alive).enumerate() {
+        if *keep {
+            new_id[k] = kept.len() as u32;
+            kept.push(e);
+        }
+    }
+    let became = (0..merged_into.len())
+        .map(|mut k| {
+            while merged_into[k] as usize != k {
+                k = merged_into[k] as usize;
+            }
+            new_id[k]
+        })
+        .collect();
+    (kept, became)
+}
+
+/// Keep only the nodes some edge uses, renumbered in order.
+fn compact_nodes(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<DVec2>, Vec<MeshEdge>) {
+    let mut new_id = vec![u32::MAX; nodes.len()];
+    let mut kept = Vec::new();
+    for e in &mut edges {
+        for n in &mut e.nodes {
+            if new_id[*n as usize] == u32::MAX {
+                new_id[*n as usize] = kept.len() as u32;
+                kept.push(nodes[*n as usize]);
+            }
+            *n = new_id[*n as usize];
+        }
+    }
+    (kept, edges)
+}
+
+impl ReceiverMesh {
+    /// The mesh of a receiver that could not be meshed: no faces.
+    pub(super) fn empty(scene: &Scene, id: PolygonId) -> ReceiverMesh {
+        ReceiverMesh {
+            receiver: Receiver::new(scene, id),
+            nodes: Vec::new(),
+            edges: Vec::new(),
+            faces: Vec::new(),
+            counts: EventCounts::default(),
+            arrangement_faces: 0,
+            index: FaceIndex::default(),
+        }
+    }
+
+    /// The face containing local point `p` (receiver frame), if any, through
+    /// the receiver's grid index.
+    pub fn locate(&self, p: DVec2) -> Option<usize> {
+        self.index
+            .candidates(p)
+            .iter()
+            .map(|&f| f as usize)
+            .find(|&f| self.face_contains(f, p))
+    }
+
+    /// Whether local point `p` is inside face `f` (inside its outer cycle,
+    /// outside its holes).
+    pub fn face_contains(&self, f: usize, p: DVec2) -> bool {
+        let face = &self.faces[f];
+        self.winding_number(&face.outer, p) != 0
+            && face.holes.iter().all(|h| self.winding_number(h, p) == 0)
+    }
+
+    /// Winding number of a cycle of half-edges around `p` (exact orientation signs).
+    fn winding_number(&self, cycle: &[HalfEdge], p: DVec2) -> i32 {
+        cycle
+            .iter()
+            .map(|h| {
+                let a = self.nodes[h.origin(&self.edges) as usize];
+                let b = self.nodes[h.destination(&self.edges) as usize];
+                crate::geometry::polygon2d::crossing(a, b, p)
+            })
+            .sum()
+    }
+
+    /// The points of a cycle of half-edges, in order (the origin of each).
+    pub fn ring(&self, cycle: &[HalfEdge]) -> Vec<DVec2> {
+        cycle
+            .iter()
+            .map(|h| self.nodes[h.origin(&self.edges) as usize])
+            .collect()
+    }
+
+    /// The rings of face `f` as points: its outer boundary first, then its holes.
+    pub fn face_rings(&self, f: usize) -> Vec<Vec<DVec2>> {
+        let face = &self.faces[f];
+        std::iter::once(&face.outer)
+            .chain(&face.holes)
+            .map(|c| self.ring(c))
+            .collect()
+    }
+
+    /// Irradiance at local point `p` of face `f` from the face's
+    /// backprojection structure alone, without any visibility query (paper
+    /// Sec. II-B): with `T = f64` the value, with [`Dual3`] the value and its
+    /// gradient with respect to the point (Sec. II-A). The one evaluation of a
+    /// face that every stage uses; `p` need not lie in the face (the labels
+    /// are placed for it all the same), which is how limits at the boundary
+    /// are taken from one side.
+    ///
+    /// ```
+    /// use penumbra::{irradiance::real::Dual3, mesh, scene::builtin};
+    /// let scene = builtin::load("cornell-box", 0).unwrap();
+    /// let floor = mesh::mesh_receiver(&scene, 0);
+    /// let f = 0;
+    /// let p = floor.faces[f].sample;
+    /// let e: f64 = floor.face_irradiance(&scene, f, p);
+    /// let g: Dual3 = floor.face_irradiance(&scene, f, p);
+    /// assert!((e - g.v).abs() <= 1e-12 * e.abs().max(1e-300));
+    /// ```
+    pub fn face_irradiance<T: Real>(&self, scene: &Scene, f: usize, p: DVec2) -> T {
+        let Some(source) = &self.receiver.source else {
+            return T::constant(0.0);
+        };
+        let q = self.receiver.query(p);
+        irradiance::from_structure(
+            scene,
+            source,
+            &self.faces[f].structure,
+            &T::point(q.point),
+            q.normal,
+        )
+    }
+
+    /// Irradiance and gradient at local point `p` from the backprojection of its
+    /// face alone (no visibility query); `None` off the receiver.
+    pub fn irradiance(&self, scene: &Scene, p: DVec2) -> Option<(f64, glam::DVec3)> {
+        let e: Dual3 = self.face_irradiance(scene, self.locate(p)?, p);
+        Some((e.v, e.d))
+    }
+
+    /// Irradiance only (the fast path for images).
+    pub fn irradiance_value(&self, scene: &Scene, p: DVec2) -> Option<f64> {
+        Some(self.face_irradiance(scene, self.locate(p)?, p))
+    }
+
+    /// Singular vertices (Sec. III, Fig. 4): nodes on a D0 edge (where surfaces
+    /// touch) around which umbra, penumbra and light faces meet, so that
+    /// irradiance there is multi-valued (a limit depending on the direction).
+    pub fn singular_vertices(&self) -> Vec<u32> {
+        let mut classes: Vec<[bool; 3]> = vec![[false; 3]; self.nodes.len()];
+        let mut contact = vec![false; self.nodes.len()];
+        for e in &self.edges {
+            let d0 = e.order == Some(0);
+            for &n in &e.nodes {
+                contact[n as usize] |= d0;
+                for f in e.faces.iter().flatten() {
+                    let k = match self.faces[*f as usize].class {
+                        FaceClass::Umbra => 0,
+                        FaceClass::Penumbra => 1,
+                        FaceClass::Light => 2,
+                    };
+                    classes[n as usize][k] = true;
+                }
+            }
+        }
+        (0..self.nodes.len() as u32)
+            .filter(|&n| contact[n as usize] && classes[n as usize] == [true; 3])
+            .collect()
+    }
+
+    /// Distance from `p` to the nearest mesh edge.
+    pub fn distance_to_edges(&self, p: DVec2) -> f64 {
+        self.edges
+            .iter()
+            .map(|e| {
+                project_on_segment(
+                    p,
+                    self.nodes[e.nodes[0] as usize],
+                    self.nodes[e.nodes[1] as usize],
+                )
+                .1
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+}

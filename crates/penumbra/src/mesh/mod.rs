@@ -1,0 +1,457 @@
+//! The discontinuity mesh of every receiver: its partition into faces of
+//! constant backprojection structure (paper Sec. II-B; CONCEPTS.md section 4).
+//!
+//! Per receiver: the traces of the visual events ([`crate::events`]) and the
+//! receiver's boundary are arranged ([`crate::arrangement`]); every face of the
+//! arrangement gets the structure of the backprojection at an interior point;
+//! edges between faces of equal structure (traces of occluded or non-critical
+//! events) are removed, so adjacent faces always differ. Each remaining face
+//! keeps its structure, from which irradiance and its gradient anywhere in it
+//! follow without any visibility query ([`crate::irradiance::from_structure`]).
+//!
+//! **Which events.** Traced from the start: EV events with a source vertex
+//! or a source edge (culled to the shaft and to silhouettes), face planes
+//! that cut the source, contact (D0), intersection and source-plane traces.
+//! The others (EV between a scene vertex and edge, EEE with a source edge or
+//! three scene edges, parallel-edge planes) are *discovered*: every face's
+//! structure names the events its boundary can meet, with its own features
+//! and with the hidden edges whose projections reach the source
+//! ([`crate::events::candidate_events`]); those are traced exactly and the
+//! arrangement rebuilt until no new event turns up. Occluded parts of traces
+//! need no separate trimming: they separate equal structures and are merged
+//! away.
+
+mod map;
+mod verify;
+
+use std::time::Instant;
+
+use glam::DVec2;
+use rayon::prelude::*;
+use rustc_hash::FxHashSet as HashSet;
+use serde::Serialize;
+
+use self::map::{ring_box, FaceData, FaceIndex};
+pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
+pub use self::verify::{verify, FailureEntry, Verification};
+use crate::arrangement::{Arrangement, Segment};
+use crate::backprojection::{from_point, Instance, Structure};
+use crate::events::{self, Event, Receiver};
+use crate::geometry::clip::clip_to_polygon;
+use crate::geometry::polygon2d::winding_number;
+use crate::geometry::tolerance::{ARRANGEMENT_MERGE, COVERAGE_CHECK};
+use crate::irradiance;
+use crate::scene::Scene;
+use crate::topology::PolygonId;
+
+/// The meshes of all receivers with timings.
+#[derive(Clone, Debug)]
+pub struct SceneMesh {
+    /// One mesh per polygon, in polygon order (empty for failed receivers).
+    pub receivers: Vec<ReceiverMesh>,
+    /// Receivers whose meshing met a numerical failure; every other receiver's
+    /// mesh is complete.
+    pub failures: Vec<MeshFailure>,
+    /// Seconds spent building arrangements (`t_m`, Table VIII).
+    pub t_mesh: f64,
+    /// Seconds spent computing backprojections of faces (`t_bp`).
+    pub t_backprojection: f64,
+}
+
+/// A numerical failure while meshing one receiver.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MeshFailure {
+    /// The receiver polygon.
+    pub polygon: PolygonId,
+    /// The event being traced when it failed, if it was tracing one.
+    pub event: Option<Event>,
+    /// What went wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for MeshFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "receiver polygon {}: ", self.polygon)?;
+        if let Some(e) = &self.event {
+            write!(
+                f,
+                "event {} {}: ",
+                e.family(),
+                serde_json::to_string(e).unwrap_or_default()
+            )?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+/// Polygon whose meshing fails on purpose (`PENUMBRA_FAULT_RECEIVER`), so
+/// that the reporting of numerical failures can be tested end to end.
+fn injected_fault() -> Option<PolygonId> {
+    static FAULT: std::sync::OnceLock<Option<PolygonId>> = std::sync::OnceLock::new();
+    *FAULT.get_or_init(|| {
+        std::env::var("PENUMBRA_FAULT_RECEIVER")
+            .ok()
+            .and_then(|v| v.parse().ok())
+    })
+}
+
+/// Whether every source label of a structure indexes a vertex of an effective
+/// source with `n` vertices (the one per receiver that its faces are evaluated with).
+fn fits_source(structure: &Structure, n: usize) -> bool {
+    use crate::backprojection::Label;
+    structure.iter().flatten().all(|l| match *l {
+        Label::S(i) | Label::SE(i, _) | Label::ST(i, _) => (i as usize) < n,
+        _ => true,
+    })
+}
+
+/// Safety bound on events discovered per receiver.
+const MAX_DISCOVERED_EVENTS: usize = 200_000;
+
+struct Timed<T> {
+    value: T,
+    t_mesh: f64,
+    t_bp: f64,
+}
+
+/// Mesh every polygon of the scene (in parallel).
+pub fn mesh_scene(scene: &Scene) -> SceneMesh {
+    let timed: Vec<(Timed<ReceiverMesh>, Vec<MeshFailure>)> = (0..scene.polygons().len()
+        as PolygonId)
+        .into_par_iter()
+        .map(|id| mesh_receiver_checked(scene, id))
+        .collect();
+    let (t_mesh, t_bp) = timed
+        .iter()
+        .fold((0.0, 0.0), |acc, t| (acc.0 + t.0.t_mesh, acc.1 + t.0.t_bp));
+    let mut failures = Vec::new();
+    let mut receivers = Vec::with_capacity(timed.len());
+    for (t, f) in timed {
+        receivers.push(t.value);
+        failures.extend(f);
+    }
+    SceneMesh {
+        receivers,
+        failures,
+        t_mesh,
+        t_backprojection: t_bp,
+    }
+}
+
+/// Mesh one receiver and check that its faces cover it.
+fn mesh_receiver_checked(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+    let (timed, mut failures) = mesh_receiver_timed(scene, id);
+    let area = scene.geometry(id as usize).area;
+    let covered: f64 = timed.value.faces.iter().map(|f| f.area).sum();
+    if !((covered / area - 1.0).abs() <= COVERAGE_CHECK) {
+        failures.push(MeshFailure {
+            polygon: id,
+            event: None,
+            message: format!(
+                "the mesh faces cover {:.9} of the receiver's area",
+                covered / area
+            ),
+        });
+    }
+    (timed, failures)
+}
+
+impl SceneMesh {
+    /// Exact irradiance at a query through the mesh: the face containing the
+    /// point is found by the receiver's index and evaluated from its
+    /// backprojection. Points seen from the receiver's unlit side, or not on
+    /// their receiver's mesh, fall back to the from-point evaluation.
+    pub fn irradiance_value(&self, scene: &Scene, q: &crate::backprojection::Query) -> f64 {
+        if let Some(rm) = q.receiver.map(|id| &self.receivers[id as usize]) {
+            if rm.receiver.plane.normal.dot(q.normal) > 0.0 {
+                if let Some(e) = rm.irradiance_value(scene, rm.receiver.frame.to_local(q.point)) {
+                    return e;
+                }
+            }
+        }
+        irradiance::value_at_point(scene, q)
+    }
+}
+
+/// Mesh one receiver polygon (events whose tracing fails numerically are left out).
+pub fn mesh_receiver(scene: &Scene, id: PolygonId) -> ReceiverMesh {
+    mesh_receiver_timed(scene, id).0.value
+}
+
+/// Mesh one receiver polygon with the numerical failures met on the way
+/// (events whose tracing failed are left out of the mesh).
+pub fn mesh_receiver_reporting(scene: &Scene, id: PolygonId) -> (ReceiverMesh, Vec<MeshFailure>) {
+    let (t, f) = mesh_receiver_timed(scene, id);
+    (t.value, f)
+}
+
+fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+    let mut failures = Vec::new();
+    let start = Instant::now();
+    let receiver = Receiver::new(scene, id);
+    let (mut traces, mut counts) = events::source_traces(scene, &receiver);
+    traces.retain(|t| {
+        let finite = t.a.is_finite() && t.b.is_finite();
+        if !finite {
+            failures.push(MeshFailure {
+                polygon: id,
+                event: Some(t.event),
+                message: "a point of its trace is not finite".into(),
+            });
+        }
+        finite
+    });
+    let lo = receiver
+        .local
+        .iter()
+        .fold(DVec2::INFINITY, |a, &p| a.min(p));
+    let hi = receiver
+        .local
+        .iter()
+        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    // Points closer than this are one node: a tiny fraction of the receiver's
+    // size, far above the round-off of trace crossings.
+    let merge = ARRANGEMENT_MERGE * (hi - lo).length();
+    let mut traced: HashSet<Event> = HashSet::default();
+    let (mut t_mesh, mut t_bp) = (0.0, 0.0);
+    // Arrange, read the structure of every face, and trace the events those
+    // structures can meet in; repeat until no new event turns up.
+    let mut start_arr = start;
+    // The previous pass's faces, whose backprojections are reused where no
+    // newly traced event touches a face (such a face is an old one, up to
+    // snapping), and the events traced since.
+    let mut previous: Option<PassFaces> = None;
+    let mut fresh: HashSet<Event> = HashSet::default();
+    let (mut arr, inside, instances) = loop {
+        let segments: Vec<Segment<Event>> = traces
+            .iter()
+            .flat_map(|t| {
+                match t.event {
+                    Event::Boundary { .. } => vec![(t.a, t.b)],
+                    _ => clip_to_polygon(t.a, t.b, &receiver.local),
+                }
+                .into_iter()
+                .map(|(a, b)| Segment { a, b, tag: t.event })
+            })
+            .collect();
+        let arr = Arrangement::build(segments, merge);
+        t_mesh += start_arr.elapsed().as_secs_f64();
+        let start_bp = Instant::now();
+        let samples: Vec<DVec2> = (0..arr.faces.len())
+            .into_par_iter()
+            .map(|f| arr.interior_point(f))
+            .collect();
+        let inside: Vec<bool> = samples
+            .iter()
+            .map(|&p| winding_number(&receiver.local, p) != 0)
+            .collect();
+        let dirty = match &previous {
+            None => vec![true; arr.faces.len()],
+            Some(_) => faces_touched_by(&arr, &fresh),
+        };
+        let instances: Vec<Option<Instance>> = (0..arr.faces.len())
+            .into_par_iter()
+            .map(|f| {
+                if !inside[f] {
+                    return None;
+                }
+                let reused = previous
+                    .as_ref()
+                    .filter(|_| !dirty[f])
+                    .and_then(|prev| prev.instance_at(samples[f]));
+                Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(samples[f]))))
+            })
+            .collect();
+        t_bp += start_bp.elapsed().as_secs_f64();
+        let source_len = receiver.source.as_ref().map_or(0, |s| s.vertices.len());
+        if let Some(f) = (0..arr.faces.len()).find(|&f| {
+            instances[f]
+                .as_ref()
+                .is_some_and(|inst| !fits_source(&inst.structure(), source_len))
+        }) {
+            failures.push(MeshFailure {
+                polygon: id,
+                event: None,
+                message: format!(
+                    "the backprojection at {} names a source vertex the receiver's \
+                     effective source ({source_len} vertices) lacks",
+                    samples[f]
+                ),
+            });
+            return (
+                Timed {
+                    value: ReceiverMesh::empty(scene, id),
+                    t_mesh,
+                    t_bp,
+                },
+                failures,
+            );
+        }
+        // Every event a face's boundary can meet: with its own features, and
+        // with the hidden edges whose projections reach the source.
+        // Faces no new event touches were asked already, as the old faces they are.
+        let mut candidates: Vec<Event> = instances
+            .par_iter()
+            .zip(&dirty)
+            .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
+            .flat_map_iter(|inst| {
+                let st = inst.structure();
+                let mut out = Vec::new();
+                events::candidate_events(scene.topology(), &st, &mut out);
+                events::candidate_events_with_carriers(
+                    scene.topology(),
+                    &st,
+                    &inst.carriers,
+                    &mut out,
+                );
+                out
+            })
+            .collect();
+        candidates.sort_unstable();
+        candidates.dedup();
+        candidates.retain(|e| traced.insert(*e));
+        if candidates.is_empty() {
+            break (arr, inside, instances);
+        }
+
+        if traced.len() > MAX_DISCOVERED_EVENTS {
+            failures.push(MeshFailure {
+                polygon: id,
+                event: None,
+                message: format!(
+                    "more than {MAX_DISCOVERED_EVENTS} events discovered; the mesh may miss some"
+                ),
+            });
+            break (arr, inside, instances);
+        }
+        previous = Some(PassFaces::new(arr, instances));
+        let start_tr = Instant::now();
+        fresh.clear();
+        let fault = injected_fault() == Some(id);
+        let new: Vec<Result<Vec<events::Trace>, String>> = candidates
+            .par_iter()
+            .enumerate()
+            .map(|(k, e)| {
+                if fault && k == 0 {
+                    return Err("injected numerical failure (PENUMBRA_FAULT_RECEIVER)".into());
+                }
+                events::trace(scene, &receiver, e).map_err(|err| err.to_string())
+            })
+            .collect();
+        for (e, t) in candidates.iter().zip(new) {
+            let t = t.unwrap_or_else(|message| {
+                failures.push(MeshFailure {
+                    polygon: id,
+                    event: Some(*e),
+                    message,
+                });
+                Vec::new()
+            });
+            let c = counts.of(e.family());
+            c.enumerated += 1;
+            if t.is_empty() {
+                c.culled += 1;
+            } else {
+                c.traced += 1;
+                fresh.insert(*e);
+            }
+            traces.extend(t);
+        }
+        t_mesh += start_tr.elapsed().as_secs_f64();
+        start_arr = Instant::now();
+    };
+    let start = Instant::now();
+    let structures: Vec<Option<Structure>> = instances
+        .iter()
+        .map(|i| i.as_ref().map(Instance::structure))
+        .collect();
+    let arrangement_faces = inside.iter().filter(|&&i| i).count();
+    let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
+    let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
+        (Some(a), Some(b)) => a == b,
+        (None, None) => true,
+        _ => false,
+    });
+    let data: Vec<Option<FaceData>> = witness
+        .iter()
+        .enumerate()
+        .map(|(new, old)| {
+            let instance = instances[(*old)? as usize].as_ref()?;
+            Some(FaceData {
+                structure: instance.structure(),
+                class: instance.class,
+                backprojection_type: instance.backprojection_type(scene),
+                sample: arr.interior_point(new),
+            })
+        })
+        .collect();
+    let (nodes, edges, faces) =
+        map::planar_map(&arr, data, |ev| ev.order(scene, receiver.source.as_ref()));
+    let mut kept: HashSet<Event> = HashSet::default();
+    for e in &edges {
+        kept.extend(e.events.iter().copied());
+    }
+    for e in kept {
+        counts.of(e.family()).kept += 1;
+    }
+    t_mesh += start.elapsed().as_secs_f64();
+    let timed = Timed {
+        value: ReceiverMesh {
+            index: map::face_index(&nodes, &edges, &faces),
+            receiver,
+            nodes,
+            edges,
+            faces,
+            counts,
+            arrangement_faces,
+        },
+        t_mesh,
+        t_bp,
+    };
+    (timed, failures)
+}
+
+/// One discovery pass's faces with their backprojections and an index to
+/// find the face containing a point.
+struct PassFaces {
+    arr: Arrangement<Event>,
+    instances: Vec<Option<Instance>>,
+    index: FaceIndex,
+}
+
+impl PassFaces {
+    fn new(arr: Arrangement<Event>, instances: Vec<Option<Instance>>) -> PassFaces {
+        let boxes: Vec<(DVec2, DVec2)> = (0..arr.faces.len())
+            .map(|f| ring_box(arr.faces[f].outer.iter().map(|&n| arr.nodes[n as usize])))
+            .collect();
+        PassFaces {
+            index: FaceIndex::from_boxes(&boxes),
+            arr,
+            instances,
+        }
+    }
+
+    /// The backprojection of the face containing `p`, if it has one.
+    fn instance_at(&self, p: DVec2) -> Option<Instance> {
+        let f = self
+            .index
+            .candidates(p)
+            .iter()
+            .map(|&f| f as usize)
+            .find(|&f| self.arr.face_contains(f, p))?;
+        self.instances[f].clone()
+    }
+}
+
+/// Faces with an edge carrying one of `events`.
+fn faces_touched_by(arr: &Arrangement<Event>, events: &HashSet<Event>) -> Vec<bool> {
+    let mut touched = vec![false; arr.faces.len()];
+    for e in &arr.edges {
+        if e.tags.iter().any(|t| events.contains(t)) {
+            for f in e.faces.iter().flatten() {
+                touched[*f as usize] = true;
+            }
+        }
+    }
+    touched
+}
