@@ -23,7 +23,7 @@ use serde::Serialize;
 use crate::arrangement::Arrangement;
 use crate::backprojection::{BackprojectionType, FaceClass, Structure};
 use crate::events::{Event, EventCounts, Receiver};
-use crate::geometry::polygon2d::project_on_segment;
+use crate::geometry::polygon2d::{project_on_segment, winding_number};
 use crate::geometry::predicates::straight_through;
 use crate::geometry::tolerance::TINY;
 use crate::irradiance::{
@@ -123,6 +123,10 @@ impl HalfEdge {
 /// boxes overlap it.
 #[derive(Clone, Debug, Default)]
 pub(super) struct FaceIndex {
+    /// The faces' rings as points (outer first), for the containment test
+    /// of point location: walking half-edges costs two indirections a side,
+    /// and images locate millions of points. Empty in a pass's index.
+    rings: Vec<Vec<Vec<DVec2>>>,
     lo: DVec2,
     cell: DVec2,
     n: usize,
@@ -145,6 +149,7 @@ impl FaceIndex {
         let n = ((boxes.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
         let cell = ((hi - lo) / n as f64).max(DVec2::splat(TINY));
         let mut index = FaceIndex {
+            rings: Vec::new(),
             lo,
             cell,
             n,
@@ -168,6 +173,12 @@ impl FaceIndex {
             (q.y.max(0.0) as usize).min(self.n - 1),
         )
     }
+    /// Whether `p` is in face `f`, by the stored rings.
+    fn contains(&self, f: usize, p: DVec2) -> bool {
+        let rings = &self.rings[f];
+        winding_number(&rings[0], p) != 0 && rings[1..].iter().all(|h| winding_number(h, p) == 0)
+    }
+
     pub(super) fn candidates(&self, p: DVec2) -> &[u32] {
         if self.cells.is_empty() {
             return &[];
@@ -266,11 +277,26 @@ pub(super) fn planar_map(
 
 /// The index of a mesh's faces, from the bounding boxes of their outer cycles.
 pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]) -> FaceIndex {
-    let boxes: Vec<(DVec2, DVec2)> = faces
+    let ring = |c: &Vec<HalfEdge>| -> Vec<DVec2> {
+        c.iter().map(|h| nodes[h.origin(edges) as usize]).collect()
+    };
+    let rings: Vec<Vec<Vec<DVec2>>> = faces
         .iter()
-        .map(|f| ring_box(f.outer.iter().map(|h| nodes[h.origin(edges) as usize])))
+        .map(|f| {
+            std::iter::once(&f.outer)
+                .chain(&f.holes)
+                .map(ring)
+                .collect()
+        })
         .collect();
-    FaceIndex::from_boxes(&boxes)
+    let boxes: Vec<(DVec2, DVec2)> = rings
+        .iter()
+        .map(|r| ring_box(r[0].iter().copied()))
+        .collect();
+    FaceIndex {
+        rings,
+        ..FaceIndex::from_boxes(&boxes)
+    }
 }
 
 /// Join edges meeting at a node of degree two when they are collinear and
@@ -381,7 +407,7 @@ impl ReceiverMesh {
             .candidates(p)
             .iter()
             .map(|&f| f as usize)
-            .find(|&f| self.face_contains(f, p))
+            .find(|&f| self.index.contains(f, p))
     }
 
     /// Whether local point `p` is inside face `f` (inside its outer cycle,
