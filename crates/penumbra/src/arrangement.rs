@@ -34,7 +34,7 @@
 
 use glam::DVec2;
 use rayon::prelude::*;
-use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::geometry::polygon2d::{orient, project_on_segment, signed_area, winding_number};
 use crate::geometry::predicates::angular_cmp;
@@ -208,7 +208,7 @@ impl Grid {
     }
 }
 
-impl<T: Clone + PartialEq> Arrangement<T> {
+impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
     /// Build the arrangement of `segments`; points closer than `merge` are one node.
     pub fn build(segments: Vec<Segment<T>>, merge: f64) -> Arrangement<T> {
         let segments: Vec<Segment<T>> = segments
@@ -332,69 +332,56 @@ impl<T: Clone + PartialEq> Arrangement<T> {
         let reps: Vec<u32> = (0..nodes.len() as u32)
             .filter(|&n| rep[n as usize] == n)
             .collect();
-        let mut on_chain: HashSet<(u32, u32)> = chains
-            .iter()
-            .enumerate()
-            .flat_map(|(k, c)| c.iter().map(move |&n| (k as u32, n)))
-            .collect();
-        loop {
-            let mut changed = false;
-            for &n in &reps {
+        // The nodes each chain may have to pass: within the snapping reach
+        // of its segment (found from the nodes' grid cells, in parallel).
+        let mut near: Vec<(u32, u32)> = reps
+            .par_iter()
+            .flat_map_iter(|&n| {
                 let p = nodes[n as usize];
                 let (x, y) = grid.index(p);
-                for &k in &grid.cells[y * grid.nx + x] {
-                    // A chain stays within the snapping reach of its segment.
+                let (boxes, segments) = (&boxes, &segments);
+                grid.cells[y * grid.nx + x].iter().filter_map(move |&k| {
                     let (lo, hi) = boxes[k as usize];
-                    if p.cmplt(lo).any() || p.cmpgt(hi).any() {
-                        continue;
-                    }
                     let s = &segments[k as usize];
-                    if project_on_segment(p, s.a, s.b).1 > SNAP_REACH * merge
-                        || on_chain.contains(&(k, n))
-                    {
-                        continue;
-                    }
-                    let chain = &mut chains[k as usize];
+                    let inside = p.cmpge(lo).all() && p.cmple(hi).all();
+                    (inside && project_on_segment(p, s.a, s.b).1 <= SNAP_REACH * merge)
+                        .then_some((k, n))
+                })
+            })
+            .collect();
+        near.par_sort_unstable();
+        let mut first = vec![0usize; segments.len() + 1];
+        for &(k, _) in &near {
+            first[k as usize + 1] += 1;
+        }
+        for k in 0..segments.len() {
+            first[k + 1] += first[k];
+        }
+        // Chains do not interact: each settles on its own.
+        chains.par_iter_mut().enumerate().for_each(|(k, chain)| {
+            let mut pending: Vec<u32> = near[first[k]..first[k + 1]]
+                .iter()
+                .map(|&(_, n)| n)
+                .filter(|n| !chain.contains(n))
+                .collect();
+            loop {
+                let before = pending.len();
+                pending.retain(|&n| {
+                    let p = nodes[n as usize];
                     let hit = chain.windows(2).any(|w| {
                         project_on_segment(p, nodes[w[0] as usize], nodes[w[1] as usize]).1 <= merge
                     });
                     if hit {
                         insert_nearest(chain, n, &nodes);
-                        on_chain.insert((k, n));
-                        changed = true;
                     }
+                    !hit
+                });
+                if pending.len() == before {
+                    break;
                 }
             }
-            if !changed {
-                break;
-            }
-        }
-        let mut pieces: Vec<([u32; 2], T)> = Vec::new();
-        for (seg, chain) in segments.iter().zip(&chains) {
-            for w in chain.windows(2) {
-                pieces.push(([w[0], w[1]], seg.tag.clone()));
-            }
-        }
-        // Unique undirected edges between distinct merged nodes.
-        let mut index: HashMap<[u32; 2], usize> = HashMap::default();
-        let mut edges: Vec<Edge<T>> = Vec::new();
-        for ([p, q], tag) in pieces {
-            if p == q {
-                continue;
-            }
-            let key = [p.min(q), p.max(q)];
-            let e = *index.entry(key).or_insert_with(|| {
-                edges.push(Edge {
-                    nodes: key,
-                    tags: Vec::new(),
-                    faces: [None, None],
-                });
-                edges.len() - 1
-            });
-            if !edges[e].tags.contains(&tag) {
-                edges[e].tags.push(tag);
-            }
-        }
+        });
+        let edges = unique_edges(&segments, &chains);
         let mut arr = Arrangement {
             nodes,
             edges,
@@ -414,11 +401,15 @@ impl<T: Clone + PartialEq> Arrangement<T> {
         for h in 0..n_half {
             around[origin(h, &self.edges) as usize].push(h);
         }
-        let mut position = vec![0usize; n_half];
-        for (node, list) in around.iter_mut().enumerate() {
+        {
             let (edges, nodes) = (&self.edges, &self.nodes);
-            let head = |h: usize| nodes[dest(h, edges) as usize];
-            list.sort_by(|&a, &b| angular_cmp(nodes[node], head(a), head(b)));
+            around.par_iter_mut().enumerate().for_each(|(node, list)| {
+                let head = |h: usize| nodes[dest(h, edges) as usize];
+                list.sort_by(|&a, &b| angular_cmp(nodes[node], head(a), head(b)));
+            });
+        }
+        let mut position = vec![0usize; n_half];
+        for list in &around {
             for (k, &h) in list.iter().enumerate() {
                 position[h] = k;
             }
@@ -451,7 +442,7 @@ impl<T: Clone + PartialEq> Arrangement<T> {
                 .map(|&h| self.nodes[origin(h, &self.edges) as usize])
                 .collect()
         };
-        let areas: Vec<f64> = cycles.iter().map(|c| cycle_area(&poly(c))).collect();
+        let areas: Vec<f64> = cycles.par_iter().map(|c| cycle_area(&poly(c))).collect();
         // Positive cycles bound faces; each non-positive one is a hole of the
         // smallest positive cycle containing it (or of the unbounded face).
         let mut face_of_cycle = vec![None; cycles.len()];
@@ -467,6 +458,7 @@ impl<T: Clone + PartialEq> Arrangement<T> {
             }
         }
         let outers: Vec<(usize, Vec<DVec2>, DVec2, DVec2)> = (0..cycles.len())
+            .into_par_iter()
             .filter(|&c| areas[c] > 0.0)
             .map(|c| {
                 let p = poly(&cycles[c]);
@@ -475,29 +467,31 @@ impl<T: Clone + PartialEq> Arrangement<T> {
                 (c, p, lo, hi)
             })
             .collect();
-        for (c, cycle) in cycles.iter().enumerate() {
-            if areas[c] > 0.0 {
-                continue;
-            }
-            let pts = poly(cycle);
-            // A point just left of the hole cycle's first edge lies in the containing face.
-            let probe = hole_probe(&pts);
-            let container = outers
-                .iter()
-                .filter(|(oc, p, lo, hi)| {
-                    *oc != c
-                        && probe.cmpge(*lo).all()
-                        && probe.cmple(*hi).all()
-                        && winding_number(p, probe) != 0
-                })
-                .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]))
-                .map(|(oc, ..)| *oc);
+        let holes: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] <= 0.0).collect();
+        let containers: Vec<Option<usize>> = holes
+            .par_iter()
+            .map(|&c| {
+                // A point just left of the hole cycle's first edge lies in the containing face.
+                let probe = hole_probe(&poly(&cycles[c]));
+                outers
+                    .iter()
+                    .filter(|(oc, p, lo, hi)| {
+                        *oc != c
+                            && probe.cmpge(*lo).all()
+                            && probe.cmple(*hi).all()
+                            && winding_number(p, probe) != 0
+                    })
+                    .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]))
+                    .map(|(oc, ..)| *oc)
+            })
+            .collect();
+        for (&c, container) in holes.iter().zip(containers) {
             if let Some(oc) = container {
                 let f = face_of_cycle[oc].expect("positive cycle");
                 face_of_cycle[c] = Some(f);
                 faces[f as usize]
                     .holes
-                    .push(cycle.iter().map(|&h| origin(h, &self.edges)).collect());
+                    .push(cycles[c].iter().map(|&h| origin(h, &self.edges)).collect());
                 faces[f as usize].area += areas[c];
             }
         }
@@ -691,6 +685,61 @@ fn cluster_nodes(nodes: &[DVec2], merge: f64) -> Vec<u32> {
         }
     }
     (0..nodes.len() as u32).map(|n| uf.find(n)).collect()
+}
+
+/// The unique undirected edges between distinct nodes of the chains, each
+/// with the tags of every segment passing it (in segment order), numbered in
+/// the order the chains first pass them.
+fn unique_edges<T: Clone + PartialEq + Send + Sync>(
+    segments: &[Segment<T>],
+    chains: &[Vec<u32>],
+) -> Vec<Edge<T>> {
+    // Every piece with its segment and its position in chain order.
+    let mut start = Vec::with_capacity(chains.len());
+    let mut total = 0usize;
+    for c in chains {
+        start.push(total);
+        total += c.len().saturating_sub(1);
+    }
+    let mut pieces: Vec<([u32; 2], u32, usize)> = chains
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(k, chain)| {
+            let at = start[k];
+            chain
+                .windows(2)
+                .enumerate()
+                .filter(|(_, w)| w[0] != w[1])
+                .map(move |(i, w)| ([w[0].min(w[1]), w[0].max(w[1])], k as u32, at + i))
+        })
+        .collect();
+    pieces.par_sort_unstable_by_key(|p| (p.0, p.2));
+    let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, piece) in pieces.iter().enumerate() {
+        match groups.last_mut() {
+            Some(run) if pieces[run.start].0 == piece.0 => run.end = i + 1,
+            _ => groups.push(i..i + 1),
+        }
+    }
+    // Number edges by their first piece in chain order.
+    groups.par_sort_unstable_by_key(|run| pieces[run.start].2);
+    groups
+        .into_iter()
+        .map(|run| {
+            let mut tags: Vec<T> = Vec::new();
+            for &(_, k, _) in &pieces[run.clone()] {
+                let tag = &segments[k as usize].tag;
+                if !tags.contains(tag) {
+                    tags.push(tag.clone());
+                }
+            }
+            Edge {
+                nodes: pieces[run.start].0,
+                tags,
+                faces: [None, None],
+            }
+        })
+        .collect()
 }
 
 fn insert_nearest(chain: &mut Vec<u32>, n: u32, nodes: &[DVec2]) {
