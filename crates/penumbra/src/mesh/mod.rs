@@ -34,7 +34,7 @@ use serde::Serialize;
 use self::map::{ring_box, FaceData, FaceIndex};
 pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
-use crate::arrangement::{Arrangement, Segment};
+use crate::arrangement::{Arrangement, Builder, Segment};
 use crate::backprojection::{from_point, Instance, Structure};
 use crate::events::{self, Event, Receiver};
 use crate::geometry::clip::clip_to_polygon;
@@ -222,19 +222,15 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
     // snapping), and the events traced since.
     let mut previous: Option<PassFaces> = None;
     let mut fresh: HashSet<Event> = HashSet::default();
+    let mut builder: Option<Builder<Event>> = None;
     let (mut arr, inside, instances) = loop {
-        let segments: Vec<Segment<Event>> = traces
-            .iter()
-            .flat_map(|t| {
-                match t.event {
-                    Event::Boundary { .. } => vec![(t.a, t.b)],
-                    _ => clip_to_polygon(t.a, t.b, &receiver.local),
-                }
-                .into_iter()
-                .map(|(a, b)| Segment { a, b, tag: t.event })
-            })
-            .collect();
-        let arr = Arrangement::build(segments, merge);
+        // Only the traces found since the last pass go in: the arrangement
+        // is built incrementally.
+        let segments = receiver_segments(&traces, &receiver.local);
+        traces.clear();
+        let builder = builder.get_or_insert_with(|| Builder::new(lo, hi, merge, segments.len()));
+        builder.insert(segments);
+        let arr = builder.arrangement();
         t_mesh += start_arr.elapsed().as_secs_f64();
         let start_bp = Instant::now();
         let samples: Vec<DVec2> = (0..arr.faces.len())
@@ -409,6 +405,22 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         t_bp,
     };
     (timed, failures)
+}
+
+/// The segments of traces on a receiver: cut to the receiver polygon
+/// (`local`), but for its own boundary.
+fn receiver_segments(traces: &[events::Trace], local: &[DVec2]) -> Vec<Segment<Event>> {
+    traces
+        .iter()
+        .flat_map(|t| {
+            match t.event {
+                Event::Boundary { .. } => vec![(t.a, t.b)],
+                _ => clip_to_polygon(t.a, t.b, local),
+            }
+            .into_iter()
+            .map(|(a, b)| Segment { a, b, tag: t.event })
+        })
+        .collect()
 }
 
 /// One discovery pass's faces with their backprojections and an index to

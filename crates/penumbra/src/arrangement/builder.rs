@@ -1,0 +1,740 @@
+//! Building an arrangement by batches of segments: intersection, snap
+//! rounding and the chains of nodes every segment becomes. A batch costs in
+//! proportion to what it changes: new segments are tested against the
+//! segments near them, only the chains they cross or touch are rebuilt, and
+//! only those chains and the new nodes are snapped again.
+
+use glam::DVec2;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap as HashMap;
+
+use super::{Arrangement, Edge, Segment};
+use crate::geometry::polygon2d::{orient, project_on_segment};
+use crate::geometry::tolerance::{SNAP_REACH, TINY};
+
+/// The state of an arrangement under construction: every segment so far
+/// with its snapped endpoints, crossings and touching endpoints, the nodes
+/// and their clusters, and the chain each segment has become.
+///
+/// ```
+/// use glam::DVec2;
+/// use penumbra::arrangement::{Builder, Segment};
+/// let s = |a: (f64, f64), b: (f64, f64)| Segment { a: DVec2::new(a.0, a.1), b: DVec2::new(b.0, b.1), tag: () };
+/// let mut builder = Builder::new(DVec2::ZERO, DVec2::ONE, 1e-9, 5);
+/// builder.insert(vec![s((0.0, 0.0), (1.0, 0.0)), s((1.0, 0.0), (1.0, 1.0)),
+///                     s((1.0, 1.0), (0.0, 1.0)), s((0.0, 1.0), (0.0, 0.0))]);
+/// assert_eq!(builder.arrangement().faces.len(), 1);
+/// builder.insert(vec![s((0.0, 0.0), (1.0, 1.0))]);
+/// assert_eq!(builder.arrangement().faces.len(), 2);
+/// ```
+pub struct Builder<T> {
+    merge: f64,
+    grid: Grid,
+    /// Per grid cell, the nodes in it that represented their cluster when
+    /// added (some may have been merged into others since).
+    node_cells: Vec<Vec<u32>>,
+    segments: Vec<Segment<T>>,
+    ends: Vec<[u32; 2]>,
+    boxes: Vec<(DVec2, DVec2)>,
+    /// Crossings of each segment (parameter along it, node).
+    splits: Vec<Vec<(f64, u32)>>,
+    /// Endpoints of other segments touching each segment.
+    touches: Vec<Vec<u32>>,
+    nodes: Vec<DVec2>,
+    /// Endpoints by cell of side `4 merge`, for snapping new endpoints.
+    endpoints: HashMap<(i64, i64), Vec<u32>>,
+    clusters: Clusters,
+    /// The node each node is merged into (the smallest of its cluster).
+    rep: Vec<u32>,
+    chains: Vec<Vec<u32>>,
+}
+
+impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
+    /// An empty arrangement over `[lo, hi]` (segments may leave it: they
+    /// are only slower to find), sized for about `expected` segments;
+    /// points closer than `merge` become one node.
+    pub fn new(lo: DVec2, hi: DVec2, merge: f64, expected: usize) -> Builder<T> {
+        let pad = SNAP_REACH * merge;
+        let grid = Grid::new(lo - pad, hi + pad, expected);
+        Builder {
+            merge,
+            node_cells: vec![Vec::new(); grid.cells.len()],
+            grid,
+            segments: Vec::new(),
+            ends: Vec::new(),
+            boxes: Vec::new(),
+            splits: Vec::new(),
+            touches: Vec::new(),
+            nodes: Vec::new(),
+            endpoints: HashMap::default(),
+            clusters: Clusters::new(merge),
+            rep: Vec::new(),
+            chains: Vec::new(),
+        }
+    }
+
+    /// Add segments (non-finite ones are dropped): split where they cross
+    /// or touch the segments so far and each other, and snap-rounded with
+    /// them. Points closer than the merge distance are one node (clusters
+    /// of every close pair, placed at the smallest id, an endpoint if any);
+    /// each segment becomes the chain of the nodes it passes, and every node
+    /// within the merge distance of a piece of a chain it does not belong
+    /// to is made a split point of that piece, until no piece passes that
+    /// close to a node it does not go through. Distinct nodes are then more
+    /// than the merge distance apart and no edge runs by a node it does not
+    /// end at, so the half-edge order around every node is exact and the
+    /// face cycles are consistent.
+    pub fn insert(&mut self, batch: Vec<Segment<T>>) {
+        let (first_segment, first_node) = (self.segments.len(), self.nodes.len());
+        for s in batch
+            .into_iter()
+            .filter(|s| s.a.is_finite() && s.b.is_finite())
+        {
+            self.add_segment(s);
+        }
+        let mut dirty = vec![false; self.segments.len()];
+        dirty[first_segment..].iter_mut().for_each(|d| *d = true);
+        self.intersect_new(first_segment, &mut dirty);
+        let old_rep = std::mem::take(&mut self.rep);
+        self.rep = self.clusters.add(&self.nodes, first_node);
+        // Only representatives are looked for near chains (a crossing of m
+        // traces makes m^2 / 2 nodes of one cluster).
+        for n in first_node..self.nodes.len() {
+            if self.rep[n] == n as u32 {
+                let (x, y) = self.grid.index(self.nodes[n]);
+                self.node_cells[y * self.grid.nx + x].push(n as u32);
+            }
+        }
+        // Chains through a node whose cluster moved are rebuilt.
+        let moved: Vec<bool> = (0..first_node).map(|n| self.rep[n] != old_rep[n]).collect();
+        if moved.iter().any(|&m| m) {
+            for (k, chain) in self.chains.iter().enumerate() {
+                if chain.iter().any(|&n| moved[n as usize]) {
+                    dirty[k] = true;
+                }
+            }
+        }
+        self.chains.resize(self.segments.len(), Vec::new());
+        self.rebuild_chains(&dirty);
+        self.snap(&dirty, first_node);
+    }
+
+    /// The arrangement of everything inserted so far.
+    pub fn arrangement(&self) -> Arrangement<T> {
+        Arrangement::from_edges(
+            self.nodes.clone(),
+            unique_edges(&self.segments, &self.chains),
+        )
+    }
+
+    /// The node of endpoint `p`: an endpoint within the merge distance, or a new one.
+    fn endpoint(&mut self, p: DVec2) -> u32 {
+        let cell = (self.merge * 4.0).max(TINY);
+        let k = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(list) = self.endpoints.get(&(k.0 + dx, k.1 + dy)) {
+                    if let Some(&id) = list
+                        .iter()
+                        .find(|&&id| self.nodes[id as usize].distance(p) <= self.merge)
+                    {
+                        return id;
+                    }
+                }
+            }
+        }
+        self.nodes.push(p);
+        let id = self.nodes.len() as u32 - 1;
+        self.endpoints.entry(k).or_default().push(id);
+        id
+    }
+
+    /// Record a segment between its snapped endpoints (crossings and
+    /// touches are decided on what the edges will be).
+    fn add_segment(&mut self, s: Segment<T>) {
+        let e = [self.endpoint(s.a), self.endpoint(s.b)];
+        let (a, b) = (self.nodes[e[0] as usize], self.nodes[e[1] as usize]);
+        let pad = SNAP_REACH * self.merge;
+        let k = self.segments.len() as u32;
+        self.grid.insert(k, a, b, pad);
+        self.segments.push(Segment { a, b, tag: s.tag });
+        self.ends.push(e);
+        self.boxes.push((a.min(b) - pad, a.max(b) + pad));
+        self.splits.push(Vec::new());
+        self.touches.push(Vec::new());
+    }
+
+    /// Test every new segment against the segments sharing a cell with it
+    /// (in parallel; outcomes applied in pair order, so node ids do not
+    /// depend on the thread count), marking the segments that change.
+    fn intersect_new(&mut self, first: usize, dirty: &mut [bool]) {
+        let pad = SNAP_REACH * self.merge;
+        let (grid, boxes, segments) = (&self.grid, &self.boxes, &self.segments);
+        let mut pairs: Vec<(u32, u32)> = (first..segments.len())
+            .into_par_iter()
+            .flat_map_iter(|j| {
+                let s = &segments[j];
+                let mut out: Vec<(u32, u32)> = grid
+                    .cells_of(s.a, s.b, pad)
+                    .flat_map(|c| grid.cells[c].iter().copied())
+                    .filter(|&i| (i as usize) < j && overlap(boxes[i as usize], boxes[j]))
+                    .map(|i| (i, j as u32))
+                    .collect();
+                out.sort_unstable();
+                out.dedup();
+                out
+            })
+            .collect();
+        pairs.par_sort_unstable();
+        let ab: Vec<(DVec2, DVec2)> = segments.iter().map(|s| (s.a, s.b)).collect();
+        let hits: Vec<Hit> = pairs
+            .into_par_iter()
+            .filter_map(|(i, j)| intersect(&ab, &self.ends, (i as usize, j as usize), self.merge))
+            .collect();
+        for hit in hits {
+            match hit {
+                Hit::Touches(list) => {
+                    for (seg, node) in list.into_iter().flatten() {
+                        self.touches[seg as usize].push(node);
+                        dirty[seg as usize] = true;
+                    }
+                }
+                Hit::Cross { i, j, ti, tj, at } => {
+                    self.nodes.push(at);
+                    let node = self.nodes.len() as u32 - 1;
+                    self.splits[i as usize].push((ti, node));
+                    self.splits[j as usize].push((tj, node));
+                    dirty[i as usize] = true;
+                    dirty[j as usize] = true;
+                }
+            }
+        }
+    }
+
+    /// Each dirty chain anew: from its start to its end through its
+    /// crossings in order; a touching endpoint joins the piece of the chain
+    /// nearest to it (its parameter along the unsnapped segment may order
+    /// it wrongly: near an end it is clamped).
+    fn rebuild_chains(&mut self, dirty: &[bool]) {
+        let (rep, nodes, segments) = (&self.rep, &self.nodes, &self.segments);
+        let (splits, touches, ends) = (&self.splits, &self.touches, &self.ends);
+        self.chains
+            .par_iter_mut()
+            .enumerate()
+            .filter(|(k, _)| dirty[*k])
+            .for_each(|(k, chain)| {
+                // Crossings and touching endpoints in the order of their
+                // nodes along the segment, not of their computed parameters:
+                // at shallow angles those err by more than the nodes are
+                // apart, and a chain that doubles back runs over its own nodes.
+                let inner = splits[k]
+                    .iter()
+                    .map(|c| rep[c.1 as usize])
+                    .chain(touches[k].iter().map(|&n| rep[n as usize]));
+                *chain = ordered_chain(
+                    segments[k].a,
+                    segments[k].b,
+                    ends[k].map(|e| rep[e as usize]),
+                    inner,
+                    nodes,
+                );
+            });
+    }
+
+    /// The representatives not on `chain` within the merge distance of one
+    /// of its pieces.
+    fn reps_near_chain(&self, chain: &[u32]) -> Vec<u32> {
+        let mut out: Vec<u32> = chain
+            .windows(2)
+            .flat_map(|w| {
+                let (a, b) = (self.nodes[w[0] as usize], self.nodes[w[1] as usize]);
+                self.grid
+                    .cells_of(a, b, self.merge)
+                    .flat_map(|c| self.node_cells[c].iter().copied())
+                    .filter(move |&n| {
+                        self.rep[n as usize] == n
+                            && project_on_segment(self.nodes[n as usize], a, b).1 <= self.merge
+                    })
+            })
+            .filter(|n| !chain.contains(n))
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Snap rounding of what changed: every dirty chain, and every other
+    /// chain that a new node lies near, is made to pass each node within the
+    /// merge distance of one of its pieces, until none is. Chains do not
+    /// interact: each settles on its own, in parallel. The grid then lists
+    /// each chain in the cells its pieces pass (a chain may stray from its
+    /// segment by the size of the clusters it passes).
+    fn snap(&mut self, dirty: &[bool], first_node: usize) {
+        let this = &*self;
+        let mut touched: Vec<u32> = (first_node..self.nodes.len())
+            .into_par_iter()
+            .filter(|&n| this.rep[n] == n as u32)
+            .flat_map_iter(|n| {
+                let p = this.nodes[n];
+                let (x, y) = this.grid.index(p);
+                this.grid.cells[y * this.grid.nx + x]
+                    .iter()
+                    .copied()
+                    .filter(move |&k| {
+                        !dirty[k as usize]
+                            && this.chains[k as usize].windows(2).any(|w| {
+                                let (a, b) = (this.nodes[w[0] as usize], this.nodes[w[1] as usize]);
+                                project_on_segment(p, a, b).1 <= this.merge
+                            })
+                    })
+            })
+            .collect();
+        touched.par_sort_unstable();
+        touched.dedup();
+        let mut settle = dirty.to_vec();
+        for &k in &touched {
+            settle[k as usize] = true;
+        }
+        let mut chains = std::mem::take(&mut self.chains);
+        let this = &*self;
+        chains
+            .par_iter_mut()
+            .enumerate()
+            .filter(|(k, _)| settle[*k])
+            .for_each(|(k, chain)| this.settle(k, chain));
+        self.chains = chains;
+        let reach = SNAP_REACH * self.merge;
+        for k in (0..self.chains.len()).filter(|&k| settle[k]) {
+            let cells: Vec<usize> = self.chains[k]
+                .windows(2)
+                .flat_map(|w| {
+                    let (a, b) = (self.nodes[w[0] as usize], self.nodes[w[1] as usize]);
+                    self.grid.cells_of(a, b, reach).collect::<Vec<_>>()
+                })
+                .collect();
+            for c in cells {
+                if !self.grid.cells[c].contains(&(k as u32)) {
+                    self.grid.cells[c].push(k as u32);
+                }
+            }
+        }
+    }
+
+    /// Make chain `k` pass every node within the merge distance of one of
+    /// its pieces, until none is.
+    fn settle(&self, k: usize, chain: &mut Vec<u32>) {
+        loop {
+            let pending = self.reps_near_chain(chain);
+            if pending.is_empty() {
+                return;
+            }
+            let ends = [chain[0], chain[chain.len() - 1]];
+            let inner: Vec<u32> = chain[1..chain.len() - 1]
+                .iter()
+                .copied()
+                .chain(pending)
+                .collect();
+            let s = &self.segments[k];
+            *chain = ordered_chain(s.a, s.b, ends, inner, &self.nodes);
+        }
+    }
+}
+
+/// Whether two boxes overlap.
+fn overlap(a: (DVec2, DVec2), b: (DVec2, DVec2)) -> bool {
+    b.1.cmpge(a.0).all() && b.0.cmple(a.1).all()
+}
+
+/// The clusters of nodes closer than the merge distance: the connected
+/// components of the graph joining every two nodes at most that far apart,
+/// each node mapped to the smallest id of its cluster.
+///
+/// Crossings of many traces through one point make clusters of thousands of
+/// nodes, so pairs are not enumerated: nodes are kept in cells of side
+/// `merge / 2` (any two in one cell are close: a clique), and two cells at
+/// most two apart are joined by the first close pair found between them,
+/// skipped once they are one cluster already.
+struct Clusters {
+    merge: f64,
+    side: f64,
+    cells: HashMap<(i64, i64), Vec<u32>>,
+    uf: UnionFind,
+}
+
+impl Clusters {
+    fn new(merge: f64) -> Clusters {
+        Clusters {
+            merge,
+            side: (0.5 * merge).max(TINY),
+            cells: HashMap::default(),
+            uf: UnionFind(Vec::new()),
+        }
+    }
+
+    fn key(&self, p: DVec2) -> (i64, i64) {
+        (
+            (p.x / self.side).floor() as i64,
+            (p.y / self.side).floor() as i64,
+        )
+    }
+
+    /// Cluster nodes `first..` with all before them; the representative of every node.
+    fn add(&mut self, nodes: &[DVec2], first: usize) -> Vec<u32> {
+        self.uf.0.extend(first as u32..nodes.len() as u32);
+        if nodes.len() - first > first {
+            // Mostly new: cluster everything anew through sorted cells.
+            self.cells.clear();
+            self.uf = UnionFind((0..nodes.len() as u32).collect());
+            self.sweep(nodes);
+        } else {
+            for id in first..nodes.len() {
+                self.add_one(nodes, id as u32);
+            }
+        }
+        (0..nodes.len() as u32).map(|n| self.uf.find(n)).collect()
+    }
+
+    /// One node against the cells around it.
+    fn add_one(&mut self, nodes: &[DVec2], id: u32) {
+        let p = nodes[id as usize];
+        let (kx, ky) = self.key(p);
+        for dx in -2..=2 {
+            for dy in -2..=2 {
+                let Some(list) = self.cells.get(&(kx + dx, ky + dy)) else {
+                    continue;
+                };
+                if self.uf.find(list[0]) == self.uf.find(id) {
+                    continue;
+                }
+                let close = (dx, dy) == (0, 0)
+                    || list
+                        .iter()
+                        .any(|&o| nodes[o as usize].distance(p) <= self.merge);
+                if close {
+                    let first = list[0];
+                    self.uf.union(first, id);
+                }
+            }
+        }
+        self.cells.entry((kx, ky)).or_default().push(id);
+    }
+
+    /// All nodes at once: sorted into cells, cliques joined in one sweep,
+    /// then neighbouring cells.
+    fn sweep(&mut self, nodes: &[DVec2]) {
+        let mut keyed: Vec<((i64, i64), u32)> = nodes
+            .par_iter()
+            .enumerate()
+            .map(|(id, &p)| (self.key(p), id as u32))
+            .collect();
+        keyed.par_sort_unstable();
+        let mut runs: Vec<((i64, i64), std::ops::Range<usize>)> = Vec::new();
+        for (k, &(key, _)) in keyed.iter().enumerate() {
+            match runs.last_mut() {
+                Some((last, run)) if *last == key => run.end = k + 1,
+                _ => runs.push((key, k..k + 1)),
+            }
+        }
+        for (_, run) in &runs {
+            for e in &keyed[run.start + 1..run.end] {
+                self.uf.union(keyed[run.start].1, e.1);
+            }
+        }
+        self.cells = runs
+            .iter()
+            .map(|(key, run)| (*key, keyed[run.clone()].iter().map(|e| e.1).collect()))
+            .collect();
+        for ((kx, ky), run) in &runs {
+            for dx in -2..=2 {
+                for dy in -2..=2 {
+                    // Each unordered pair of cells once.
+                    if (dx, dy) <= (0, 0) {
+                        continue;
+                    }
+                    let Some(other) = self.cells.get(&(kx + dx, ky + dy)) else {
+                        continue;
+                    };
+                    let (a, b) = (keyed[run.start].1, other[0]);
+                    if self.uf.find(a) == self.uf.find(b) {
+                        continue;
+                    }
+                    let close = keyed[run.clone()].iter().any(|p| {
+                        other
+                            .iter()
+                            .any(|&q| nodes[p.1 as usize].distance(nodes[q as usize]) <= self.merge)
+                    });
+                    if close {
+                        self.uf.union(a, b);
+                    }
+                }
+            }
+        }
+    }
+}
+
+struct UnionFind(Vec<u32>);
+
+impl UnionFind {
+    fn find(&mut self, mut i: u32) -> u32 {
+        while self.0[i as usize] != i {
+            let g = self.0[self.0[i as usize] as usize];
+            self.0[i as usize] = g;
+            i = g;
+        }
+        i
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            self.0[ra.max(rb) as usize] = ra.min(rb);
+        }
+    }
+}
+
+/// Uniform grid over the segments: each cell lists the segments passing
+/// within `pad` of it (each segment is entered row by row, in the cells its
+/// padded piece in that row spans, not in every cell of its bounding box, so
+/// a long diagonal trace costs cells in proportion to its length).
+struct Grid {
+    lo: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+impl Grid {
+    /// A grid over `[lo, hi]` sized for about `expected` segments. Segments
+    /// and points beyond it fall in its border cells, which extend to
+    /// infinity.
+    fn new(lo: DVec2, hi: DVec2, expected: usize) -> Grid {
+        let (lo, hi) = if lo.cmple(hi).all() {
+            (lo, hi)
+        } else {
+            (DVec2::ZERO, DVec2::ONE)
+        };
+        let ext = (hi - lo).max(DVec2::splat(TINY));
+        let n = expected.max(1) as f64;
+        let cell = (ext.x * ext.y / n)
+            .sqrt()
+            .max(ext.max_element() / 1024.0)
+            .max(TINY)
+            * 2.0;
+        let nx = ((ext.x / cell).ceil() as usize).clamp(1, 1024);
+        let ny = ((ext.y / cell).ceil() as usize).clamp(1, 1024);
+        Grid {
+            lo,
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    /// The cells segment `ab` passes within `pad` of, row by row.
+    fn cells_of(&self, a: DVec2, b: DVec2, pad: f64) -> impl Iterator<Item = usize> + '_ {
+        let (_, y0) = self.index(a.min(b) - pad);
+        let (_, y1) = self.index(a.max(b) + pad);
+        (y0..=y1).flat_map(move |y| {
+            let (xl, xh) = self.row_span(a, b, y, pad);
+            let (x0, _) = self.index(DVec2::new(xl, self.lo.y));
+            let (x1, _) = self.index(DVec2::new(xh, self.lo.y));
+            (x0..=x1).map(move |x| y * self.nx + x)
+        })
+    }
+
+    /// Enter segment `k` in the cells it passes within `pad` of.
+    fn insert(&mut self, k: u32, a: DVec2, b: DVec2, pad: f64) {
+        let cells: Vec<usize> = self.cells_of(a, b, pad).collect();
+        for c in cells {
+            self.cells[c].push(k);
+        }
+    }
+
+    /// The x extent of the part of segment `ab` within `pad` of row `y`'s band,
+    /// widened by `pad`.
+    fn row_span(&self, a: DVec2, b: DVec2, y: usize, pad: f64) -> (f64, f64) {
+        // Border rows reach to infinity, like the points `index` clamps into them.
+        let band_lo = if y == 0 {
+            f64::NEG_INFINITY
+        } else {
+            self.lo.y + y as f64 * self.cell - pad
+        };
+        let band_hi = if y + 1 == self.ny {
+            f64::INFINITY
+        } else {
+            self.lo.y + (y + 1) as f64 * self.cell + pad
+        };
+        let d = b - a;
+        let (t0, t1) = if d.y == 0.0 {
+            (0.0, 1.0)
+        } else {
+            let (u, v) = ((band_lo - a.y) / d.y, (band_hi - a.y) / d.y);
+            (u.min(v).clamp(0.0, 1.0), u.max(v).clamp(0.0, 1.0))
+        };
+        let (x0, x1) = (a.x + d.x * t0, a.x + d.x * t1);
+        (x0.min(x1) - pad, x0.max(x1) + pad)
+    }
+
+    fn index(&self, p: DVec2) -> (usize, usize) {
+        let q = (p - self.lo) / self.cell;
+        (
+            (q.x.max(0.0) as usize).min(self.nx - 1),
+            (q.y.max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+}
+
+/// The unique undirected edges between distinct nodes of the chains, each
+/// with the tags of every segment passing it (in segment order), numbered in
+/// the order the chains first pass them.
+fn unique_edges<T: Clone + PartialEq + Send + Sync>(
+    segments: &[Segment<T>],
+    chains: &[Vec<u32>],
+) -> Vec<Edge<T>> {
+    // Every piece with its segment and its position in chain order.
+    let mut start = Vec::with_capacity(chains.len());
+    let mut total = 0usize;
+    for c in chains {
+        start.push(total);
+        total += c.len().saturating_sub(1);
+    }
+    let mut pieces: Vec<([u32; 2], u32, usize)> = chains
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(k, chain)| {
+            let at = start[k];
+            chain
+                .windows(2)
+                .enumerate()
+                .filter(|(_, w)| w[0] != w[1])
+                .map(move |(i, w)| ([w[0].min(w[1]), w[0].max(w[1])], k as u32, at + i))
+        })
+        .collect();
+    pieces.par_sort_unstable_by_key(|p| (p.0, p.2));
+    let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, piece) in pieces.iter().enumerate() {
+        match groups.last_mut() {
+            Some(run) if pieces[run.start].0 == piece.0 => run.end = i + 1,
+            _ => groups.push(i..i + 1),
+        }
+    }
+    // Number edges by their first piece in chain order.
+    groups.par_sort_unstable_by_key(|run| pieces[run.start].2);
+    groups
+        .into_iter()
+        .map(|run| {
+            let mut tags: Vec<T> = Vec::new();
+            for &(_, k, _) in &pieces[run.clone()] {
+                let tag = &segments[k as usize].tag;
+                if !tags.contains(tag) {
+                    tags.push(tag.clone());
+                }
+            }
+            Edge {
+                nodes: pieces[run.start].0,
+                tags,
+                faces: [None, None],
+            }
+        })
+        .collect()
+}
+
+/// The chain of segment `a b` from node `ends[0]` to `ends[1]` through the
+/// `inner` nodes ordered by their position along the segment (repeats and
+/// the ends themselves dropped). Every node is within a few merge distances
+/// of the segment, so their order along it is the order along the chain.
+fn ordered_chain(
+    a: DVec2,
+    b: DVec2,
+    ends: [u32; 2],
+    inner: impl IntoIterator<Item = u32>,
+    nodes: &[DVec2],
+) -> Vec<u32> {
+    let along = |n: u32| (nodes[n as usize] - a).dot(b - a);
+    let mut mid: Vec<u32> = inner.into_iter().filter(|n| !ends.contains(n)).collect();
+    mid.sort_by(|&x, &y| along(x).total_cmp(&along(y)).then(x.cmp(&y)));
+    mid.dedup();
+    let mut chain = Vec::with_capacity(mid.len() + 2);
+    chain.push(ends[0]);
+    chain.extend(mid);
+    if ends[1] != ends[0] {
+        chain.push(ends[1]);
+    }
+    chain
+}
+
+/// What two segments have in common: endpoints of one touching the other
+/// (segment, touching node; up to four), or a proper crossing at `at`, at
+/// parameters `ti`, `tj` along `i` and `j`.
+enum Hit {
+    Touches([Option<(u32, u32)>; 4]),
+    Cross {
+        i: u32,
+        j: u32,
+        ti: f64,
+        tj: f64,
+        at: DVec2,
+    },
+}
+
+/// Where segments `i` and `j` cross, or which endpoints of one touch the
+/// other; `None` if they are apart or only share endpoints.
+fn intersect(
+    segments: &[(DVec2, DVec2)],
+    ends: &[[u32; 2]],
+    (i, j): (usize, usize),
+    merge: f64,
+) -> Option<Hit> {
+    let ((ia, ib), (ja, jb)) = (segments[i], segments[j]);
+    let mut touched = false;
+    let mut touches = [None; 4];
+    for (slot, (p, np, other, on)) in [
+        (ja, ends[j][0], i, i),
+        (jb, ends[j][1], i, i),
+        (ia, ends[i][0], j, j),
+        (ib, ends[i][1], j, j),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if np == ends[other][0] || np == ends[other][1] {
+            touched = true;
+            continue;
+        }
+        let (oa, ob) = segments[other];
+        let (_, d) = project_on_segment(p, oa, ob);
+        if d <= merge {
+            touched = true;
+            touches[slot] = Some((on as u32, np));
+        }
+    }
+    if touched {
+        return touches
+            .iter()
+            .any(Option::is_some)
+            .then_some(Hit::Touches(touches));
+    }
+    let (o1, o2) = (orient(ia, ib, ja), orient(ia, ib, jb));
+    let (o3, o4) = (orient(ja, jb, ia), orient(ja, jb, ib));
+    if !(o1 * o2 < 0.0 && o3 * o4 < 0.0) {
+        return None;
+    }
+    let (di, dj) = (ib - ia, jb - ja);
+    let denom = di.perp_dot(dj);
+    let ti = ((ja - ia).perp_dot(dj) / denom).clamp(0.0, 1.0);
+    let tj = ((ja - ia).perp_dot(di) / denom).clamp(0.0, 1.0);
+    // From the nearer endpoint: less cancellation on long segments.
+    let at = if ti <= 0.5 {
+        ia + di * ti
+    } else {
+        ib - di * (1.0 - ti)
+    };
+    Some(Hit::Cross {
+        i: i as u32,
+        j: j as u32,
+        ti,
+        tj,
+        at,
+    })
+}
