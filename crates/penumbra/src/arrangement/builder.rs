@@ -241,101 +241,105 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
             });
     }
 
-    /// The representatives not on `chain` within the merge distance of one
-    /// of its pieces.
-    fn reps_near_chain(&self, chain: &[u32]) -> Vec<u32> {
-        let mut out: Vec<u32> = chain
-            .windows(2)
-            .flat_map(|w| {
-                let (a, b) = (self.nodes[w[0] as usize], self.nodes[w[1] as usize]);
-                self.grid
-                    .cells_of(a, b, self.merge)
-                    .flat_map(|c| self.node_cells[c].iter().copied())
-                    .filter(move |&n| {
-                        self.rep[n as usize] == n
-                            && project_on_segment(self.nodes[n as usize], a, b).1 <= self.merge
-                    })
+    /// The nodes (cluster representatives) within the snapping reach of segment `k`.
+    fn reps_near(&self, k: usize) -> Vec<u32> {
+        let s = &self.segments[k];
+        let reach = SNAP_REACH * self.merge;
+        let mut out: Vec<u32> = self
+            .grid
+            .cells_of(s.a, s.b, reach)
+            .flat_map(|c| self.node_cells[c].iter().copied())
+            .filter(|&n| {
+                let p = self.nodes[n as usize];
+                self.rep[n as usize] == n && project_on_segment(p, s.a, s.b).1 <= reach
             })
-            .filter(|n| !chain.contains(n))
             .collect();
         out.sort_unstable();
         out.dedup();
         out
     }
 
-    /// Snap rounding of what changed: every dirty chain, and every other
-    /// chain that a new node lies near, is made to pass each node within the
-    /// merge distance of one of its pieces, until none is. Chains do not
-    /// interact: each settles on its own, in parallel. The grid then lists
-    /// each chain in the cells its pieces pass (a chain may stray from its
-    /// segment by the size of the clusters it passes).
+    /// Snap rounding of what changed: dirty chains against every node near
+    /// them, the others against the new nodes near them (and, once one of
+    /// them changes, against every node near it). Chains do not interact:
+    /// each settles on its own, in parallel.
     fn snap(&mut self, dirty: &[bool], first_node: usize) {
-        let this = &*self;
-        let mut touched: Vec<u32> = (first_node..self.nodes.len())
+        let reach = SNAP_REACH * self.merge;
+        // New representatives near clean chains.
+        let mut near_new: Vec<(u32, u32)> = (first_node..self.nodes.len())
             .into_par_iter()
-            .filter(|&n| this.rep[n] == n as u32)
+            .filter(|&n| self.rep[n] == n as u32)
             .flat_map_iter(|n| {
-                let p = this.nodes[n];
-                let (x, y) = this.grid.index(p);
+                let p = self.nodes[n];
+                let (x, y) = self.grid.index(p);
+                let this = &*self;
                 this.grid.cells[y * this.grid.nx + x]
                     .iter()
-                    .copied()
-                    .filter(move |&k| {
-                        !dirty[k as usize]
-                            && this.chains[k as usize].windows(2).any(|w| {
-                                let (a, b) = (this.nodes[w[0] as usize], this.nodes[w[1] as usize]);
-                                project_on_segment(p, a, b).1 <= this.merge
-                            })
+                    .filter(move |&&k| {
+                        let s = &this.segments[k as usize];
+                        !dirty[k as usize] && project_on_segment(p, s.a, s.b).1 <= reach
                     })
+                    .map(move |&k| (k, n as u32))
             })
             .collect();
-        touched.par_sort_unstable();
-        touched.dedup();
-        let mut settle = dirty.to_vec();
-        for &k in &touched {
-            settle[k as usize] = true;
+        near_new.par_sort_unstable();
+        let mut first = vec![0usize; self.segments.len() + 1];
+        for &(k, _) in &near_new {
+            first[k as usize + 1] += 1;
+        }
+        for k in 0..self.segments.len() {
+            first[k + 1] += first[k];
         }
         let mut chains = std::mem::take(&mut self.chains);
         let this = &*self;
-        chains
-            .par_iter_mut()
-            .enumerate()
-            .filter(|(k, _)| settle[*k])
-            .for_each(|(k, chain)| this.settle(k, chain));
-        self.chains = chains;
-        let reach = SNAP_REACH * self.merge;
-        for k in (0..self.chains.len()).filter(|&k| settle[k]) {
-            let cells: Vec<usize> = self.chains[k]
-                .windows(2)
-                .flat_map(|w| {
-                    let (a, b) = (self.nodes[w[0] as usize], self.nodes[w[1] as usize]);
-                    self.grid.cells_of(a, b, reach).collect::<Vec<_>>()
-                })
-                .collect();
-            for c in cells {
-                if !self.grid.cells[c].contains(&(k as u32)) {
-                    self.grid.cells[c].push(k as u32);
+        chains.par_iter_mut().enumerate().for_each(|(k, chain)| {
+            let mut widened = dirty[k];
+            let mut pending: Vec<u32> = if widened {
+                this.reps_near(k)
+            } else {
+                near_new[first[k]..first[k + 1]]
+                    .iter()
+                    .map(|&(_, n)| n)
+                    .collect()
+            };
+            loop {
+                pending.retain(|n| !chain.contains(n));
+                let changed = this.settle(k, chain, &mut pending);
+                if !changed || widened {
+                    break;
                 }
+                widened = true;
+                pending = this.reps_near(k);
             }
-        }
+        });
+        self.chains = chains;
     }
 
-    /// Make chain `k` pass every node within the merge distance of one of
-    /// its pieces, until none is.
-    fn settle(&self, k: usize, chain: &mut Vec<u32>) {
+    /// Make chain `k` pass every pending node within the merge distance of
+    /// one of its pieces, until none is; whether it changed.
+    fn settle(&self, k: usize, chain: &mut Vec<u32>, pending: &mut Vec<u32>) -> bool {
+        let mut changed = false;
         loop {
-            let pending = self.reps_near_chain(chain);
-            if pending.is_empty() {
-                return;
+            let (hits, rest): (Vec<u32>, Vec<u32>) = pending.iter().partition(|&&n| {
+                let p = self.nodes[n as usize];
+                chain.windows(2).any(|w| {
+                    let (a, b) = (self.nodes[w[0] as usize], self.nodes[w[1] as usize]);
+                    project_on_segment(p, a, b).1 <= self.merge
+                })
+            });
+            if hits.is_empty() {
+                return changed;
             }
+            *pending = rest;
             let ends = [chain[0], chain[chain.len() - 1]];
             let inner: Vec<u32> = chain[1..chain.len() - 1]
                 .iter()
                 .copied()
-                .chain(pending)
+                .chain(hits)
                 .collect();
             let s = &self.segments[k];
             *chain = ordered_chain(s.a, s.b, ends, inner, &self.nodes);
+            changed = true;
         }
     }
 }

@@ -223,7 +223,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
     let mut previous: Option<PassFaces> = None;
     let mut fresh: HashSet<Event> = HashSet::default();
     let mut builder: Option<Builder<Event>> = None;
-    let (mut arr, inside, instances) = loop {
+    let (mut arr, instances) = loop {
         // Only the traces found since the last pass go in: the arrangement
         // is built incrementally.
         let segments = receiver_segments(&traces, &receiver.local);
@@ -233,14 +233,6 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         let arr = builder.arrangement();
         t_mesh += start_arr.elapsed().as_secs_f64();
         let start_bp = Instant::now();
-        let samples: Vec<DVec2> = (0..arr.faces.len())
-            .into_par_iter()
-            .map(|f| arr.interior_point(f))
-            .collect();
-        let inside: Vec<bool> = samples
-            .iter()
-            .map(|&p| winding_number(&receiver.local, p) != 0)
-            .collect();
         let dirty = match &previous {
             None => vec![true; arr.faces.len()],
             Some(_) => faces_touched_by(&arr, &fresh),
@@ -248,14 +240,16 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         let instances: Vec<Option<Instance>> = (0..arr.faces.len())
             .into_par_iter()
             .map(|f| {
-                if !inside[f] {
+                let prev = previous.as_ref().filter(|_| !dirty[f]);
+                if let Some(old) = prev.and_then(|prev| prev.inherit(&arr, f)) {
+                    return old;
+                }
+                let p = arr.interior_point(f);
+                if winding_number(&receiver.local, p) == 0 {
                     return None;
                 }
-                let reused = previous
-                    .as_ref()
-                    .filter(|_| !dirty[f])
-                    .and_then(|prev| prev.instance_at(samples[f]));
-                Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(samples[f]))))
+                let reused = prev.and_then(|prev| prev.instance_at(p));
+                Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(p))))
             })
             .collect();
         t_bp += start_bp.elapsed().as_secs_f64();
@@ -271,7 +265,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                 message: format!(
                     "the backprojection at {} names a source vertex the receiver's \
                      effective source ({source_len} vertices) lacks",
-                    samples[f]
+                    arr.interior_point(f)
                 ),
             });
             return (
@@ -307,7 +301,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         candidates.dedup();
         candidates.retain(|e| traced.insert(*e));
         if candidates.is_empty() {
-            break (arr, inside, instances);
+            break (arr, instances);
         }
 
         if traced.len() > MAX_DISCOVERED_EVENTS {
@@ -318,7 +312,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                     "more than {MAX_DISCOVERED_EVENTS} events discovered; the mesh may miss some"
                 ),
             });
-            break (arr, inside, instances);
+            break (arr, instances);
         }
         previous = Some(PassFaces::new(arr, instances));
         let start_tr = Instant::now();
@@ -361,7 +355,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         .iter()
         .map(|i| i.as_ref().map(Instance::structure))
         .collect();
-    let arrangement_faces = inside.iter().filter(|&&i| i).count();
+    let arrangement_faces = instances.iter().filter(|i| i.is_some()).count();
     let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
     let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
         (Some(a), Some(b)) => a == b,
@@ -429,6 +423,9 @@ struct PassFaces {
     arr: Arrangement<Event>,
     instances: Vec<Option<Instance>>,
     index: FaceIndex,
+    /// The faces left and right of every edge, by its nodes (node ids stay
+    /// from pass to pass: the arrangement only grows).
+    sides: rustc_hash::FxHashMap<[u32; 2], [Option<u32>; 2]>,
 }
 
 impl PassFaces {
@@ -438,9 +435,21 @@ impl PassFaces {
             .collect();
         PassFaces {
             index: FaceIndex::from_boxes(&boxes),
+            sides: arr.edges.iter().map(|e| (e.nodes, e.faces)).collect(),
             arr,
             instances,
         }
+    }
+
+    /// What face `f` of `arr`, untouched by new events, was in this pass:
+    /// the face on the same side of its first boundary edge, if that edge
+    /// is still whole (`Some(None)`: it lay outside the receiver).
+    fn inherit(&self, arr: &Arrangement<Event>, f: usize) -> Option<Option<Instance>> {
+        let outer = &arr.faces[f].outer;
+        let (u, v) = (outer[0], outer[1 % outer.len()]);
+        let sides = self.sides.get(&[u.min(v), u.max(v)])?;
+        let old = sides[usize::from(u > v)]?;
+        Some(self.instances[old as usize].clone())
     }
 
     /// The backprojection of the face containing `p`, if it has one.
