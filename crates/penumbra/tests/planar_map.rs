@@ -86,7 +86,7 @@ fn every_builtin_receiver_is_a_planar_map() {
 
 #[test]
 fn generated_scenes_are_planar_maps() {
-    for name in ["tables-2", "clutter-30"] {
+    for name in ["tables-2", "clutter-30", "sphere-50"] {
         let scene = builtin::load(name, 0).unwrap();
         let sm = mesh::mesh_scene(&scene);
         assert!(sm.failures.is_empty(), "{name}: {:?}", sm.failures);

@@ -146,9 +146,10 @@ pub fn list() -> Vec<BuiltinInfo> {
     SCENES.iter().map(|e| e.info).collect()
 }
 
-/// The generated families of scenes of any size (`tables-K`, `clutter-N`):
-/// each as its name prefix and a description. Their members are loaded by
-/// name like any built-in scene (`load("tables-8", 0)`), with one light position.
+/// The generated families of scenes of any size (`tables-K`, `clutter-N`,
+/// `sphere-N`): each as its name prefix and a description. Their members are
+/// loaded by name like any built-in scene (`load("tables-8", 0)`), with one
+/// light position.
 ///
 /// ```
 /// let families = penumbra::scene::builtin::families();
