@@ -1,10 +1,15 @@
 //! Irradiance along lines on a receiver, and its plots (paper Sec. III,
 //! Figs. 4-6 and 12): irradiance, its analytic first derivative and
 //! numerically differentiated second and third derivatives, with the
-//! crossings of mesh edges marked.
+//! crossings of mesh edges marked; and the log-log plots of how meshing
+//! scales with the size of a scene ([`scaling_svg`], [`scaling_png`]).
+
+mod scaling;
 
 use glam::{DVec2, DVec3};
 use plotters::prelude::*;
+
+pub use scaling::{scaling_png, scaling_svg, ScalingPoint};
 
 use crate::backprojection::{containing_polygon, Query};
 use crate::geometry::tolerance::{RELATIVE_EQUAL, TINY};
