@@ -196,6 +196,17 @@ fn bench_mesh_reports_times() {
     for key in ["t_m_s", "t_bp_s", "faces", "mesh_points_per_s"] {
         assert!(v[key].as_f64().is_some(), "missing {key}");
     }
+    assert_eq!(v["polygons"], 73);
+    for key in ["cpu_s", "cpu_over_wall", "peak_memory_bytes"] {
+        // A number, or null without /proc.
+        assert!(v[key].is_number() || v[key].is_null(), "{key}: {}", v[key]);
+    }
+    if cfg!(target_os = "linux") {
+        assert!(v["peak_memory_bytes"].as_u64().unwrap() > 1 << 20);
+        assert!(v["cpu_s"].as_f64().unwrap() >= 0.0);
+        let ratio = v["cpu_over_wall"].as_f64().unwrap();
+        assert!((0.0..=64.0).contains(&ratio), "cpu/wall {ratio}");
+    }
 }
 
 #[test]

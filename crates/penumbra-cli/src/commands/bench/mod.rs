@@ -1,5 +1,7 @@
 //! `penumbra bench`: throughput measurements (medians of several runs).
 
+mod process;
+
 use std::time::Instant;
 
 use crate::output;
@@ -49,6 +51,7 @@ fn median(mut xs: Vec<f64>) -> f64 {
     }
 }
 
+/// Run `penumbra bench irradiance`.
 pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
     if args.points == 0 || args.runs == 0 {
         bail!("--points and --runs must be positive");
@@ -106,17 +109,25 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
     Ok(())
 }
 
+/// Run `penumbra bench mesh`: the medians of the meshing times, the CPU
+/// time of the meshing over its wall time and the process's peak memory
+/// (`/proc`; `null` in JSON where it is unavailable), and the mesh-based
+/// irradiance throughput.
 pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
     if args.runs == 0 || args.points == 0 {
         bail!("--runs and --points must be positive");
     }
     let scene = scene_arg::load(&args.scene)?;
     let (mut walls, mut t_m, mut t_bp) = (Vec::new(), Vec::new(), Vec::new());
+    let mut cpu = Vec::new();
     let mut mesh = None;
     for _ in 0..args.runs {
-        let start = Instant::now();
+        // Free the previous run's mesh first: the peak memory is one mesh's.
+        drop(mesh.take());
+        let (start, cpu_start) = (Instant::now(), process::cpu_seconds());
         let m = crate::meshing::build(&scene);
         walls.push(start.elapsed().as_secs_f64());
+        cpu.push(process::cpu_seconds().zip(cpu_start).map(|(b, a)| b - a));
         // Per-receiver times are summed over threads: scale them to the wall clock.
         let busy = m.t_mesh + m.t_backprojection;
         let wall = *walls.last().expect("pushed");
@@ -137,20 +148,38 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
         std::hint::black_box(sum);
         rates.push(points.len() as f64 / start.elapsed().as_secs_f64());
     }
+    // CPU over wall time of all the meshing runs together (the CPU clock
+    // counts in steps of 10 ms, so the longer the total the finer the ratio).
+    let cpu: Option<Vec<f64>> = cpu.into_iter().collect();
+    let cpu_over_wall = cpu
+        .as_ref()
+        .map(|c| c.iter().sum::<f64>() / walls.iter().sum::<f64>().max(f64::MIN_POSITIVE));
+    let cpu_s = cpu.map(median);
     let (wall, t_m, t_bp, rate) = (median(walls), median(t_m), median(t_bp), median(rates));
+    // The high-water mark of the whole run: scene, mesh, penumbra points.
+    let peak = process::peak_memory_bytes();
     if args.json {
         let v = serde_json::json!({
             "scene": scene.name(), "runs": args.runs, "threads": rayon::current_num_threads(),
+            "polygons": scene.polygons().len(),
             "t_total_s": wall, "t_m_s": t_m, "t_bp_s": t_bp, "faces": faces,
+            "cpu_s": cpu_s, "cpu_over_wall": cpu_over_wall, "peak_memory_bytes": peak,
             "mesh_points_per_s": rate, "points": points.len(),
         });
         output::print(&serde_json::to_string_pretty(&v)?)?;
     } else {
+        let cpu = cpu_over_wall.map_or(String::new(), |r| format!("; cpu/wall {r:.2}"));
+        let mib = peak.map_or(String::new(), |b| format!("; peak memory {}", mebibytes(b)));
         output::print(&format!(
-            "{}: {faces} faces; mesh + backprojections median {wall:.3} s (t_m {t_m:.3} s, t_bp {t_bp:.3} s) over {} runs; mesh irradiance {rate:.0} points/s",
+            "{}: {faces} faces; mesh + backprojections median {wall:.3} s (t_m {t_m:.3} s, t_bp {t_bp:.3} s) over {} runs{cpu}; mesh irradiance {rate:.0} points/s{mib}",
             scene.name(),
             args.runs
         ))?;
     }
     Ok(())
+}
+
+/// A byte count in MiB, one decimal.
+fn mebibytes(bytes: u64) -> String {
+    format!("{:.1} MiB", bytes as f64 / (1024.0 * 1024.0))
 }
