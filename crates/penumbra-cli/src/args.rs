@@ -139,6 +139,30 @@ pub enum BenchCommand {
     Irradiance(BenchIrradianceArgs),
     /// Discontinuity mesh construction time and mesh-based irradiance throughput.
     Mesh(BenchMeshArgs),
+    /// How meshing time and peak memory grow with the size of a generated
+    /// scene family: each size meshed by `bench mesh` in its own process, the
+    /// growth exponent fitted on log-log axes.
+    Scale(BenchScaleArgs),
+}
+
+/// Arguments of `penumbra bench scale`.
+#[derive(Args, Debug)]
+pub struct BenchScaleArgs {
+    /// The generated family (see `penumbra scenes`): tables, clutter or sphere.
+    #[arg(long, default_value = "tables")]
+    pub family: String,
+    /// Comma-separated sizes: the K of tables-K, the N of clutter-N or sphere-N.
+    #[arg(long, default_value = "1,2,4,8")]
+    pub sizes: String,
+    /// Timed runs per size (medians are reported).
+    #[arg(long, default_value_t = 1)]
+    pub runs: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write a log-log plot of time and peak memory against polygons (.svg or .png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

@@ -26,6 +26,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
         Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),
+        Command::Bench(BenchCommand::Scale(args)) => bench::scale(&args),
         Command::Fuzz(args) => fuzz::run(&args),
     }
 }

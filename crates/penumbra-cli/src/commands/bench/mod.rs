@@ -1,6 +1,10 @@
-//! `penumbra bench`: throughput measurements (medians of several runs).
+//! `penumbra bench`: throughput measurements (medians of several runs), and
+//! how meshing scales with the size of generated scenes ([`scale`]).
 
 mod process;
+mod scale;
+
+pub use scale::scale;
 
 use std::time::Instant;
 
