@@ -155,11 +155,10 @@ fn measure(exe: &Path, name: &str, runs: usize) -> Result<(Row, Option<u64>)> {
         .with_context(|| format!("{name}: cannot run {}", exe.display()))?;
     let stderr = String::from_utf8_lossy(&out.stderr);
     if !out.status.success() {
-        let last = stderr.lines().last().unwrap_or("no message");
         bail!(
             "{name}: `penumbra bench mesh` failed ({}): {}",
             out.status,
-            last.strip_prefix("error: ").unwrap_or(last)
+            child_message(&stderr)
         );
     }
     // Meshing failures of single receivers do not fail the child: pass them on.
@@ -194,6 +193,27 @@ fn measure(exe: &Path, name: &str, runs: usize) -> Result<(Row, Option<u64>)> {
         peak_memory_bytes: get("peak_memory_bytes")?.as_u64(),
     };
     Ok((row, v.get("threads").and_then(|t| t.as_u64())))
+}
+
+/// The one line that says why a child failed: a panic with its message,
+/// else the allocator's "memory allocation of N bytes failed" (printed
+/// before any backtrace), else its last `error: ` line, else its first line.
+fn child_message(stderr: &str) -> String {
+    let lines: Vec<&str> = stderr
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    if let Some(i) = lines.iter().position(|l| l.contains("panicked at")) {
+        return format!("{} {}", lines[i], lines.get(i + 1).unwrap_or(&""));
+    }
+    if let Some(l) = lines.iter().find(|l| l.starts_with("memory allocation of")) {
+        return l.to_string();
+    }
+    if let Some(e) = lines.iter().rev().find_map(|l| l.strip_prefix("error: ")) {
+        return e.to_string();
+    }
+    lines.first().unwrap_or(&"no message").to_string()
 }
 
 /// The growth exponent `k` of `y = c x^k`: the least-squares slope of
@@ -305,6 +325,30 @@ mod tests {
         });
         let fitted = fit_exponent(points).unwrap();
         assert!((fitted - (2.0 - 0.4 * e)).abs() < 1e-12, "{fitted}");
+    }
+
+    #[test]
+    fn child_failures_are_told_in_one_line() {
+        let oom = "memory allocation of 2315517952 bytes failed\nstack backtrace:\n   0: std::alloc::rust_oom\nnote: Some details are omitted\n";
+        assert_eq!(
+            child_message(oom),
+            "memory allocation of 2315517952 bytes failed"
+        );
+        let panic =
+            "\nthread 'main' panicked at src/x.rs:3:5:\nboom\nnote: run with `RUST_BACKTRACE=1`\n";
+        assert_eq!(
+            child_message(panic),
+            "thread 'main' panicked at src/x.rs:3:5: boom"
+        );
+        let error = "error: tables-1: receiver 3 failed\nerror: 'tables-0': bad size\n";
+        assert_eq!(child_message(error), "'tables-0': bad size");
+        assert_eq!(child_message(""), "no message");
+        // A meshing failure reported before running out of memory.
+        let both = format!("error: sphere-9: receiver 7 failed\n{oom}");
+        assert_eq!(
+            child_message(&both),
+            "memory allocation of 2315517952 bytes failed"
+        );
     }
 
     #[test]
