@@ -26,6 +26,7 @@ fn scale_reports_every_size_with_exponents_and_a_plot() {
     for r in rows {
         let name = &r["name"];
         assert!(r["faces"].as_u64().unwrap() > 0, "{name}: no faces");
+        assert_eq!(r["meshing_failures"], 0, "{name}");
         let (t_m, t_bp) = (r["t_m_s"].as_f64().unwrap(), r["t_bp_s"].as_f64().unwrap());
         assert!(t_m > 0.0 && t_bp > 0.0, "{name}: {t_m} {t_bp}");
         let total = r["t_total_s"].as_f64().unwrap();

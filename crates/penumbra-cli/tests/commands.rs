@@ -197,6 +197,7 @@ fn bench_mesh_reports_times() {
         assert!(v[key].as_f64().is_some(), "missing {key}");
     }
     assert_eq!(v["polygons"], 73);
+    assert_eq!(v["meshing_failures"], 0);
     for key in ["cpu_s", "cpu_over_wall", "peak_memory_bytes"] {
         // A number, or null without /proc.
         assert!(v[key].is_number() || v[key].is_null(), "{key}: {}", v[key]);

@@ -115,8 +115,9 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
 
 /// Run `penumbra bench mesh`: the medians of the meshing times, the CPU
 /// time of the meshing over its wall time and the process's peak memory
-/// (`/proc`; `null` in JSON where it is unavailable), and the mesh-based
-/// irradiance throughput.
+/// (`/proc`; `null` in JSON where it is unavailable), the number of
+/// receivers whose meshing failed (listed on standard error), and the
+/// mesh-based irradiance throughput.
 pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
     if args.runs == 0 || args.points == 0 {
         bail!("--runs and --points must be positive");
@@ -168,6 +169,7 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
             "polygons": scene.polygons().len(),
             "t_total_s": wall, "t_m_s": t_m, "t_bp_s": t_bp, "faces": faces,
             "cpu_s": cpu_s, "cpu_over_wall": cpu_over_wall, "peak_memory_bytes": peak,
+            "meshing_failures": mesh.failures.len(),
             "mesh_points_per_s": rate, "points": points.len(),
         });
         output::print(&serde_json::to_string_pretty(&v)?)?;

@@ -34,6 +34,9 @@ struct Row {
     cpu_over_wall: Option<f64>,
     /// Peak resident memory of the child process (bytes), if known.
     peak_memory_bytes: Option<u64>,
+    /// Receivers whose meshing failed: the mesh is incomplete, its time is
+    /// not the meshing time, and the row is left out of the fits.
+    meshing_failures: u64,
 }
 
 /// Run `penumbra bench scale`.
@@ -66,8 +69,9 @@ pub fn scale(args: &BenchScaleArgs) -> Result<()> {
         }
         rows.push(row);
     }
-    let vs_polygons = fit_exponent(rows.iter().map(|r| (r.polygons as f64, r.t_total_s)));
-    let vs_faces = fit_exponent(rows.iter().map(|r| (r.faces as f64, r.t_total_s)));
+    let complete = || rows.iter().filter(|r| r.meshing_failures == 0);
+    let vs_polygons = fit_exponent(complete().map(|r| (r.polygons as f64, r.t_total_s)));
+    let vs_faces = fit_exponent(complete().map(|r| (r.faces as f64, r.t_total_s)));
     if args.json {
         let v = serde_json::json!({
             "family": family, "runs": args.runs, "threads": threads, "rows": rows,
@@ -75,6 +79,9 @@ pub fn scale(args: &BenchScaleArgs) -> Result<()> {
         });
         output::print(&serde_json::to_string_pretty(&v)?)?;
     } else {
+        if rows.iter().any(|r| r.meshing_failures > 0) {
+            output::print("* meshing failed on some receivers (see above): the mesh is incomplete; left out of the fits")?;
+        }
         let threads = threads.map_or("?".into(), |t| t.to_string());
         output::print(&format!(
             "time = t_m + t_bp on {threads} threads; least squares on log-log: time ~ polygons^{}, time ~ faces^{}",
@@ -191,6 +198,7 @@ fn measure(exe: &Path, name: &str, runs: usize) -> Result<(Row, Option<u64>)> {
         t_total_s: t_m_s + t_bp_s,
         cpu_over_wall: get("cpu_over_wall")?.as_f64(),
         peak_memory_bytes: get("peak_memory_bytes")?.as_u64(),
+        meshing_failures: count("meshing_failures")?,
     };
     Ok((row, v.get("threads").and_then(|t| t.as_u64())))
 }
@@ -254,9 +262,14 @@ fn format_row(r: &Row) -> String {
     let mem = r.peak_memory_bytes.map_or("n/a".into(), |b| {
         format!("{:.1} MiB", b as f64 / (1024.0 * 1024.0))
     });
+    let name = if r.meshing_failures > 0 {
+        format!("{} *", r.name)
+    } else {
+        r.name.clone()
+    };
     format!(
         "{:<14} {:>9} {:>9} {:>10.3} {:>10.3} {:>10.3} {:>9} {:>12}",
-        r.name, r.polygons, r.faces, r.t_m_s, r.t_bp_s, r.t_total_s, cpu, mem
+        name, r.polygons, r.faces, r.t_m_s, r.t_bp_s, r.t_total_s, cpu, mem
     )
 }
 
