@@ -29,6 +29,9 @@ use crate::geometry::tolerance::{SNAP_REACH, TINY};
 /// ```
 pub struct Builder<T> {
     merge: f64,
+    /// The extent the grid covers, and the segment count it was sized for.
+    extent: (DVec2, DVec2),
+    sized_for: usize,
     grid: Grid,
     /// Per grid cell, the nodes in it that represented their cluster when
     /// added (some may have been merged into others since).
@@ -58,6 +61,8 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
         let grid = Grid::new(lo - pad, hi + pad, expected);
         Builder {
             merge,
+            extent: (lo - pad, hi + pad),
+            sized_for: expected,
             node_cells: vec![Vec::new(); grid.cells.len()],
             grid,
             segments: Vec::new(),
@@ -86,6 +91,11 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
     /// face cycles are consistent.
     pub fn insert(&mut self, batch: Vec<Segment<T>>) {
         let (first_segment, first_node) = (self.segments.len(), self.nodes.len());
+        // A grid sized for far fewer segments than it holds fills its cells:
+        // size it anew for what it will hold.
+        if first_segment + batch.len() > 4 * self.sized_for {
+            self.regrid(first_segment + batch.len());
+        }
         for s in batch
             .into_iter()
             .filter(|s| s.a.is_finite() && s.b.is_finite())
@@ -125,6 +135,24 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
             self.nodes.clone(),
             unique_edges(&self.segments, &self.chains),
         )
+    }
+
+    /// A grid sized for `expected` segments, holding every segment and
+    /// representative so far.
+    fn regrid(&mut self, expected: usize) {
+        let pad = SNAP_REACH * self.merge;
+        self.grid = Grid::new(self.extent.0, self.extent.1, expected);
+        self.sized_for = expected;
+        for (k, s) in self.segments.iter().enumerate() {
+            self.grid.insert(k as u32, s.a, s.b, pad);
+        }
+        self.node_cells = vec![Vec::new(); self.grid.cells.len()];
+        for (n, &r) in self.rep.iter().enumerate() {
+            if r == n as u32 {
+                let (x, y) = self.grid.index(self.nodes[n]);
+                self.node_cells[y * self.grid.nx + x].push(n as u32);
+            }
+        }
     }
 
     /// The node of endpoint `p`: an endpoint within the merge distance, or a new one.

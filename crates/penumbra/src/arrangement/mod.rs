@@ -35,6 +35,7 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
+use crate::geometry::box_index::BoxIndex;
 use crate::geometry::polygon2d::{orient, signed_area, winding_number};
 use crate::geometry::predicates::angular_cmp;
 use crate::geometry::tolerance::HOLE_PROBE;
@@ -116,30 +117,51 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
         let n_half = self.edges.len() * 2;
         let origin = |h: usize, edges: &[Edge<T>]| edges[h / 2].nodes[h % 2];
         let dest = |h: usize, edges: &[Edge<T>]| edges[h / 2].nodes[1 - h % 2];
-        // Outgoing half-edges around every node, counter-clockwise by angle.
-        let mut around: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        // Outgoing half-edges around every node, counter-clockwise by angle,
+        // in one array (node `v`'s from `start[v]` to `start[v + 1]`).
+        let mut start = vec![0usize; self.nodes.len() + 1];
+        for e in &self.edges {
+            start[e.nodes[0] as usize + 1] += 1;
+            start[e.nodes[1] as usize + 1] += 1;
+        }
+        for v in 0..self.nodes.len() {
+            start[v + 1] += start[v];
+        }
+        let mut around = vec![0usize; n_half];
+        let mut fill = start.clone();
         for h in 0..n_half {
-            around[origin(h, &self.edges) as usize].push(h);
+            let v = origin(h, &self.edges) as usize;
+            around[fill[v]] = h;
+            fill[v] += 1;
         }
         {
             let (edges, nodes) = (&self.edges, &self.nodes);
-            around.par_iter_mut().enumerate().for_each(|(node, list)| {
+            let mut lists: Vec<(usize, &mut [usize])> = Vec::with_capacity(nodes.len());
+            let mut rest: &mut [usize] = &mut around;
+            for v in 0..nodes.len() {
+                let (list, tail) = rest.split_at_mut(start[v + 1] - start[v]);
+                lists.push((v, list));
+                rest = tail;
+            }
+            lists.par_iter_mut().for_each(|(v, list)| {
                 let head = |h: usize| nodes[dest(h, edges) as usize];
-                list.sort_by(|&a, &b| angular_cmp(nodes[node], head(a), head(b)));
+                list.sort_by(|&a, &b| angular_cmp(nodes[*v], head(a), head(b)));
             });
         }
         let mut position = vec![0usize; n_half];
-        for list in &around {
-            for (k, &h) in list.iter().enumerate() {
-                position[h] = k;
-            }
+        for (k, &h) in around.iter().enumerate() {
+            position[h] = k;
         }
         // next(h): at h's destination, the outgoing half-edge just clockwise of twin(h).
         let next = |h: usize| {
             let twin = h ^ 1;
-            let list = &around[origin(twin, &self.edges) as usize];
+            let v = origin(twin, &self.edges) as usize;
             let k = position[twin];
-            list[(k + list.len() - 1) % list.len()]
+            if k == start[v] {
+                around[start[v + 1] - 1]
+            } else {
+                around[k - 1]
+            }
         };
         let mut cycle_of = vec![usize::MAX; n_half];
         let mut cycles: Vec<Vec<usize>> = Vec::new();
@@ -188,20 +210,23 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
             })
             .collect();
         let holes: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] <= 0.0).collect();
+        let index = BoxIndex::new(&outers.iter().map(|o| (o.2, o.3)).collect::<Vec<_>>());
         let containers: Vec<Option<usize>> = holes
             .par_iter()
             .map(|&c| {
                 // A point just left of the hole cycle's first edge lies in the containing face.
                 let probe = hole_probe(&poly(&cycles[c]));
-                outers
+                index
+                    .candidates(probe)
                     .iter()
+                    .map(|&o| &outers[o as usize])
                     .filter(|(oc, p, lo, hi)| {
                         *oc != c
                             && probe.cmpge(*lo).all()
                             && probe.cmple(*hi).all()
                             && winding_number(p, probe) != 0
                     })
-                    .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]))
+                    .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]).then(a.0.cmp(&b.0)))
                     .map(|(oc, ..)| *oc)
             })
             .collect();

@@ -5,6 +5,7 @@
 //! * [`polygon2d`]: area, containment, convexity and simplicity of 2D polygons,
 //!   with orientation decided by the adaptive exact predicates of `robust`.
 
+pub mod box_index;
 pub mod clip;
 mod plane;
 pub mod polygon2d;

@@ -25,7 +25,7 @@ use crate::backprojection::{BackprojectionType, FaceClass, Structure};
 use crate::events::{Event, EventCounts, Receiver};
 use crate::geometry::polygon2d::{project_on_segment, winding_number};
 use crate::geometry::predicates::straight_through;
-use crate::geometry::tolerance::TINY;
+use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::irradiance::{
     self,
     real::{Dual3, Real},
@@ -119,72 +119,35 @@ impl HalfEdge {
     }
 }
 
-/// A uniform grid over the receiver: each cell lists the faces whose bounding
-/// boxes overlap it.
+/// Point location among a receiver's faces: a grid over their bounding
+/// boxes, and their rings as points.
 #[derive(Clone, Debug, Default)]
 pub(super) struct FaceIndex {
     /// The faces' rings as points (outer first), for the containment test
     /// of point location: walking half-edges costs two indirections a side,
     /// and images locate millions of points. Empty in a pass's index.
     rings: Vec<Vec<Vec<DVec2>>>,
-    lo: DVec2,
-    cell: DVec2,
-    n: usize,
-    cells: Vec<Vec<u32>>,
-}
-
-/// The bounding box of a ring of points.
-pub(super) fn ring_box(ring: impl IntoIterator<Item = DVec2>) -> (DVec2, DVec2) {
-    ring.into_iter()
-        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p), hi.max(p))
-        })
+    boxes: BoxIndex,
 }
 
 impl FaceIndex {
     /// The index of faces with bounding boxes `boxes`.
     pub(super) fn from_boxes(boxes: &[(DVec2, DVec2)]) -> FaceIndex {
-        let lo = boxes.iter().fold(DVec2::INFINITY, |a, b| a.min(b.0));
-        let hi = boxes.iter().fold(DVec2::NEG_INFINITY, |a, b| a.max(b.1));
-        let n = ((boxes.len() as f64).sqrt().ceil() as usize).clamp(1, 256);
-        let cell = ((hi - lo) / n as f64).max(DVec2::splat(TINY));
-        let mut index = FaceIndex {
+        FaceIndex {
             rings: Vec::new(),
-            lo,
-            cell,
-            n,
-            cells: vec![Vec::new(); n * n],
-        };
-        for (f, (a, b)) in boxes.iter().enumerate() {
-            let (x0, y0) = index.cell_of(*a);
-            let (x1, y1) = index.cell_of(*b);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    index.cells[y * n + x].push(f as u32);
-                }
-            }
+            boxes: BoxIndex::new(boxes),
         }
-        index
     }
-    fn cell_of(&self, p: DVec2) -> (usize, usize) {
-        let q = (p - self.lo) / self.cell;
-        (
-            (q.x.max(0.0) as usize).min(self.n - 1),
-            (q.y.max(0.0) as usize).min(self.n - 1),
-        )
-    }
+
     /// Whether `p` is in face `f`, by the stored rings.
     fn contains(&self, f: usize, p: DVec2) -> bool {
         let rings = &self.rings[f];
         winding_number(&rings[0], p) != 0 && rings[1..].iter().all(|h| winding_number(h, p) == 0)
     }
 
+    /// The faces whose bounding boxes contain `p`.
     pub(super) fn candidates(&self, p: DVec2) -> &[u32] {
-        if self.cells.is_empty() {
-            return &[];
-        }
-        let (x, y) = self.cell_of(p);
-        &self.cells[y * self.n + x]
+        self.boxes.candidates(p)
     }
 }
 
@@ -291,7 +254,7 @@ pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]
         .collect();
     let boxes: Vec<(DVec2, DVec2)> = rings
         .iter()
-        .map(|r| ring_box(r[0].iter().copied()))
+        .map(|r| bounding_box(r[0].iter().copied()))
         .collect();
     FaceIndex {
         rings,

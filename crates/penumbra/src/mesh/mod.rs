@@ -31,7 +31,8 @@ use rayon::prelude::*;
 use rustc_hash::FxHashSet as HashSet;
 use serde::Serialize;
 
-use self::map::{ring_box, FaceData, FaceIndex};
+use self::map::{FaceData, FaceIndex};
+use crate::geometry::box_index::bounding_box;
 pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
 use crate::arrangement::{Arrangement, Builder, Segment};
@@ -106,7 +107,7 @@ fn fits_source(structure: &Structure, n: usize) -> bool {
 }
 
 /// Safety bound on events discovered per receiver.
-const MAX_DISCOVERED_EVENTS: usize = 200_000;
+const MAX_DISCOVERED_EVENTS: usize = 20_000_000;
 
 struct Timed<T> {
     value: T,
@@ -431,7 +432,7 @@ struct PassFaces {
 impl PassFaces {
     fn new(arr: Arrangement<Event>, instances: Vec<Option<Instance>>) -> PassFaces {
         let boxes: Vec<(DVec2, DVec2)> = (0..arr.faces.len())
-            .map(|f| ring_box(arr.faces[f].outer.iter().map(|&n| arr.nodes[n as usize])))
+            .map(|f| bounding_box(arr.faces[f].outer.iter().map(|&n| arr.nodes[n as usize])))
             .collect();
         PassFaces {
             index: FaceIndex::from_boxes(&boxes),
