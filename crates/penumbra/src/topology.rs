@@ -1,5 +1,5 @@
 //! Scene topology: welded vertices and edges, edge-polygon adjacency, objects
-//! (CONCEPTS.md section 2).
+//! (`docs/ARCHITECTURE.md`, *Scene and topology*).
 //!
 //! Generators of visual events and labels of backprojections refer to the ids
 //! defined here, so a silhouette edge shared by two polygons has one name.

@@ -1,4 +1,5 @@
-//! Closed-form checks of exact irradiance (CONCEPTS.md section 5).
+//! Closed-form checks of exact irradiance (`docs/ARCHITECTURE.md`, *Irradiance and
+//! gradient*).
 
 mod common;
 

@@ -1,5 +1,6 @@
 //! Adversarial review of the from-point backprojection in degenerate
-//! configurations (CONCEPTS.md sections 2, 3, 5): parallel and collinear edges,
+//! configurations (`docs/ARCHITECTURE.md`: *Scene and topology*, *Backprojections and
+//! labels*, *Robustness*): parallel and collinear edges,
 //! receiver points on EV critical planes, welded and touching occluders,
 //! non-convex occluders, occluders crossing the shaft, the light's plane or the
 //! receiver, horizon clipping through vertices, points almost in the light's

@@ -1,7 +1,7 @@
 //! Planar arrangement of tagged segments: nodes, edges, faces with holes.
 //!
 //! The discontinuity mesh of a receiver is the arrangement of the traces of
-//! visual events and the receiver's boundary (CONCEPTS.md section 4). Segments
+//! visual events and the receiver's boundary (`docs/ARCHITECTURE.md`, *The mesh*). Segments
 //! are split where they cross or touch (orientation signs from exact
 //! predicates), points closer than a merge distance become one node, and
 //! every segment is snap-rounded: it becomes the chain of nodes it passes,
@@ -14,7 +14,7 @@
 //! We write this ourselves: `spade` builds triangulations, not arrangements of
 //! crossing segments, and its constraint handling fails on the dense fans of
 //! nearly concurrent traces that discontinuity meshes produce
-//! (`CRATES.md`); no maintained crate offers a robust 2D arrangement with
+//! (`docs/ARCHITECTURE.md`, *Crates*); no maintained crate offers a robust 2D arrangement with
 //! per-edge payloads.
 //!
 //! ```

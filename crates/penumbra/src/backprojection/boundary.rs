@@ -426,7 +426,8 @@ fn label_loop(scene: &Scene, source: &EffectiveSource, sides: &[(Carrier, DVec2)
     labels
 }
 
-/// The generator of the point where carriers `a` and `b` meet (CONCEPTS.md section 3).
+/// The generator of the point where carriers `a` and `b` meet
+/// (`docs/ARCHITECTURE.md`, *Backprojections and labels*).
 fn vertex_label(scene: &Scene, source: &EffectiveSource, a: Carrier, b: Carrier) -> Label {
     use Carrier::*;
     let topo = scene.topology();

@@ -14,7 +14,8 @@ pub enum SourceVertex {
 }
 
 /// The light clipped by the receiver's plane: the only part that can reach the
-/// receiver (CONCEPTS.md section 2). Constant over a receiver polygon.
+/// receiver (`docs/ARCHITECTURE.md`, *Scene and topology*). Constant over a receiver
+/// polygon.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EffectiveSource {
     /// Vertices, counter-clockwise seen from the lit side.

@@ -4,7 +4,8 @@ use serde::{Serialize, Serializer};
 
 use crate::topology::{EdgeId, PolygonId, VertexId};
 
-/// Generator of a vertex of a backprojection instance (CONCEPTS.md section 3).
+/// Generator of a vertex of a backprojection instance (`docs/ARCHITECTURE.md`,
+/// *Backprojections and labels*).
 ///
 /// Ids are scene ids ([`crate::topology`]); source indices refer to the
 /// [`EffectiveSource`](super::EffectiveSource) of the receiver. The last three

@@ -1,5 +1,6 @@
 //! The backprojection: the visible part of the light from a receiver point, as
-//! labelled loops (paper Sec. II-B; CONCEPTS.md section 3).
+//! labelled loops (paper Sec. II-B; `docs/ARCHITECTURE.md`, *Backprojections and
+//! labels*).
 //!
 //! * [`Query`]: a receiver point with its normal (and the polygon it lies on).
 //! * [`EffectiveSource`]: the light clipped by the receiver's plane.
@@ -133,7 +134,8 @@ impl Instance {
     }
 }
 
-/// The backprojection instance at a receiver point (CONCEPTS.md section 3).
+/// The backprojection instance at a receiver point (`docs/ARCHITECTURE.md`,
+/// *Backprojections and labels*).
 ///
 /// Occluder candidates come from the scene's BVH, culled to the shaft between
 /// the point and the effective source; polygons lying in the receiver's plane

@@ -1,9 +1,9 @@
 //! Traces of the events that do not involve a source *vertex*: EV between a
 //! scene vertex and a scene edge, and EEE with a source edge or three scene
 //! edges. Each is followed by its critical lines, parametrised by a point
-//! moving along one generator edge (CONCEPTS.md section 4): the line through
-//! that point meeting the other generators is intersected with the receiver's
-//! plane. A trace point is kept where its critical line touches every
+//! moving along one generator edge (`docs/ARCHITECTURE.md`, *Visual events*): the
+//! line through that point meeting the other generators is intersected with
+//! the receiver's plane. A trace point is kept where its critical line touches every
 //! generator segment (and the source) in the order source, generators,
 //! receiver. EV traces are straight; EEE traces (conic arcs) are discretised
 //! adaptively until no chord is further than `CURVE_TOLERANCE` times the

@@ -1,5 +1,5 @@
 //! Visual events between the light and the scene, and their traces on a
-//! receiver (paper Sec. II-B; CONCEPTS.md section 4).
+//! receiver (paper Sec. II-B; `docs/ARCHITECTURE.md`, *Visual events*).
 //!
 //! A visual event is a critical surface where the backprojection changes: EV
 //! (a plane through a vertex and an edge) or EEE (the ruled quadric of the

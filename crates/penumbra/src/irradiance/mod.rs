@@ -1,4 +1,5 @@
-//! Exact irradiance and its gradient (CONCEPTS.md section 5; paper Sec. II-C).
+//! Exact irradiance and its gradient (paper Sec. II-C; `docs/ARCHITECTURE.md`,
+//! *Irradiance and gradient*).
 //!
 //! Irradiance at a receiver point is Lambert's formula summed over the loops of
 //! the backprojection instance: with `u_k` the unit directions from the point

@@ -1,6 +1,7 @@
 //! Scalars that carry their own gradient: forward-mode automatic differentiation.
 //!
-//! Irradiance and its gradient come from one evaluation (CONCEPTS.md section 5):
+//! Irradiance and its gradient come from one evaluation (`docs/ARCHITECTURE.md`,
+//! *Irradiance and gradient*):
 //! the kernels of [`crate::irradiance`] are generic over [`Real`], evaluated with
 //! `f64` for the value alone and with [`Dual3`] (value plus the three partial
 //! derivatives with respect to the receiver point) for the gradient. This is

@@ -1,5 +1,5 @@
 //! The discontinuity mesh of every receiver: its partition into faces of
-//! constant backprojection structure (paper Sec. II-B; CONCEPTS.md section 4).
+//! constant backprojection structure (paper Sec. II-B; `docs/ARCHITECTURE.md`, *The mesh*).
 //!
 //! Per receiver: the traces of the visual events ([`crate::events`]) and the
 //! receiver's boundary are arranged ([`crate::arrangement`]); every face of the

@@ -1,5 +1,5 @@
 //! The scene: planar simple polygons (occluders and receivers alike) lit by one
-//! convex polygonal light (CONCEPTS.md section 2).
+//! convex polygonal light (`docs/ARCHITECTURE.md`, *Scene and topology*).
 //!
 //! A [`SceneDescription`] is what a file or a built-in generator produces: plain
 //! data, not yet checked. [`Scene::build`] validates it (every problem is a
