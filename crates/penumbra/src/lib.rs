@@ -3,24 +3,59 @@
 //! Exact soft shadows from polygonal area lights, after Drettakis & Fiume,
 //! *Structured Penumbra Irradiance Computation* (IEEE TVCG 1996).
 //!
-//! The modules follow the pipeline of `CONCEPTS.md` section 1, in the order the
-//! data flows:
+//! # The pipeline
 //!
-//! * [`scene`]: polygons and one convex light; JSON, OBJ and built-in scenes.
-//! * [`topology`]: welded vertices and edges, adjacency, objects.
-//! * [`accel`]: the BVH used by every visibility query.
-//! * [`backprojection`]: the labelled visible part of the light from a point (Sec. II-B).
-//! * [`irradiance`]: Lambert's formula over a backprojection, and its gradient (Sec. II-C).
-//! * [`events`]: visual events (EV, EEE) and their traces on receivers (Sec. II-B).
-//! * [`arrangement`]: planar arrangements of traces, robust to near-coincidences.
-//! * [`mesh`]: the complete discontinuity mesh with a backprojection per face; `verify`.
-//! * [`export`]: SVG, glTF, JSON and statistics of a mesh.
-//! * [`fuzz`]: the fuzz harness (seed scenes, mutators, checker, driver).
-//! * [`montecarlo`]: an independent stratified estimate, the oracle of the tests.
-//! * [`render`]: ray-cast images.
-//! * [`study`], [`plot`]: the monotonicity study of Sec. III and line plots.
-//! * [`geometry`]: primitives shared by every stage, the one tolerance policy
-//!   ([`geometry::tolerance`]) and the named predicates ([`geometry::predicates`]).
+//! ```text
+//! scene -> topology -> events -> arrangement -> mesh (planar map)
+//!       -> backprojection per face -> irradiance and gradient
+//!       -> study / export / render / plot / fuzz / the `penumbra` CLI
+//! ```
+//!
+//! A scene's polygons get welded ids; per receiver, the traces of visual
+//! events are arranged into a planar map whose faces keep one backprojection
+//! structure each, from which irradiance and its gradient follow anywhere in
+//! the face without a visibility query. The backprojection and irradiance
+//! stages also work on their own, at any point, and are what the mesh is built
+//! and checked with. `docs/ARCHITECTURE.md` describes every stage, the labels,
+//! the invariants of a correct mesh, the tolerance policy and the choice of
+//! crates.
+//!
+//! # Modules, by stage
+//!
+//! * Input
+//!   * [`scene`]: polygons and one convex light in a local frame; JSON
+//!     ([`scene::json`]), OBJ ([`scene::obj`]) and built-in scenes
+//!     ([`scene::builtin`]: the paper's desks, the Cornell box, the generated
+//!     families `tables-K`, `clutter-N`, `sphere-N`).
+//!   * [`topology`]: welded vertex and edge ids, adjacency, objects.
+//! * Support, shared by every stage
+//!   * [`geometry`]: planes and frames, [`geometry::polygon2d`] (exact
+//!     orientation), [`geometry::clip`], the named predicates
+//!     ([`geometry::predicates`]) and the one tolerance policy
+//!     ([`geometry::tolerance`]).
+//!   * [`accel`]: the BVH behind every visibility query.
+//! * Events: [`events`], visual events (EV, EEE, D0) and their traces on a
+//!   receiver, traced from the start or discovered from face structures
+//!   (Sec. II-B).
+//! * Arrangement: [`arrangement`], the snap-rounded planar arrangement of the
+//!   traces, built incrementally by an [`arrangement::Builder`].
+//! * Mesh: [`mesh`], the discovery loop and the merging of equal structures;
+//!   [`mesh::ReceiverMesh`] is the planar map (half-edges, faces, point
+//!   location), [`mesh::verify`] checks its invariants.
+//! * Backprojection: [`backprojection`], the labelled visible part of the light
+//!   from a point, and its evaluation for any point of a face (Sec. II-B).
+//! * Irradiance: [`irradiance`], Lambert's formula over a backprojection and its
+//!   exact gradient through dual numbers ([`irradiance::real`], Sec. II-C).
+//! * Consumers
+//!   * [`study`]: the monotonicity study of Sec. III (Tables I and II).
+//!   * [`export`]: SVG, glTF, JSON and statistics of a mesh.
+//!   * [`render`]: ray-cast images (exact, through the mesh, or Monte Carlo).
+//!   * [`plot`]: irradiance and derivatives along lines; scaling plots.
+//!   * [`fuzz`]: the fuzz harness (seed scenes, mutators, checker, driver).
+//!   * [`montecarlo`]: an independent stratified estimate, the oracle of the
+//!     tests.
+//!
+//! # Example
 //!
 //! ```
 //! use penumbra::{scene::builtin, irradiance};
