@@ -23,9 +23,9 @@ use serde::Serialize;
 use crate::arrangement::Arrangement;
 use crate::backprojection::{BackprojectionType, FaceClass, Structure};
 use crate::events::{Event, EventCounts, Receiver};
+use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::geometry::polygon2d::{project_on_segment, winding_number};
 use crate::geometry::predicates::straight_through;
-use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::irradiance::{
     self,
     real::{Dual3, Real},

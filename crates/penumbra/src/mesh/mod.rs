@@ -32,12 +32,12 @@ use rustc_hash::FxHashSet as HashSet;
 use serde::Serialize;
 
 use self::map::{FaceData, FaceIndex};
-use crate::geometry::box_index::bounding_box;
 pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
 use crate::arrangement::{Arrangement, Builder, Segment};
 use crate::backprojection::{from_point, Instance, Structure};
 use crate::events::{self, Event, Receiver};
+use crate::geometry::box_index::bounding_box;
 use crate::geometry::clip::clip_to_polygon;
 use crate::geometry::polygon2d::winding_number;
 use crate::geometry::tolerance::{ARRANGEMENT_MERGE, COVERAGE_CHECK};
@@ -106,8 +106,13 @@ fn fits_source(structure: &Structure, n: usize) -> bool {
     })
 }
 
-/// Safety bound on events discovered per receiver.
-const MAX_DISCOVERED_EVENTS: usize = 20_000_000;
+/// Safety bound on events discovered per receiver: this many per polygon of
+/// the scene (a receiver under n polygons meets O(n) events in practice,
+/// and the tables-16 floor under 9,218 polygons about 220,000), and never
+/// fewer than [`MIN_DISCOVERED_EVENTS`].
+const DISCOVERED_EVENTS_PER_POLYGON: usize = 1_000;
+/// The bound on discovered events of a receiver in a small scene.
+const MIN_DISCOVERED_EVENTS: usize = 200_000;
 
 struct Timed<T> {
     value: T,
@@ -305,13 +310,13 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
             break (arr, instances);
         }
 
-        if traced.len() > MAX_DISCOVERED_EVENTS {
+        let bound =
+            (DISCOVERED_EVENTS_PER_POLYGON * scene.polygons().len()).max(MIN_DISCOVERED_EVENTS);
+        if traced.len() > bound {
             failures.push(MeshFailure {
                 polygon: id,
                 event: None,
-                message: format!(
-                    "more than {MAX_DISCOVERED_EVENTS} events discovered; the mesh may miss some"
-                ),
+                message: format!("more than {bound} events discovered; the mesh may miss some"),
             });
             break (arr, instances);
         }
