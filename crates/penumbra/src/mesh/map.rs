@@ -240,8 +240,20 @@ pub(super) fn planar_map(
 
 /// The index of a mesh's faces, from the bounding boxes of their outer cycles.
 pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]) -> FaceIndex {
+    // Straight-angle nodes (where a contact edge continues an event's
+    // trace) change no winding number: left out, the rings are shorter.
     let ring = |c: &Vec<HalfEdge>| -> Vec<DVec2> {
-        c.iter().map(|h| nodes[h.origin(edges) as usize]).collect()
+        let points: Vec<DVec2> = c.iter().map(|h| nodes[h.origin(edges) as usize]).collect();
+        let n = points.len();
+        let corners: Vec<DVec2> = (0..n)
+            .filter(|&k| !straight_through(points[(k + n - 1) % n], points[k], points[(k + 1) % n]))
+            .map(|k| points[k])
+            .collect();
+        if corners.len() >= 3 {
+            corners
+        } else {
+            points
+        }
     };
     let rings: Vec<Vec<Vec<DVec2>>> = faces
         .iter()
