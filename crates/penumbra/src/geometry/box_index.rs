@@ -69,6 +69,13 @@ impl BoxIndex {
         )
     }
 
+    /// Order every cell's boxes by `key` (e.g. the cost of testing them, cheapest first).
+    pub fn sort_cells_by_key<K: Ord>(&mut self, key: impl Fn(u32) -> K) {
+        for cell in &mut self.cells {
+            cell.sort_by_key(|&b| key(b));
+        }
+    }
+
     /// The boxes that may contain `p` (every box that does is listed).
     pub fn candidates(&self, p: DVec2) -> &[u32] {
         if self.cells.is_empty() {

@@ -268,10 +268,20 @@ pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]
         .iter()
         .map(|r| bounding_box(r[0].iter().copied()))
         .collect();
-    FaceIndex {
+    let mut index = FaceIndex {
         rings,
         ..FaceIndex::from_boxes(&boxes)
-    }
+    };
+    // Faces with short rings first: a point in a big face (the lit rest of
+    // the receiver, with its holes) is then found after cheap misses, not
+    // every point after one expensive miss.
+    let size: Vec<usize> = index
+        .rings
+        .iter()
+        .map(|r| r.iter().map(Vec::len).sum())
+        .collect();
+    index.boxes.sort_cells_by_key(|f| (size[f as usize], f));
+    index
 }
 
 /// Join edges meeting at a node of degree two when they are collinear and
