@@ -286,11 +286,15 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         // Every event a face's boundary can meet: with its own features, and
         // with the hidden edges whose projections reach the source.
         // Faces no new event touches were asked already, as the old faces they are.
+        // Neighbouring faces propose mostly the same events: each thread
+        // drops the ones traced already and its own repeats as it goes, so
+        // that the proposals of a million faces never sit in memory at once.
+        let traced_before = &traced;
         let mut candidates: Vec<Event> = instances
             .par_iter()
             .zip(&dirty)
             .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
-            .flat_map_iter(|inst| {
+            .fold(HashSet::default, |mut acc: HashSet<Event>, inst| {
                 let st = inst.structure();
                 let mut out = Vec::new();
                 events::candidate_events(scene.topology(), &st, &mut out);
@@ -300,11 +304,16 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                     &inst.carriers,
                     &mut out,
                 );
-                out
+                acc.extend(out.into_iter().filter(|e| !traced_before.contains(e)));
+                acc
             })
+            .reduce(HashSet::default, |mut a, b| {
+                a.extend(b);
+                a
+            })
+            .into_iter()
             .collect();
         candidates.sort_unstable();
-        candidates.dedup();
         candidates.retain(|e| traced.insert(*e));
         if candidates.is_empty() {
             break (arr, instances);
