@@ -365,6 +365,8 @@ fn hole_probe(pts: &[DVec2]) -> DVec2 {
 }
 
 mod builder;
+mod clusters;
+mod grid;
 #[cfg(test)]
 mod tests;
 

@@ -229,7 +229,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
     let mut previous: Option<PassFaces> = None;
     let mut fresh: HashSet<Event> = HashSet::default();
     let mut builder: Option<Builder<Event>> = None;
-    let (mut arr, instances) = loop {
+    let (arr, instances) = loop {
         // Only the traces found since the last pass go in: the arrangement
         // is built incrementally.
         let segments = receiver_segments(&traces, &receiver.local);
@@ -243,21 +243,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
             None => vec![true; arr.faces.len()],
             Some(_) => faces_touched_by(&arr, &fresh),
         };
-        let instances: Vec<Option<Instance>> = (0..arr.faces.len())
-            .into_par_iter()
-            .map(|f| {
-                let prev = previous.as_ref().filter(|_| !dirty[f]);
-                if let Some(old) = prev.and_then(|prev| prev.inherit(&arr, f)) {
-                    return old;
-                }
-                let p = arr.interior_point(f);
-                if winding_number(&receiver.local, p) == 0 {
-                    return None;
-                }
-                let reused = prev.and_then(|prev| prev.instance_at(p));
-                Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(p))))
-            })
-            .collect();
+        let instances = pass_instances(scene, &receiver, &arr, previous.as_ref(), &dirty);
         t_bp += start_bp.elapsed().as_secs_f64();
         let source_len = receiver.source.as_ref().map_or(0, |s| s.vertices.len());
         if let Some(f) = (0..arr.faces.len()).find(|&f| {
@@ -283,37 +269,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                 failures,
             );
         }
-        // Every event a face's boundary can meet: with its own features, and
-        // with the hidden edges whose projections reach the source.
-        // Faces no new event touches were asked already, as the old faces they are.
-        // Neighbouring faces propose mostly the same events: each thread
-        // drops the ones traced already and its own repeats as it goes, so
-        // that the proposals of a million faces never sit in memory at once.
-        let traced_before = &traced;
-        let mut candidates: Vec<Event> = instances
-            .par_iter()
-            .zip(&dirty)
-            .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
-            .fold(HashSet::default, |mut acc: HashSet<Event>, inst| {
-                let st = inst.structure();
-                let mut out = Vec::new();
-                events::candidate_events(scene.topology(), &st, &mut out);
-                events::candidate_events_with_carriers(
-                    scene.topology(),
-                    &st,
-                    &inst.carriers,
-                    &mut out,
-                );
-                acc.extend(out.into_iter().filter(|e| !traced_before.contains(e)));
-                acc
-            })
-            .reduce(HashSet::default, |mut a, b| {
-                a.extend(b);
-                a
-            })
-            .into_iter()
-            .collect();
-        candidates.sort_unstable();
+        let mut candidates = proposed_events(scene, &instances, &dirty, &traced);
         candidates.retain(|e| traced.insert(*e));
         if candidates.is_empty() {
             break (arr, instances);
@@ -332,18 +288,10 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         previous = Some(PassFaces::new(arr, instances));
         let start_tr = Instant::now();
         fresh.clear();
-        let fault = injected_fault() == Some(id);
-        let new: Vec<Result<Vec<events::Trace>, String>> = candidates
-            .par_iter()
-            .enumerate()
-            .map(|(k, e)| {
-                if fault && k == 0 {
-                    return Err("injected numerical failure (PENUMBRA_FAULT_RECEIVER)".into());
-                }
-                events::trace(scene, &receiver, e).map_err(|err| err.to_string())
-            })
-            .collect();
-        for (e, t) in candidates.iter().zip(new) {
+        for (e, t) in candidates
+            .iter()
+            .zip(trace_events(scene, &receiver, &candidates))
+        {
             let t = t.unwrap_or_else(|message| {
                 failures.push(MeshFailure {
                     polygon: id,
@@ -366,32 +314,8 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         start_arr = Instant::now();
     };
     let start = Instant::now();
-    let structures: Vec<Option<Structure>> = instances
-        .iter()
-        .map(|i| i.as_ref().map(Instance::structure))
-        .collect();
     let arrangement_faces = instances.iter().filter(|i| i.is_some()).count();
-    let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
-    let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
-        (Some(a), Some(b)) => a == b,
-        (None, None) => true,
-        _ => false,
-    });
-    let data: Vec<Option<FaceData>> = witness
-        .iter()
-        .enumerate()
-        .map(|(new, old)| {
-            let instance = instances[(*old)? as usize].as_ref()?;
-            Some(FaceData {
-                structure: instance.structure(),
-                class: instance.class,
-                backprojection_type: instance.backprojection_type(scene),
-                sample: arr.interior_point(new),
-            })
-        })
-        .collect();
-    let (nodes, edges, faces) =
-        map::planar_map(&arr, data, |ev| ev.order(scene, receiver.source.as_ref()));
+    let (nodes, edges, faces) = merged_map(scene, &receiver, arr, &instances);
     let mut kept: HashSet<Event> = HashSet::default();
     for e in &edges {
         kept.extend(e.events.iter().copied());
@@ -414,6 +338,121 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         t_bp,
     };
     (timed, failures)
+}
+
+/// The backprojection of every face of a pass's arrangement inside the
+/// receiver (`None` outside it): inherited where no new event touches the
+/// face, else from the point inside it.
+fn pass_instances(
+    scene: &Scene,
+    receiver: &Receiver,
+    arr: &Arrangement<Event>,
+    previous: Option<&PassFaces>,
+    dirty: &[bool],
+) -> Vec<Option<Instance>> {
+    (0..arr.faces.len())
+        .into_par_iter()
+        .map(|f| {
+            let prev = previous.filter(|_| !dirty[f]);
+            if let Some(old) = prev.and_then(|prev| prev.inherit(arr, f)) {
+                return old;
+            }
+            let p = arr.interior_point(f);
+            if winding_number(&receiver.local, p) == 0 {
+                return None;
+            }
+            let reused = prev.and_then(|prev| prev.instance_at(p));
+            Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(p))))
+        })
+        .collect()
+}
+
+/// Every event the boundaries of the `dirty` faces can meet, with their own
+/// features and with the hidden edges whose projections reach the source,
+/// but those traced already; sorted. (Faces no new event touches were
+/// asked already, as the old faces they are.)
+fn proposed_events(
+    scene: &Scene,
+    instances: &[Option<Instance>],
+    dirty: &[bool],
+    traced: &HashSet<Event>,
+) -> Vec<Event> {
+    // Neighbouring faces propose mostly the same events: each thread drops
+    // the ones traced already and its own repeats as it goes, so that the
+    // proposals of a million faces never sit in memory at once.
+    let mut candidates: Vec<Event> = instances
+        .par_iter()
+        .zip(dirty)
+        .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
+        .fold(HashSet::default, |mut acc: HashSet<Event>, inst| {
+            let st = inst.structure();
+            let mut out = Vec::new();
+            events::candidate_events(scene.topology(), &st, &mut out);
+            events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
+            acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
+            acc
+        })
+        .reduce(HashSet::default, |mut a, b| {
+            a.extend(b);
+            a
+        })
+        .into_iter()
+        .collect();
+    candidates.sort_unstable();
+    candidates
+}
+
+/// The traces of `candidates` on the receiver, in parallel (a failure as its message).
+fn trace_events(
+    scene: &Scene,
+    receiver: &Receiver,
+    candidates: &[Event],
+) -> Vec<Result<Vec<events::Trace>, String>> {
+    let fault = injected_fault() == Some(receiver.polygon);
+    candidates
+        .par_iter()
+        .enumerate()
+        .map(|(k, e)| {
+            if fault && k == 0 {
+                return Err("injected numerical failure (PENUMBRA_FAULT_RECEIVER)".into());
+            }
+            events::trace(scene, receiver, e).map_err(|err| err.to_string())
+        })
+        .collect()
+}
+
+/// The planar map of the final arrangement once edges between equal
+/// structures (and outside the receiver) are removed.
+fn merged_map(
+    scene: &Scene,
+    receiver: &Receiver,
+    mut arr: Arrangement<Event>,
+    instances: &[Option<Instance>],
+) -> (Vec<DVec2>, Vec<MeshEdge>, Vec<MeshFace>) {
+    let structures: Vec<Option<Structure>> = instances
+        .iter()
+        .map(|i| i.as_ref().map(Instance::structure))
+        .collect();
+    let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
+    let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
+        (Some(a), Some(b)) => a == b,
+        (None, None) => true,
+        _ => false,
+    });
+    let data: Vec<Option<FaceData>> = witness
+        .iter()
+        .enumerate()
+        .map(|(new, old)| {
+            let instance = instances[(*old)? as usize].as_ref()?;
+            Some(FaceData {
+                structure: instance.structure(),
+                class: instance.class,
+                backprojection_type: instance.backprojection_type(scene),
+                sample: arr.interior_point(new),
+            })
+        })
+        .collect();
+    map::planar_map(&arr, data, |ev| ev.order(scene, receiver.source.as_ref()))
 }
 
 /// The segments of traces on a receiver: cut to the receiver polygon
