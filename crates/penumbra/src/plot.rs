@@ -291,12 +291,18 @@ pub fn plot_svg(profiles: &[LineProfile], width: u32, height: u32) -> Result<Str
 
 /// The plot as PNG bytes.
 pub fn plot_png(profiles: &[LineProfile], width: u32, height: u32) -> Result<Vec<u8>, String> {
+    bitmap_png(width, height, |area| draw(area, profiles))
+}
+
+/// PNG bytes of a `width x height` drawing made by `paint` on a bitmap.
+fn bitmap_png(
+    width: u32,
+    height: u32,
+    paint: impl FnOnce(DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<(), String>,
+) -> Result<Vec<u8>, String> {
     register_font();
     let mut buf = vec![0u8; (width * height * 3) as usize];
-    draw(
-        BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area(),
-        profiles,
-    )?;
+    paint(BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area())?;
     let img = image::RgbImage::from_raw(width, height, buf).ok_or("image size")?;
     let mut png = Vec::new();
     img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)

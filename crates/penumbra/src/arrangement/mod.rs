@@ -35,7 +35,7 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
-use crate::geometry::box_index::BoxIndex;
+use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::geometry::polygon2d::{orient, signed_area, winding_number};
 use crate::geometry::predicates::angular_cmp;
 use crate::geometry::tolerance::HOLE_PROBE;
@@ -90,12 +90,12 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
     /// Build the arrangement of `segments`; points closer than `merge` are
     /// one node. The same as one [`Builder::insert`] of them all.
     pub fn build(segments: Vec<Segment<T>>, merge: f64) -> Arrangement<T> {
-        let (lo, hi) = segments
-            .iter()
-            .filter(|s| s.a.is_finite() && s.b.is_finite())
-            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), s| {
-                (lo.min(s.a.min(s.b)), hi.max(s.a.max(s.b)))
-            });
+        let (lo, hi) = bounding_box(
+            segments
+                .iter()
+                .filter(|s| s.a.is_finite() && s.b.is_finite())
+                .flat_map(|s| [s.a, s.b]),
+        );
         let mut builder = Builder::new(lo, hi, merge, segments.len());
         builder.insert(segments);
         builder.arrangement()
@@ -204,8 +204,7 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
             .filter(|&c| areas[c] > 0.0)
             .map(|c| {
                 let p = poly(&cycles[c]);
-                let lo = p.iter().fold(DVec2::INFINITY, |a, &q| a.min(q));
-                let hi = p.iter().fold(DVec2::NEG_INFINITY, |a, &q| a.max(q));
+                let (lo, hi) = bounding_box(p.iter().copied());
                 (c, p, lo, hi)
             })
             .collect();

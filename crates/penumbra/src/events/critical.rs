@@ -221,8 +221,7 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event, coarsening: f64) 
             .into_iter()
             .collect();
     }
-    let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let (lo, hi) = crate::geometry::box_index::bounding_box(r.local.iter().copied());
     let pad = (hi - lo).max_element() * TRACE_BOX_PAD;
     let light = scene.light();
     let c = Critical {

@@ -819,8 +819,7 @@ pub fn trace_pieces(scene: &Scene, source: &EffectiveSource, f: PolygonId) -> Ve
 
 /// The receiver's bounding rectangle (padded) as 3D corners on its plane, counter-clockwise.
 pub(crate) fn receiver_box(r: &Receiver) -> [DVec3; 4] {
-    let lo = r.local.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = r.local.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let (lo, hi) = crate::geometry::box_index::bounding_box(r.local.iter().copied());
     let pad = (hi - lo).max_element() * TRACE_BOX_PAD;
     let (lo, hi) = (lo - pad, hi + pad);
     [

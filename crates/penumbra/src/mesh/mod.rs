@@ -207,14 +207,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         }
         finite
     });
-    let lo = receiver
-        .local
-        .iter()
-        .fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = receiver
-        .local
-        .iter()
-        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let (lo, hi) = bounding_box(receiver.local.iter().copied());
     // Points closer than this are one node: a tiny fraction of the receiver's
     // size, far above the round-off of trace crossings.
     let merge = ARRANGEMENT_MERGE * (hi - lo).length();

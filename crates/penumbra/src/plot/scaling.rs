@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{register_font, COLOURS};
+use super::{bitmap_png, register_font, COLOURS};
 
 /// One measured scene size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -175,18 +175,7 @@ pub fn scaling_png(
     width: u32,
     height: u32,
 ) -> Result<Vec<u8>, String> {
-    register_font();
-    let mut buf = vec![0u8; (width * height * 3) as usize];
-    draw(
-        BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area(),
-        title,
-        points,
-    )?;
-    let img = image::RgbImage::from_raw(width, height, buf).ok_or("image size")?;
-    let mut png = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| e.to_string())?;
-    Ok(png)
+    bitmap_png(width, height, |area| draw(area, title, points))
 }
 
 #[cfg(test)]
