@@ -76,6 +76,23 @@ fn collision(topo: &Topology, a: Label, b: Label) -> Option<Event> {
     }
 }
 
+/// Whether edges `a` and `b` bound a common polygon.
+fn share_polygon(topo: &Topology, a: u32, b: u32) -> bool {
+    let pb = topo.edge_polygons(b);
+    topo.edge_polygons(a).iter().any(|p| pb.contains(p))
+}
+
+/// Whether the common vertex of edges `a` and `b` has a closed fan of
+/// polygons around it (every edge there bounds two polygons): the silhouette
+/// at such a vertex switches only across the planes of its polygons.
+fn closed_fan_at(topo: &Topology, a: u32, b: u32) -> bool {
+    let [a0, a1] = topo.edge(a);
+    let v = if topo.edge(b).contains(&a0) { a0 } else { a1 };
+    topo.vertex_edges(v)
+        .iter()
+        .all(|&e| topo.edge_polygons(e).len() == 2)
+}
+
 /// The scene edges a label's vertex lies on (its carriers, source edges aside).
 fn scene_carriers(topo: &Topology, l: Label, out: &mut Vec<u32>) {
     match l {
@@ -177,12 +194,16 @@ pub fn candidate_events_with_carriers(
                 }
             }
             let dc = dir(c);
-            // Parallel edges, or edges meeting at a point that is no common
-            // vertex, lie in one plane: crossing it, their projections swap sides.
+            // Parallel edges, edges meeting at a point that is no common
+            // vertex, and edges at a common vertex with no polygon between
+            // them (an open or non-manifold surface, where no face plane
+            // covers the switch) lie in one plane: crossing it, their
+            // projections swap sides.
             let ends = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
             let ([b0, b1], [c0p, c1p]) = (ends(b), ends(c));
             let apart = !topo.edge(b).contains(&c0) && !topo.edge(b).contains(&c1);
-            if parallel(db, dc) || (apart && segments_meet(b0, b1, c0p, c1p)) {
+            let unspanned = !apart && !share_polygon(topo, b, c) && !closed_fan_at(topo, b, c);
+            if parallel(db, dc) || unspanned || (apart && segments_meet(b0, b1, c0p, c1p)) {
                 out.push(Event::ParallelEdges {
                     edges: sorted2(b, c),
                 });

@@ -501,15 +501,16 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         return (traces, counts);
     };
     // Height above the receiver's plane, of light points (`d`) and of scene
-    // points (`h`): a scene point within the planarity tolerance lies in it,
-    // so that an edge touching the receiver at a vertex (which a polygon
-    // planar only within the tolerance leaves slightly off its plane) has
-    // traces ending exactly there, on the receiver's boundary, instead of a
-    // gap short of it that would join two faces into one.
+    // points (`h`): a scene point within the weld distance lies in it, so
+    // that an edge touching the receiver at a vertex has traces ending
+    // exactly there. The from-point backprojection clips occluders at the
+    // same distance, so that a point a little further off (an occluder
+    // overhanging the receiver by less than the planarity tolerance) casts
+    // the events that bound the slivers it hides from there.
     let d = |x: DVec3| r.plane.signed_distance(x);
     let h = |x: DVec3| {
         let height = d(x);
-        if height.abs() <= tol.planarity {
+        if height.abs() <= tol.weld {
             0.0
         } else {
             height
@@ -551,7 +552,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     for (f, pieces) in &pierced {
         for (k, (a, b)) in pieces.iter().enumerate() {
             for (end, w) in [(0, *a), (1, *b)] {
-                if d(w) > tol.planarity {
+                if d(w) > tol.weld {
                     src.push((LightFeature::TracePoint(*f, 2 * k as u32 + end), w, d(w)));
                 }
             }
@@ -561,7 +562,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         let [va, vb] = topo.edge(e);
         let (a, b) = (topo.vertex(va), topo.vertex(vb));
         let (da, db) = (d(a), d(b));
-        if da.abs() <= tol.planarity && db.abs() <= tol.planarity {
+        if da.abs() <= tol.weld && db.abs() <= tol.weld {
             counts.of("D0(contact)").enumerated += 1;
             counts.of("D0(contact)").traced += 1;
             traces.push(Trace {
@@ -637,7 +638,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     for &v in &vertices {
         let x = topo.vertex(v);
         let dx = h(x);
-        let relevant = dx >= -tol.planarity
+        let relevant = dx >= -tol.weld
             && light_plane.signed_distance(x) >= 0.0
             && topo
                 .vertex_edges(v)
@@ -688,7 +689,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 })
                 .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
                 let Some((w0, w1)) =
-                    piece.filter(|_| dx >= -tol.planarity && light_plane.signed_distance(x) >= 0.0)
+                    piece.filter(|_| dx >= -tol.weld && light_plane.signed_distance(x) >= 0.0)
                 else {
                     c.culled += 1;
                     continue;
@@ -731,7 +732,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             }
             None => counts.of("EV(face plane)").culled += 1,
         }
-        for (a, b) in plane_section(scene, p, &r.plane, tol.planarity) {
+        for (a, b) in plane_section(scene, p, &r.plane, tol.weld) {
             traces.push(Trace {
                 event: Event::Intersection { polygon: p },
                 a: local(a),
@@ -755,24 +756,23 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
 
 /// Where scene edge `e` meets the receiver's plane: crossing it, or touching
 /// it with one end (an object standing on the receiver), the other end above
-/// it; heights within the planarity tolerance are on the plane.
+/// it; heights within the weld distance are on the plane (as in [`source_traces`]).
 pub(crate) fn receiver_plane_point(scene: &Scene, r: &Receiver, e: EdgeId) -> Option<DVec3> {
     let topo = scene.topology();
-    let planarity = scene.tolerance().planarity;
+    let on_plane = scene.tolerance().weld;
     let [va, vb] = topo.edge(e);
     let (a, b) = (topo.vertex(va), topo.vertex(vb));
     let (da, db) = (r.plane.signed_distance(a), r.plane.signed_distance(b));
-    let touching = |x: f64, y: f64| x.abs() <= planarity && y > planarity;
-    let crossing = (da > planarity && db < -planarity) || (da < -planarity && db > planarity);
+    let touching = |x: f64, y: f64| x.abs() <= on_plane && y > on_plane;
+    let crossing = (da > on_plane && db < -on_plane) || (da < -on_plane && db > on_plane);
     // A contact edge (both ends within the tolerance) that is not exactly in
     // the plane still hides a sliver of the source next to the horizon from
     // the points beyond it (the from-point backprojection clips occluders
     // exactly): it meets the plane where its exact heights change sign, or at
     // its lower end when it rises to the lit side (the receiver's own edges
     // lie in it).
-    let contact = da.abs() <= planarity
-        && db.abs() <= planarity
-        && !topo.polygon_edges(r.polygon).contains(&e);
+    let contact =
+        da.abs() <= on_plane && db.abs() <= on_plane && !topo.polygon_edges(r.polygon).contains(&e);
     if crossing || (contact && da * db < 0.0) {
         Some(a + (b - a) * (da / (da - db)))
     } else if touching(da, db) || (contact && db > 0.0 && da.abs() < db) {
