@@ -4,9 +4,10 @@
 //! Two kinds: the scene-scaled lengths of [`Tolerance`] (fractions of the
 //! scene's diameter `D`, fixed when a scene is loaded), and the relative
 //! constants below, each a fraction of the length named in its doc comment
-//! (a receiver's, the source's, a segment's). Sides of lines and planes are
-//! never decided with a tolerance: they use the adaptive exact predicates of
-//! the `robust` crate (`geometry::polygon2d::orient`, [`super::predicates`]).
+//! (a receiver's, the source's, a segment's). Sides of lines in 2D are never
+//! decided with a tolerance: they use the adaptive exact `orient2d` of the
+//! `robust` crate (`geometry::polygon2d::orient`). Sides of planes in 3D are
+//! signed distances against the scene-scaled lengths of [`Tolerance`].
 
 use serde::Serialize;
 use thiserror::Error;
@@ -67,6 +68,10 @@ pub const HOLE_PROBE: f64 = 1e-6;
 /// A mesh whose faces' areas sum to the receiver's within this (relative) is
 /// complete; the meshing check.
 pub const COVERAGE_CHECK: f64 = 1e-6;
+/// Largest relative difference between a polygon's area and the sum of its
+/// triangles' areas in the surface sampler (a triangulation missing more
+/// would bias the sampling).
+pub const SAMPLER_COVERAGE: f64 = 1e-6;
 /// Coverage and exactness that `verify` accepts (relative).
 pub const VERIFY: f64 = 1e-9;
 /// Smallest share of sample points whose structure is their face's that
@@ -141,8 +146,10 @@ pub const TINY: f64 = 1e-300;
 /// [`MAX_COORDINATE`] (checked by scene validation), so that no tolerance
 /// underflows and no product of coordinates overflows.
 ///
-/// Orientation questions (which side of a line or plane) are never answered with a
-/// tolerance: they use the adaptive exact predicates of the `robust` crate.
+/// Orientation in 2D (which side of a line) is never answered with a tolerance:
+/// it uses the adaptive exact `orient2d` of the `robust` crate. In 3D, a scene
+/// point within `weld` of a receiver's or the light's plane lies in it, for
+/// the event tracing and the from-point backprojection alike.
 ///
 /// ```
 /// let tol = penumbra::geometry::Tolerance::for_diameter(10.0).unwrap();

@@ -12,11 +12,8 @@ use rand::{Rng, RngExt};
 
 use super::{Scene, SceneError};
 use crate::geometry::polygon2d;
+use crate::geometry::tolerance::SAMPLER_COVERAGE;
 use crate::topology::PolygonId;
-
-/// Largest relative difference allowed between a polygon's area and the sum of
-/// its triangles' areas (a triangulation missing more would bias the sampler).
-const COVERAGE_TOLERANCE: f64 = 1e-6;
 
 /// One triangle of a polygon, in the polygon's frame coordinates.
 #[derive(Clone, Copy, Debug)]
@@ -86,7 +83,7 @@ impl<'a> SurfaceSampler<'a> {
                 }
             }
             if triangles.len() == start
-                || !((covered - g.area).abs() <= COVERAGE_TOLERANCE * g.area)
+                || !((covered - g.area).abs() <= SAMPLER_COVERAGE * g.area)
             {
                 return Err(SceneError::Polygon {
                     origin: scene.name().to_string(),
