@@ -9,7 +9,6 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use crate::geometry::Tolerance;
-use crate::scene::Polygon;
 
 /// Id of a welded scene vertex.
 pub type VertexId = u32;
@@ -37,11 +36,28 @@ pub struct Topology {
 }
 
 impl Topology {
-    /// Weld coincident vertices (closer than `tol.weld`) of all polygons, replace
-    /// their coordinates by one representative, and identify shared edges.
-    /// Polygons without an explicit object id get the id of their connected
-    /// component (polygons sharing an edge are one object).
-    pub fn weld(polygons: &mut [Polygon], tol: &Tolerance) -> Topology {
+    /// Weld coincident vertices (closer than `tol.weld`) of all polygons, given
+    /// as their vertices and explicit object ids; replace the coordinates by
+    /// one representative, and identify shared edges. Polygons without an
+    /// explicit object id get the id of their connected component (polygons
+    /// sharing an edge are one object).
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let quad = |x: f64| vec![
+    ///     DVec3::new(x, 0.0, 0.0), DVec3::new(x + 1.0, 0.0, 0.0),
+    ///     DVec3::new(x + 1.0, 1.0, 0.0), DVec3::new(x, 1.0, 0.0),
+    /// ];
+    /// let mut polygons = [quad(0.0), quad(1.0)];
+    /// let tol = Tolerance::for_diameter(3.0).unwrap();
+    /// let topo = Topology::weld(polygons.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert_eq!(topo.edge_count(), 7); // the side at x = 1 is shared
+    /// ```
+    pub fn weld<'a>(
+        polygons: impl IntoIterator<Item = (&'a mut [DVec3], Option<u32>)>,
+        tol: &Tolerance,
+    ) -> Topology {
         let cell = (tol.weld * 4.0).max(f64::MIN_POSITIVE);
         let key = |p: DVec3| {
             let q = (p / cell).floor();
@@ -50,9 +66,11 @@ impl Topology {
         let mut grid: HashMap<(i64, i64, i64), Vec<VertexId>> = HashMap::new();
         let mut topo = Topology::default();
         let mut edge_index: HashMap<[VertexId; 2], EdgeId> = HashMap::new();
-        for (pid, polygon) in polygons.iter_mut().enumerate() {
-            let mut ids = Vec::with_capacity(polygon.vertices.len());
-            for v in polygon.vertices.iter_mut() {
+        let mut explicit_objects = Vec::new();
+        for (pid, (vertices, object)) in polygons.into_iter().enumerate() {
+            explicit_objects.push(object);
+            let mut ids = Vec::with_capacity(vertices.len());
+            for v in vertices.iter_mut() {
                 let (kx, ky, kz) = key(*v);
                 let mut found = None;
                 'search: for dx in -1..=1 {
@@ -94,7 +112,7 @@ impl Topology {
             topo.polygon_vertices.push(ids);
             topo.polygon_edges.push(edges);
         }
-        topo.polygon_object = topo.objects(polygons);
+        topo.polygon_object = topo.objects(&explicit_objects);
         topo.vertex_edges = vec![Vec::new(); topo.vertices.len()];
         for (e, [a, b]) in topo.edges.iter().enumerate() {
             topo.vertex_edges[*a as usize].push(e as EdgeId);
@@ -105,8 +123,8 @@ impl Topology {
 
     /// Object ids: explicit ones kept, the others numbered by connected component
     /// after the largest explicit id.
-    fn objects(&self, polygons: &[Polygon]) -> Vec<u32> {
-        let n = polygons.len();
+    fn objects(&self, explicit: &[Option<u32>]) -> Vec<u32> {
+        let n = explicit.len();
         let mut parent: Vec<usize> = (0..n).collect();
         fn find(parent: &mut [usize], mut i: usize) -> usize {
             while parent[i] != i {
@@ -124,14 +142,14 @@ impl Topology {
                 parent[a] = b;
             }
         }
-        let mut next = polygons
+        let mut next = explicit
             .iter()
-            .filter_map(|p| p.object)
+            .flatten()
             .max()
             .map_or(0, |m| m + 1);
         let mut component_id: HashMap<usize, u32> = HashMap::new();
         (0..n)
-            .map(|i| match polygons[i].object {
+            .map(|i| match explicit[i] {
                 Some(id) => id,
                 None => {
                     let root = find(&mut parent, i);
@@ -195,25 +213,28 @@ impl Topology {
 mod tests {
     use super::*;
 
-    fn quad(x0: f64, x1: f64) -> Polygon {
-        Polygon::new(vec![
+    fn quad(x0: f64, x1: f64) -> Vec<DVec3> {
+        vec![
             DVec3::new(x0, 0.0, 0.0),
             DVec3::new(x1, 0.0, 0.0),
             DVec3::new(x1, 1.0, 0.0),
             DVec3::new(x0, 1.0, 0.0),
-        ])
+        ]
     }
 
     #[test]
     fn shared_edge_is_one_edge_and_one_object() {
         let mut polys = vec![quad(0.0, 1.0), quad(1.0 + 1e-12, 2.0), quad(5.0, 6.0)];
-        let topo = Topology::weld(&mut polys, &Tolerance::for_diameter(6.0).unwrap());
+        let topo = Topology::weld(
+            polys.iter_mut().map(|p| (p.as_mut_slice(), None)),
+            &Tolerance::for_diameter(6.0).unwrap(),
+        );
         assert_eq!(topo.vertex_count(), 10);
         assert_eq!(topo.edge_count(), 11);
         let shared = topo.polygon_edges(0)[1];
         assert_eq!(topo.edge_polygons(shared), &[0, 1]);
         assert_eq!(
-            polys[1].vertices[0], polys[0].vertices[1],
+            polys[1][0], polys[0][1],
             "welded vertices are bitwise equal"
         );
         assert_eq!(topo.object(0), topo.object(1));

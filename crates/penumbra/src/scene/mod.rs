@@ -280,7 +280,12 @@ impl Scene {
         if polygons.is_empty() {
             return Err(SceneError::invalid(origin, "the scene has no polygons"));
         }
-        let topology = Topology::weld(&mut polygons, &tolerance);
+        let topology = Topology::weld(
+            polygons
+                .iter_mut()
+                .map(|p| (p.vertices.as_mut_slice(), p.object)),
+            &tolerance,
+        );
         let geometry: Vec<PolygonGeometry> = polygons.iter().map(polygon_geometry).collect();
         let bvh = Bvh::build(&geometry.iter().map(|g| g.bounds).collect::<Vec<_>>());
         let mut views = desc.views;
