@@ -32,7 +32,7 @@ pub fn load(args: &SceneArgs) -> Result<Scene> {
     }
     let light_override = match &args.light {
         Some(spec) => Some(
-            obj::parse_light_arg(spec, args.radiance.unwrap_or(1.0))
+            penumbra::scene::parse_light_arg(spec, args.radiance.unwrap_or(1.0))
                 .map_err(|e| anyhow::anyhow!("--light: {e}"))?,
         ),
         None if args.radiance.is_some() => {

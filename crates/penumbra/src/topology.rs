@@ -142,11 +142,7 @@ impl Topology {
                 parent[a] = b;
             }
         }
-        let mut next = explicit
-            .iter()
-            .flatten()
-            .max()
-            .map_or(0, |m| m + 1);
+        let mut next = explicit.iter().flatten().max().map_or(0, |m| m + 1);
         let mut component_id: HashMap<usize, u32> = HashMap::new();
         (0..n)
             .map(|i| match explicit[i] {
@@ -224,7 +220,7 @@ mod tests {
 
     #[test]
     fn shared_edge_is_one_edge_and_one_object() {
-        let mut polys = vec![quad(0.0, 1.0), quad(1.0 + 1e-12, 2.0), quad(5.0, 6.0)];
+        let mut polys = [quad(0.0, 1.0), quad(1.0 + 1e-12, 2.0), quad(5.0, 6.0)];
         let topo = Topology::weld(
             polys.iter_mut().map(|p| (p.as_mut_slice(), None)),
             &Tolerance::for_diameter(6.0).unwrap(),

@@ -87,12 +87,14 @@
 pub mod builtin;
 mod error;
 pub mod json;
+mod light_arg;
 pub mod obj;
 mod ray;
 mod sample;
 mod validate;
 
 pub use error::SceneError;
+pub use light_arg::parse_light_arg;
 pub use sample::SurfaceSampler;
 
 use glam::{DVec2, DVec3};

@@ -82,8 +82,7 @@ impl<'a> SurfaceSampler<'a> {
                     cdf.push(total);
                 }
             }
-            if triangles.len() == start
-                || !((covered - g.area).abs() <= SAMPLER_COVERAGE * g.area)
+            if triangles.len() == start || !((covered - g.area).abs() <= SAMPLER_COVERAGE * g.area)
             {
                 return Err(SceneError::Polygon {
                     origin: scene.name().to_string(),

@@ -33,17 +33,18 @@
 //! numbers, and every error here names the file and the line
 //! (`scene.obj: line 12: face refers to vertex 9 but only 8 are defined`).
 
-use std::cmp::Ordering;
-use std::collections::HashMap;
+mod lex;
+mod light;
+mod mtl;
+mod reader;
+
 use std::path::Path;
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 
 use super::{Light, Polygon, Rgb, SceneDescription, SceneError};
-use crate::geometry::tolerance::RELATIVE_EQUAL;
-use crate::geometry::{
-    newell_normal, polygon2d, vertex_centroid, Frame, Plane, Tolerance, MAX_COORDINATE,
-};
+use light::{merge_light, Emitter};
+use reader::Reader;
 
 /// Options of the OBJ reader.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -55,310 +56,6 @@ pub struct ObjOptions {
 
 /// Reflectance of faces without a material or whose material has no `Kd`.
 const DEFAULT_REFLECTANCE: Rgb = [0.7; 3];
-
-/// A material of an MTL library.
-#[derive(Clone, Debug, Default)]
-struct Material {
-    kd: Option<Rgb>,
-    ke: Rgb,
-}
-
-/// One `f` statement.
-struct Face {
-    line: usize,
-    /// 0-based vertex indices (positive OBJ indices are range-checked at the end).
-    vertices: Vec<usize>,
-    /// Index into the list of `usemtl` statements.
-    material: Option<usize>,
-    name: Option<String>,
-    object: Option<u32>,
-}
-
-/// Split text into logical lines: comments removed, backslash continuations
-/// joined. Each logical line carries the number of its first physical line.
-fn logical_lines(text: &str) -> Vec<(usize, String)> {
-    let mut out = Vec::new();
-    let mut pending: Option<(usize, String)> = None;
-    for (k, raw) in text.lines().enumerate() {
-        let number = k + 1;
-        let content = raw.split('#').next().unwrap_or("").trim_end();
-        let (content, continued) = match content.strip_suffix('\\') {
-            Some(head) => (head, true),
-            None => (content, false),
-        };
-        let (start, mut buffer) = pending.take().unwrap_or((number, String::new()));
-        buffer.push(' ');
-        buffer.push_str(content);
-        if continued {
-            pending = Some((start, buffer));
-        } else {
-            out.push((start, buffer));
-        }
-    }
-    if let Some(p) = pending {
-        out.push(p);
-    }
-    out
-}
-
-/// A finite floating-point number, or a message naming the token.
-fn number(token: &str, what: &str) -> Result<f64, String> {
-    match token.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(format!("{what} '{token}' is not a finite number")),
-        Err(_) => Err(format!("{what} '{token}' is not a number")),
-    }
-}
-
-/// An OBJ index (non-zero integer), or a message naming the reference.
-fn index(piece: &str, reference: &str, what: &str) -> Result<i64, String> {
-    match piece.parse::<i64>() {
-        Ok(0) => Err(format!(
-            "face vertex '{reference}': {what} index 0 is invalid (OBJ indices start at 1)"
-        )),
-        Ok(i) => Ok(i),
-        Err(_) => Err(format!(
-            "face vertex '{reference}': {what} index '{piece}' is not an integer"
-        )),
-    }
-}
-
-/// Parse a colour statement's arguments: `r` or `r g b`.
-fn colour(args: &[&str], keyword: &str) -> Result<Rgb, String> {
-    if matches!(args.first(), Some(&"spectral") | Some(&"xyz")) {
-        return Err(format!(
-            "{keyword} {} colours are not supported; give r g b",
-            args[0]
-        ));
-    }
-    let what = format!("{keyword} component");
-    match args {
-        [r] => {
-            let r = number(r, &what)?;
-            Ok([r; 3])
-        }
-        [r, g, b] => Ok([number(r, &what)?, number(g, &what)?, number(b, &what)?]),
-        _ => Err(format!(
-            "{keyword} needs 3 numbers (r g b), got {}",
-            args.len()
-        )),
-    }
-}
-
-/// Parse an MTL library; errors are `"line N: ..."` within the library.
-fn parse_mtl(text: &str) -> Result<Vec<(String, Material)>, String> {
-    let mut materials: Vec<(String, Material)> = Vec::new();
-    for (line, content) in logical_lines(text) {
-        let mut tokens = content.split_whitespace();
-        let Some(keyword) = tokens.next() else {
-            continue;
-        };
-        let args: Vec<&str> = tokens.collect();
-        let at = |message: String| format!("line {line}: {message}");
-        match keyword {
-            "newmtl" => {
-                if args.is_empty() {
-                    return Err(at("newmtl needs a material name".into()));
-                }
-                materials.push((args.join(" "), Material::default()));
-            }
-            "Kd" | "Ke" => {
-                let value = colour(&args, keyword).map_err(at)?;
-                let Some((_, material)) = materials.last_mut() else {
-                    return Err(at(format!("{keyword} before any newmtl")));
-                };
-                if keyword == "Kd" {
-                    material.kd = Some(value);
-                } else {
-                    material.ke = value;
-                }
-            }
-            _ => {}
-        }
-    }
-    Ok(materials)
-}
-
-/// Resolve a negative (relative) OBJ vertex index against the `count` vertices
-/// defined so far, to a 0-based index.
-fn relative(i: i64, count: usize) -> Result<usize, String> {
-    let back = i.unsigned_abs() as usize;
-    if back > count {
-        Err(format!(
-            "face refers to vertex {i} (relative) but only {count} are defined before this line"
-        ))
-    } else {
-        Ok(count - back)
-    }
-}
-
-/// Lines of faces as `"lines 10, 14"` (at most ten listed).
-fn lines_list(lines: &[usize]) -> String {
-    let shown: Vec<String> = lines.iter().take(10).map(|l| l.to_string()).collect();
-    let more = if lines.len() > 10 {
-        format!(", ... ({} faces)", lines.len())
-    } else {
-        String::new()
-    };
-    let word = if lines.len() == 1 { "line" } else { "lines" };
-    format!("{word} {}{more}", shown.join(", "))
-}
-
-/// Convex hull (counter-clockwise, collinear points dropped) as indices into `points`.
-fn convex_hull(points: &[DVec2]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&a, &b| {
-        points[a]
-            .x
-            .total_cmp(&points[b].x)
-            .then(points[a].y.total_cmp(&points[b].y))
-    });
-    order.dedup_by(|a, b| points[*a] == points[*b]);
-    if order.len() < 3 {
-        return order;
-    }
-    let chain = |sequence: &mut dyn Iterator<Item = usize>| {
-        let mut hull: Vec<usize> = Vec::new();
-        for i in sequence {
-            while hull.len() >= 2
-                && polygon2d::orient(
-                    points[hull[hull.len() - 2]],
-                    points[hull[hull.len() - 1]],
-                    points[i],
-                ) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(i);
-        }
-        hull.pop();
-        hull
-    };
-    let mut hull = chain(&mut order.iter().copied());
-    hull.extend(chain(&mut order.iter().rev().copied()));
-    hull
-}
-
-/// One emissive face: its vertices, OBJ line and radiance (mean of `Ke`).
-struct Emitter {
-    vertices: Vec<DVec3>,
-    line: usize,
-    radiance: f64,
-}
-
-/// Merge the emissive faces into one convex light.
-fn merge_light(emitters: &[Emitter], diameter: f64, file: &str) -> Result<Light, SceneError> {
-    let lines: Vec<usize> = emitters.iter().map(|e| e.line).collect();
-    let radiance = emitters[0].radiance;
-    if let Some(other) = emitters.iter().find(|e| {
-        (e.radiance - radiance).abs() > RELATIVE_EQUAL * radiance.abs().max(e.radiance.abs())
-    }) {
-        return Err(SceneError::light(
-            file,
-            format!(
-                "the emissive faces have different radiances (mean Ke {radiance} at line {}, {} at line {}); \
-                 one light has one radiance; give the light with --light",
-                emitters[0].line, other.radiance, other.line
-            ),
-        ));
-    }
-    if emitters.len() == 1 {
-        return Ok(Light::new(emitters[0].vertices.clone(), radiance));
-    }
-    let not_convex = || {
-        SceneError::light(
-            file,
-            format!(
-                "the emissive faces ({}) do not form one convex polygon; give the light with --light",
-                lines_list(&lines)
-            ),
-        )
-    };
-    let normals: Vec<DVec3> = emitters
-        .iter()
-        .map(|e| newell_normal(&e.vertices))
-        .collect();
-    // The largest face sets the orientation every other face must share.
-    let mut reference = 0;
-    for (k, n) in normals.iter().enumerate() {
-        if n.length() > normals[reference].length() {
-            reference = k;
-        }
-    }
-    for (e, n) in emitters.iter().zip(&normals) {
-        if n.dot(normals[reference]).partial_cmp(&0.0) != Some(Ordering::Greater) {
-            return Err(SceneError::light(
-                file,
-                format!(
-                    "the emissive face at line {} faces the other way from the emissive face at line {} \
-                     (or has zero area); give the light with --light",
-                    e.line, emitters[reference].line
-                ),
-            ));
-        }
-    }
-    let normal: DVec3 = normals.iter().copied().sum();
-    let all: Vec<DVec3> = emitters
-        .iter()
-        .flat_map(|e| e.vertices.iter().copied())
-        .collect();
-    let plane = Plane::from_point_normal(vertex_centroid(&all), normal);
-    let tolerance =
-        Tolerance::for_diameter(diameter).map_err(|e| SceneError::light(file, e.to_string()))?;
-    for e in emitters {
-        for v in &e.vertices {
-            let d = plane.signed_distance(*v).abs();
-            if d > tolerance.planarity {
-                return Err(SceneError::light(
-                    file,
-                    format!(
-                        "the emissive faces ({}) are not coplanar: a vertex of the face at line {} is {d:.3e} \
-                         from their common plane (tolerance {:.1e}); give the light with --light",
-                        lines_list(&lines),
-                        e.line,
-                        tolerance.planarity
-                    ),
-                ));
-            }
-        }
-    }
-    let frame = Frame::new(vertex_centroid(&all), plane.normal, all[1] - all[0]);
-    let mut sum = 0.0;
-    for e in emitters {
-        let local: Vec<DVec2> = e.vertices.iter().map(|&v| frame.to_local(v)).collect();
-        let area = polygon2d::signed_area(&local);
-        if area.partial_cmp(&0.0) != Some(Ordering::Greater) {
-            return Err(SceneError::light(
-                file,
-                format!(
-                    "the emissive face at line {} has zero area in the plane of the emissive faces ({}); \
-                     give the light with --light",
-                    e.line,
-                    lines_list(&lines)
-                ),
-            ));
-        }
-        sum += area;
-    }
-    let local: Vec<DVec2> = all.iter().map(|&v| frame.to_local(v)).collect();
-    let hull = convex_hull(&local);
-    if hull.len() < 3 {
-        return Err(not_convex());
-    }
-    let hull_local: Vec<DVec2> = hull.iter().map(|&i| local[i]).collect();
-    let hull_area = polygon2d::signed_area(&hull_local);
-    let mismatch = (hull_area - sum).abs();
-    if mismatch.is_nan() || mismatch > RELATIVE_EQUAL * hull_area {
-        return Err(not_convex());
-    }
-    let mut vertices: Vec<DVec3> = hull.iter().map(|&i| all[i]).collect();
-    vertices.dedup_by(|a, b| a.distance(*b) <= tolerance.weld);
-    while vertices.len() > 3 && vertices[0].distance(vertices[vertices.len() - 1]) <= tolerance.weld
-    {
-        vertices.pop();
-    }
-    Ok(Light::new(vertices, radiance))
-}
 
 /// Parse an OBJ scene from text.
 ///
@@ -406,195 +103,58 @@ pub fn parse(
         file: file.to_string(),
         message: format!("line {line}: {message}"),
     };
-    let mut positions: Vec<DVec3> = Vec::new();
-    let mut texcoords = 0usize;
-    let mut normals = 0usize;
-    let mut faces: Vec<Face> = Vec::new();
-    // Positive vertex indices, checked once all vertices are known: (line, 1-based index).
-    let mut forward: Vec<(usize, i64)> = Vec::new();
-    let mut materials: HashMap<String, Material> = HashMap::new();
-    let mut libraries = 0usize;
-    let mut uses: Vec<(String, usize)> = Vec::new();
-    let mut current_material: Option<usize> = None;
-    let mut object_name: Option<String> = None;
-    let mut group_name: Option<String> = None;
-    let mut object: Option<u32> = None;
-    let mut next_object = 0u32;
-    let mut face_counts: HashMap<String, usize> = HashMap::new();
-
-    for (line, content) in logical_lines(text) {
+    let mut reader = Reader::default();
+    for (line, content) in lex::logical_lines(text) {
         let mut tokens = content.split_whitespace();
         let Some(keyword) = tokens.next() else {
             continue;
         };
         let args: Vec<&str> = tokens.collect();
-        match keyword {
-            "v" => {
-                if args.len() < 3 {
-                    return Err(read_error(
-                        line,
-                        format!("vertex needs 3 coordinates (x y z), got {}", args.len()),
-                    ));
-                }
-                let values = args
-                    .iter()
-                    .map(|t| number(t, "vertex coordinate"))
-                    .collect::<Result<Vec<f64>, String>>()
-                    .map_err(|m| read_error(line, m))?;
-                if let Some(k) = (0..3).find(|&k| values[k].abs() > MAX_COORDINATE) {
-                    return Err(read_error(
-                        line,
-                        format!(
-                            "vertex coordinate '{}' exceeds the limit |coordinate| <= {MAX_COORDINATE:e}",
-                            args[k]
-                        ),
-                    ));
-                }
-                positions.push(DVec3::new(values[0], values[1], values[2]));
-            }
-            "vt" => texcoords += 1,
-            "vn" => normals += 1,
-            "f" => {
-                if args.len() < 3 {
-                    return Err(read_error(
-                        line,
-                        format!("face has {} vertices; at least 3 are needed", args.len()),
-                    ));
-                }
-                let mut vertices = Vec::with_capacity(args.len());
-                for reference in &args {
-                    let pieces: Vec<&str> = reference.split('/').collect();
-                    if pieces.len() > 3 {
-                        return Err(read_error(
-                            line,
-                            format!("face vertex '{reference}' has more than v/vt/vn"),
-                        ));
-                    }
-                    let v =
-                        index(pieces[0], reference, "vertex").map_err(|m| read_error(line, m))?;
-                    for (piece, what, count) in [
-                        (pieces.get(1), "texture coordinate", texcoords),
-                        (pieces.get(2), "normal", normals),
-                    ] {
-                        if let Some(piece) = piece.filter(|p| !p.is_empty()) {
-                            let i =
-                                index(piece, reference, what).map_err(|m| read_error(line, m))?;
-                            if i < 0 && i.unsigned_abs() as usize > count {
-                                return Err(read_error(
-                                    line,
-                                    format!(
-                                        "face vertex '{reference}' refers to {what} {i} (relative) \
-                                         but only {count} are defined before this line"
-                                    ),
-                                ));
-                            }
-                        }
-                    }
-                    let index = if v < 0 {
-                        relative(v, positions.len()).map_err(|m| read_error(line, m))?
-                    } else {
-                        forward.push((line, v));
-                        (v - 1) as usize
-                    };
-                    vertices.push(index);
-                }
-                let name = group_name.as_ref().or(object_name.as_ref()).map(|n| {
-                    let k = face_counts.entry(n.clone()).or_insert(0);
-                    *k += 1;
-                    format!("{n} face {}", *k - 1)
-                });
-                faces.push(Face {
-                    line,
-                    vertices,
-                    material: current_material,
-                    name,
-                    object,
-                });
-            }
-            "o" => {
-                object = Some(next_object);
-                next_object += 1;
-                object_name = (!args.is_empty()).then(|| args.join(" "));
-                group_name = None;
-            }
-            "g" => group_name = (!args.is_empty()).then(|| args.join(" ")),
-            "usemtl" => {
-                if args.is_empty() {
-                    return Err(read_error(line, "usemtl needs a material name".into()));
-                }
-                uses.push((args.join(" "), line));
-                current_material = Some(uses.len() - 1);
-            }
-            "mtllib" => {
-                if args.is_empty() {
-                    return Err(read_error(line, "mtllib needs a file name".into()));
-                }
-                for name in &args {
-                    let text = mtl(name).map_err(|e| {
-                        read_error(line, format!("cannot read material library '{name}': {e}"))
-                    })?;
-                    let library = parse_mtl(&text).map_err(|e| {
-                        read_error(line, format!("in material library '{name}': {e}"))
-                    })?;
-                    materials.extend(library);
-                    libraries += 1;
-                }
-            }
-            _ => {}
-        }
+        reader
+            .statement(line, keyword, &args, mtl)
+            .map_err(|m| read_error(line, m))?;
     }
-
-    // Errors found once the whole file is known: report the earliest line.
-    let mut late: Option<(usize, String)> = None;
-    let mut note = |line: usize, message: String| {
-        if late.as_ref().is_none_or(|(l, _)| line < *l) {
-            late = Some((line, message));
-        }
-    };
-    if let Some(&(line, v)) = forward.iter().find(|(_, v)| *v as usize > positions.len()) {
-        note(
-            line,
-            format!(
-                "face refers to vertex {v} but only {} are defined",
-                positions.len()
-            ),
-        );
-    }
-    if let Some((name, line)) = uses.iter().find(|(name, _)| !materials.contains_key(name)) {
-        let message = if libraries == 0 {
-            format!("unknown material '{name}': the OBJ loads no material library (mtllib)")
-        } else {
-            let mut known: Vec<&str> = materials.keys().map(String::as_str).collect();
-            known.sort_unstable();
-            format!(
-                "unknown material '{name}'; the material libraries define: {}",
-                if known.is_empty() {
-                    "none".to_string()
-                } else {
-                    known.join(", ")
-                }
-            )
-        };
-        note(*line, message);
-    }
-    if let Some((line, message)) = late {
+    if let Some((line, message)) = reader.late_error() {
         return Err(read_error(line, message));
     }
+    let (polygons, emitters, diameter) = split_emitters(&reader, options);
+    let light = match &options.light {
+        Some(light) => light.clone(),
+        None if emitters.is_empty() => {
+            return Err(SceneError::light(
+                file,
+                "no light: the OBJ has no material with a non-zero Ke; give one with \
+                 --light \"x,y,z;x,y,z;...\" --radiance L",
+            ));
+        }
+        None => merge_light(&emitters, diameter, file)?,
+    };
+    let name = Path::new(file)
+        .file_stem()
+        .map_or(file.to_string(), |s| s.to_string_lossy().into_owned());
+    Ok(SceneDescription {
+        name,
+        polygons,
+        light,
+        views: Vec::new(),
+    })
+}
 
-    let material_of = |face: &Face| face.material.map(|m| &materials[&uses[m].0]);
-    let mut diameter_lo = DVec3::splat(f64::INFINITY);
-    let mut diameter_hi = DVec3::splat(f64::NEG_INFINITY);
+/// The faces as polygons and emitters (faces with a non-zero `Ke`, unless the
+/// light is given), and the diameter of all their vertices.
+fn split_emitters(reader: &Reader, options: &ObjOptions) -> (Vec<Polygon>, Vec<Emitter>, f64) {
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
     let mut polygons = Vec::new();
     let mut emitters = Vec::new();
-    for face in &faces {
-        let vertices: Vec<DVec3> = face.vertices.iter().map(|&i| positions[i]).collect();
+    for face in &reader.faces {
+        let vertices: Vec<DVec3> = face.vertices.iter().map(|&i| reader.positions[i]).collect();
         for v in &vertices {
-            diameter_lo = diameter_lo.min(*v);
-            diameter_hi = diameter_hi.max(*v);
+            lo = lo.min(*v);
+            hi = hi.max(*v);
         }
-        let material = material_of(face);
-        let emissive = material.filter(|m| m.ke.iter().any(|&c| c != 0.0));
-        match emissive {
+        let material = reader.material_of(face);
+        match material.filter(|m| m.ke.iter().any(|&c| c != 0.0)) {
             Some(m) if options.light.is_none() => emitters.push(Emitter {
                 vertices,
                 line: face.line,
@@ -608,31 +168,7 @@ pub fn parse(
             }),
         }
     }
-
-    let light = match &options.light {
-        Some(light) => light.clone(),
-        None if emitters.is_empty() => {
-            return Err(SceneError::light(
-                file,
-                "no light: the OBJ has no material with a non-zero Ke; give one with \
-                 --light \"x,y,z;x,y,z;...\" --radiance L",
-            ));
-        }
-        None => {
-            let diameter = (diameter_hi - diameter_lo).length();
-            merge_light(&emitters, diameter, file)?
-        }
-    };
-
-    let name = Path::new(file)
-        .file_stem()
-        .map_or(file.to_string(), |s| s.to_string_lossy().into_owned());
-    Ok(SceneDescription {
-        name,
-        polygons,
-        light,
-        views: Vec::new(),
-    })
+    (polygons, emitters, (hi - lo).length())
 }
 
 /// Read and parse an OBJ scene file; `mtllib` files are looked up relative to
@@ -651,66 +187,11 @@ pub fn read(path: &Path, options: &ObjOptions) -> Result<SceneDescription, Scene
     parse(&text, &file, &mtl, options)
 }
 
-/// Parse a light given on the command line as `"x,y,z;x,y,z;x,y,z;..."`
-/// (whitespace around numbers and separators is allowed, as is a trailing `;`).
-///
-/// The vertices must be counter-clockwise seen from the lit side; shape checks
-/// (planarity, convexity) are left to scene validation.
-///
-/// ```
-/// let light = penumbra::scene::obj::parse_light_arg("0,2,0; 1,2,0; 1,2,1", 5.0).unwrap();
-/// assert_eq!(light.vertices.len(), 3);
-/// assert_eq!(light.radiance, 5.0);
-/// assert!(penumbra::scene::obj::parse_light_arg("0,2,0;1,2", 5.0).is_err());
-/// ```
-pub fn parse_light_arg(spec: &str, radiance: f64) -> Result<Light, String> {
-    let mut pieces: Vec<&str> = spec.split(';').map(str::trim).collect();
-    if pieces.last() == Some(&"") {
-        pieces.pop();
-    }
-    if pieces.iter().all(|p| p.is_empty()) {
-        return Err("the light is empty; expected vertices as \"x,y,z;x,y,z;x,y,z;...\"".into());
-    }
-    let count = pieces.len();
-    let mut vertices = Vec::with_capacity(count);
-    for (k, piece) in pieces.iter().enumerate() {
-        let which = format!("light vertex {} of {count} (\"{piece}\")", k + 1);
-        let coordinates: Vec<&str> = piece.split(',').map(str::trim).collect();
-        if coordinates.len() != 3 {
-            return Err(format!(
-                "{which} has {} coordinates; expected 3 as x,y,z",
-                if piece.is_empty() {
-                    0
-                } else {
-                    coordinates.len()
-                }
-            ));
-        }
-        let mut xyz = [0.0; 3];
-        for (axis, (c, name)) in coordinates.iter().zip(["x", "y", "z"]).enumerate() {
-            xyz[axis] = match c.parse::<f64>() {
-                Ok(x) if x.is_finite() => x,
-                _ => {
-                    return Err(format!(
-                        "{which}: {name} coordinate '{c}' is not a finite number"
-                    ))
-                }
-            };
-        }
-        vertices.push(DVec3::from(xyz));
-    }
-    if vertices.len() < 3 {
-        return Err(format!(
-            "the light has {} vertices; at least 3 are needed (\"x,y,z;x,y,z;x,y,z;...\")",
-            vertices.len()
-        ));
-    }
-    Ok(Light::new(vertices, radiance))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::{newell_normal, vertex_centroid};
+    use crate::scene::parse_light_arg;
 
     /// An MTL loader serving the given (name, text) pairs.
     fn loader(
