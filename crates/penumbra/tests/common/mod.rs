@@ -1,5 +1,8 @@
-//! Shared helpers for integration tests: random scenes and penumbra points.
+//! Shared helpers for integration tests: random scenes, penumbra points, and
+//! the independent oracles of backprojections (`oracles`).
 #![allow(dead_code)]
+
+pub mod oracles;
 
 use glam::DVec3;
 use penumbra::backprojection::{from_point, FaceClass, Query};
