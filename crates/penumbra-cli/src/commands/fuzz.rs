@@ -97,6 +97,35 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
     if !args.check.is_empty() {
         return check_files(args);
     }
+    let config = config(args)?;
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
+    }
+    let (report, write_error) = fuzz_with_progress(args, &config);
+    if let Some(dir) = &args.out {
+        let summary = serde_json::to_string_pretty(&report)?;
+        output::write_atomic(&dir.join("findings.json"), summary.as_bytes())?;
+    }
+    if args.json {
+        output::print(&serde_json::to_string_pretty(&report)?)?;
+    } else {
+        output::print(&summary(args, &config, &report))?;
+    }
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    if report.finding_count() > 0 {
+        bail!(
+            "the fuzz run found {} failing case(s)",
+            report.finding_count()
+        );
+    }
+    Ok(())
+}
+
+/// The run's configuration, from checked arguments.
+fn config(args: &FuzzArgs) -> Result<fuzz::Config> {
     if args.seconds.is_some_and(|s| !(s.is_finite() && s > 0.0)) {
         bail!("--seconds must be a positive number");
     }
@@ -106,11 +135,7 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
     if args.samples == 0 {
         bail!("--samples must be positive");
     }
-    if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
-    }
-    let config = fuzz::Config {
+    Ok(fuzz::Config {
         cases: match (args.cases, args.seconds) {
             (None, None) => Some(1000),
             (c, _) => c,
@@ -120,7 +145,15 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
         time_limit: time_limit(args)?,
         max_slow: args.max_slow.max(1),
         check: check_options(args),
-    };
+    })
+}
+
+/// Fuzz with a progress bar, printing each finding as it comes and writing
+/// its scene into `--out`; the first write error is kept for the end.
+fn fuzz_with_progress(
+    args: &FuzzArgs,
+    config: &fuzz::Config,
+) -> (fuzz::Report, Option<anyhow::Error>) {
     let bar = match (config.cases, config.seconds) {
         (Some(n), _) => progress::bar(n, "fuzz"),
         (None, Some(s)) => progress::bar(s.ceil() as u64, "fuzz (s)"),
@@ -130,21 +163,18 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
     let mut write_error = None;
     let mut found = 0;
     let report = quietly(|| {
-        fuzz::run(&config, |r| {
+        fuzz::run(config, |r| {
             if config.cases.is_some() {
                 bar.inc(1);
             } else {
                 bar.set_position(start.elapsed().as_secs());
             }
-            let Some(kind) = r.outcome.finding() else {
+            let (Some(kind), check::Outcome::Finding(_, detail)) = (r.outcome.finding(), &r.outcome)
+            else {
                 return;
             };
             found += 1;
             bar.set_message(format!("{found} found"));
-            let detail = match &r.outcome {
-                check::Outcome::Finding(_, d) => d.as_str(),
-                _ => "",
-            };
             let name = format!("{kind}-{}", r.case.seed);
             if !args.json {
                 let line = format!(
@@ -164,55 +194,42 @@ pub fn run(args: &FuzzArgs) -> Result<()> {
         })
     });
     bar.finish_and_clear();
-    if let Some(dir) = &args.out {
-        let summary = serde_json::to_string_pretty(&report)?;
-        output::write_atomic(&dir.join("findings.json"), summary.as_bytes())?;
+    (report, write_error)
+}
+
+/// The report in words: counts, findings by kind and by signature.
+fn summary(args: &FuzzArgs, config: &fuzz::Config, report: &fuzz::Report) -> String {
+    let mut text = format!(
+        "fuzz: {} cases in {:.1} s (seed {}): {} clean errors, {} passed, {} findings",
+        report.cases,
+        report.seconds,
+        args.seed,
+        report.clean_errors,
+        report.passed,
+        report.finding_count()
+    );
+    if report.stopped_by_slow_cases {
+        text.push_str(&format!(
+            "\nstopped early after {} slow cases (--max-slow)",
+            config.max_slow
+        ));
     }
-    if args.json {
-        output::print(&serde_json::to_string_pretty(&report)?)?;
-    } else {
-        let mut text = format!(
-            "fuzz: {} cases in {:.1} s (seed {}): {} clean errors, {} passed, {} findings",
-            report.cases,
-            report.seconds,
-            args.seed,
-            report.clean_errors,
-            report.passed,
-            report.finding_count()
-        );
-        if report.stopped_by_slow_cases {
-            text.push_str(&format!(
-                "\nstopped early after {} slow cases (--max-slow)",
-                config.max_slow
-            ));
+    for kind in check::FindingKind::ALL {
+        if let Some(n) = report.by_kind.get(kind.name()) {
+            text.push_str(&format!("\n  {:<14} {n}", kind.name()));
         }
-        for kind in check::FindingKind::ALL {
-            if let Some(n) = report.by_kind.get(kind.name()) {
-                text.push_str(&format!("\n  {:<14} {n}", kind.name()));
-            }
-        }
-        if !report.by_signature.is_empty() {
-            text.push_str("\nby how they fail:");
-            for (s, n) in &report.by_signature {
-                text.push_str(&format!("\n  {s:<40} {n}"));
-            }
-        }
-        if let (Some(dir), true) = (&args.out, report.finding_count() > 0) {
-            text.push_str(&format!(
-                "\nfindings written to {} (<kind>-<seed>.json, findings.json)",
-                dir.display()
-            ));
-        }
-        output::print(&text)?;
     }
-    if let Some(e) = write_error {
-        return Err(e);
+    if !report.by_signature.is_empty() {
+        text.push_str("\nby how they fail:");
+        for (s, n) in &report.by_signature {
+            text.push_str(&format!("\n  {s:<40} {n}"));
+        }
     }
-    if report.finding_count() > 0 {
-        bail!(
-            "the fuzz run found {} failing case(s)",
-            report.finding_count()
-        );
+    if let (Some(dir), true) = (&args.out, report.finding_count() > 0) {
+        text.push_str(&format!(
+            "\nfindings written to {} (<kind>-<seed>.json, findings.json)",
+            dir.display()
+        ));
     }
-    Ok(())
+    text
 }
