@@ -169,7 +169,8 @@ fn fuzz_with_progress(
             } else {
                 bar.set_position(start.elapsed().as_secs());
             }
-            let (Some(kind), check::Outcome::Finding(_, detail)) = (r.outcome.finding(), &r.outcome)
+            let (Some(kind), check::Outcome::Finding(_, detail)) =
+                (r.outcome.finding(), &r.outcome)
             else {
                 return;
             };

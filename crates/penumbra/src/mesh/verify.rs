@@ -62,69 +62,19 @@ pub fn verify(
     samples: usize,
     seed: u64,
 ) -> Result<Verification, crate::scene::SceneError> {
-    let sampler = crate::scene::SurfaceSampler::new(scene)?;
-    let tol = scene.tolerance().point_on_polygon;
-    let chunks = 64usize;
-    let results: Vec<(usize, usize, usize, f64)> = (0..chunks)
-        .into_par_iter()
-        .map(|c| {
-            let mut rng =
-                rand_pcg::Pcg64::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(c as u64));
-            let (mut n, mut pure, mut excluded, mut worst) = (0, 0, 0, 0.0f64);
-            // Exactly `samples` points in all, spread over the chunks.
-            let per = samples / chunks + usize::from(c < samples % chunks);
-            for _ in 0..per {
-                let (id, p) = sampler.sample(&mut rng);
-                let rm = &mesh.receivers[id as usize];
-                let local = rm.receiver.frame.to_local(p);
-                if rm.distance_to_edges(local) <= tol {
-                    excluded += 1;
-                    continue;
-                }
-                n += 1;
-                let q = rm.receiver.query(local);
-                let Some(f) = rm.locate(local) else { continue };
-                let face = &rm.faces[f];
-                let instance = from_point(scene, &q);
-                if instance.structure() == face.structure {
-                    pure += 1;
-                    if rm.receiver.source.is_some() {
-                        let e_face: f64 = rm.face_irradiance(scene, f, local);
-                        let e_point = irradiance::value_at_point(scene, &q);
-                        let scale = irradiance::unoccluded(scene, &q).max(TINY);
-                        worst = worst.max((e_face - e_point).abs() / scale);
-                    }
-                }
-            }
-            (n, pure, excluded, worst)
-        })
-        .collect();
-    let (n, pure, excluded, worst) = results.iter().fold((0, 0, 0, 0.0f64), |a, r| {
-        (a.0 + r.0, a.1 + r.1, a.2 + r.2, a.3.max(r.3))
-    });
-    let spurious = mesh
-        .receivers
-        .iter()
-        .map(|rm| {
-            rm.edges
-                .iter()
-                .filter(|e| matches!(e.faces, [Some(a), Some(b)] if a != b && rm.faces[a as usize].structure == rm.faces[b as usize].structure))
-                .count()
-        })
-        .sum();
-    let (mut cmin, mut cmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (rm, g) in mesh.receivers.iter().zip(scene.geometries()) {
-        let c = rm.faces.iter().map(|f| f.area).sum::<f64>() / g.area;
-        cmin = cmin.min(c);
-        cmax = cmax.max(c);
-    }
-    let purity = if n > 0 { pure as f64 / n as f64 } else { 1.0 };
-    let faces = mesh.receivers.iter().map(|r| r.faces.len()).sum();
+    let sampled = sample_purity(scene, mesh, samples, seed)?;
+    let spurious = spurious_edges(mesh);
+    let (coverage_min, coverage_max) = coverage(scene, mesh);
+    let purity = if sampled.counted > 0 {
+        sampled.pure as f64 / sampled.counted as f64
+    } else {
+        1.0
+    };
     let passed = purity >= VERIFY_PURITY
         && spurious == 0
-        && (cmin - 1.0).abs() <= VERIFY
-        && (cmax - 1.0).abs() <= VERIFY
-        && worst <= VERIFY
+        && (coverage_min - 1.0).abs() <= VERIFY
+        && (coverage_max - 1.0).abs() <= VERIFY
+        && sampled.worst <= VERIFY
         && mesh.failures.is_empty();
     let meshing_failures = mesh
         .failures
@@ -138,14 +88,117 @@ pub fn verify(
         .collect();
     Ok(Verification {
         purity,
-        samples: n + excluded,
-        excluded_near_edges: excluded,
+        samples: sampled.counted + sampled.excluded,
+        excluded_near_edges: sampled.excluded,
         spurious_edges: spurious,
-        coverage_min: cmin,
-        coverage_max: cmax,
-        exactness_max_rel: worst,
-        faces,
+        coverage_min,
+        coverage_max,
+        exactness_max_rel: sampled.worst,
+        faces: mesh.receivers.iter().map(|r| r.faces.len()).sum(),
         meshing_failures,
         passed,
     })
+}
+
+/// What the sample points found.
+#[derive(Clone, Copy, Default)]
+struct Sampled {
+    /// Points counted (not near an edge).
+    counted: usize,
+    /// Counted points whose from-point structure is their face's.
+    pure: usize,
+    /// Points within the tolerance of a mesh edge.
+    excluded: usize,
+    /// Largest relative difference of face and from-point irradiance.
+    worst: f64,
+}
+
+impl Sampled {
+    fn add(self, o: Sampled) -> Sampled {
+        Sampled {
+            counted: self.counted + o.counted,
+            pure: self.pure + o.pure,
+            excluded: self.excluded + o.excluded,
+            worst: self.worst.max(o.worst),
+        }
+    }
+}
+
+/// Purity and exactness at `samples` area-uniform points, in 64 seeded
+/// chunks run in parallel (the same points on any number of threads).
+fn sample_purity(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    samples: usize,
+    seed: u64,
+) -> Result<Sampled, crate::scene::SceneError> {
+    let sampler = crate::scene::SurfaceSampler::new(scene)?;
+    let chunks = 64usize;
+    Ok((0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut rng =
+                rand_pcg::Pcg64::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(c as u64));
+            // Exactly `samples` points in all, spread over the chunks.
+            let per = samples / chunks + usize::from(c < samples % chunks);
+            (0..per).fold(Sampled::default(), |acc, _| {
+                let (id, p) = sampler.sample(&mut rng);
+                acc.add(sample_point(scene, &mesh.receivers[id as usize], p))
+            })
+        })
+        .reduce(Sampled::default, Sampled::add))
+}
+
+/// One sample point `p` (world) on receiver mesh `rm`.
+fn sample_point(scene: &Scene, rm: &super::ReceiverMesh, p: glam::DVec3) -> Sampled {
+    let local = rm.receiver.frame.to_local(p);
+    if rm.distance_to_edges(local) <= scene.tolerance().point_on_polygon {
+        return Sampled {
+            excluded: 1,
+            ..Default::default()
+        };
+    }
+    let mut out = Sampled {
+        counted: 1,
+        ..Default::default()
+    };
+    let q = rm.receiver.query(local);
+    let Some(f) = rm.locate(local) else {
+        return out;
+    };
+    if from_point(scene, &q).structure() != rm.faces[f].structure {
+        return out;
+    }
+    out.pure = 1;
+    if rm.receiver.source.is_some() {
+        let e_face: f64 = rm.face_irradiance(scene, f, local);
+        let e_point = irradiance::value_at_point(scene, &q);
+        let scale = irradiance::unoccluded(scene, &q).max(TINY);
+        out.worst = (e_face - e_point).abs() / scale;
+    }
+    out
+}
+
+/// Edges between two faces of equal structure.
+fn spurious_edges(mesh: &SceneMesh) -> usize {
+    mesh.receivers
+        .iter()
+        .map(|rm| {
+            rm.edges
+                .iter()
+                .filter(|e| matches!(e.faces, [Some(a), Some(b)] if a != b && rm.faces[a as usize].structure == rm.faces[b as usize].structure))
+                .count()
+        })
+        .sum()
+}
+
+/// Smallest and largest sum of face areas over receiver area.
+fn coverage(scene: &Scene, mesh: &SceneMesh) -> (f64, f64) {
+    mesh.receivers
+        .iter()
+        .zip(scene.geometries())
+        .map(|(rm, g)| rm.faces.iter().map(|f| f.area).sum::<f64>() / g.area)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+            (lo.min(c), hi.max(c))
+        })
 }
