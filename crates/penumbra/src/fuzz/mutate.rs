@@ -172,179 +172,246 @@ pub fn mutate_scene(desc: &mut SceneDescription, which: usize, r: &mut impl Rng)
     let size = scene_size(desc);
     let np = desc.polygons.len();
     let detail = match name {
-        "snap-vertex" => {
-            let Some((p, v)) = pick_vertex(desc, r) else {
-                return name.into();
-            };
-            // Onto a vertex of another polygon or of the light.
-            let others: Vec<DVec3> = desc
-                .polygons
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| *k != p)
-                .flat_map(|(_, q)| q.vertices.iter().copied())
-                .chain(desc.light.vertices.iter().copied())
-                .collect();
-            let target = others[r.random_range(0..others.len())];
-            desc.polygons[p].vertices[v] = target;
-            format!("polygon {p} vertex {v} onto {target}")
-        }
-        "perturb-vertex" => {
-            let Some((p, v)) = pick_vertex(desc, r) else {
-                return name.into();
-            };
-            let eps = log_uniform(r, -15.0, -3.0) * size;
-            // In the polygon's plane half of the time (the polygon stays planar).
-            let n = newell(&desc.polygons[p].vertices).normalize_or_zero();
-            let mut d = random_unit(r);
-            if r.random_bool(0.5) {
-                d = d.reject_from(n).normalize_or(d);
-            }
-            desc.polygons[p].vertices[v] += d * eps;
-            format!("polygon {p} vertex {v} by {eps:.1e}")
-        }
-        "perturb-polygon" => {
-            let p = r.random_range(0..np.max(1)).min(np.saturating_sub(1));
-            let eps = log_uniform(r, -15.0, -3.0) * size;
-            let d = random_unit(r) * eps;
-            if let Some(poly) = desc.polygons.get_mut(p) {
-                for v in &mut poly.vertices {
-                    *v += d;
-                }
-            }
-            format!("polygon {p} moved by {eps:.1e}")
-        }
-        "duplicate-polygon" if np > 0 => {
-            let p = r.random_range(0..np);
-            let mut copy = desc.polygons[p].clone();
-            let how = r.random_range(0..3);
-            match how {
-                1 => {
-                    let n = copy.vertices.len().max(1);
-                    let k = r.random_range(1..n.max(2));
-                    copy.vertices.rotate_left(k % n);
-                }
-                2 => copy.vertices.reverse(),
-                _ => {}
-            }
-            desc.polygons.push(copy);
-            format!(
-                "polygon {p} {}",
-                ["exactly", "rotated", "reversed"][how as usize]
-            )
-        }
-        "coplanar-polygon" if np > 1 => {
-            // Polygon b projected onto polygon a's plane.
-            let (a, b) = (r.random_range(0..np), r.random_range(0..np));
-            let va = desc.polygons[a].vertices.clone();
-            let n = newell(&va).normalize_or_zero();
-            let c = centroid(&va);
-            for v in &mut desc.polygons[b].vertices {
-                *v -= n * (*v - c).dot(n);
-            }
-            format!("polygon {b} into the plane of {a}")
-        }
-        "overlapping-polygon" if np > 0 => {
-            // A copy of a polygon shrunk and shifted within its own plane.
-            let p = r.random_range(0..np);
-            let mut copy = desc.polygons[p].clone();
-            let c = centroid(&copy.vertices);
-            let n = newell(&copy.vertices).normalize_or_zero();
-            let s = r.random_range(0.2..1.2);
-            let shift = random_unit(r).reject_from(n) * r.random_range(0.0..0.3) * size;
-            for v in &mut copy.vertices {
-                *v = c + (*v - c) * s + shift;
-            }
-            desc.polygons.push(copy);
-            format!("scaled {s:.2} copy of polygon {p} in its plane")
-        }
-        "touching-polygon" if np > 1 => {
-            // Move polygon b so one of its vertices lands on a vertex, or on
-            // an edge's midpoint, of polygon a.
-            let (a, b) = (r.random_range(0..np), r.random_range(0..np));
-            let va = &desc.polygons[a].vertices;
-            let vb = &desc.polygons[b].vertices;
-            if va.is_empty() || vb.is_empty() {
-                return name.into();
-            }
-            let i = r.random_range(0..va.len());
-            let target = if r.random_bool(0.5) {
-                va[i]
-            } else {
-                0.5 * (va[i] + va[(i + 1) % va.len()])
-            };
-            let d = target - vb[r.random_range(0..vb.len())];
-            for v in &mut desc.polygons[b].vertices {
-                *v += d;
-            }
-            format!("polygon {b} moved to touch {a}")
-        }
-        "into-light-plane" if np > 0 => {
-            // A polygon flattened into the light's plane, exactly or within rounding.
-            let p = r.random_range(0..np);
-            let (c, n) = light_plane(&desc.light);
-            let off = [0.0, 1e-16, 1e-13, 1e-10][r.random_range(0..4)] * size;
-            for v in &mut desc.polygons[p].vertices {
-                *v -= n * ((*v - c).dot(n) - off);
-            }
-            format!("polygon {p} into the light's plane (offset {off:.0e})")
-        }
-        "vertex-in-light-plane" if np > 0 => {
-            // A polygon translated so that one vertex lies in the light's plane.
-            let p = r.random_range(0..np);
-            let (c, n) = light_plane(&desc.light);
-            let vs = &desc.polygons[p].vertices;
-            if vs.is_empty() {
-                return name.into();
-            }
-            let k = r.random_range(0..vs.len());
-            let off = [0.0, 1e-15, -1e-15, 1e-12][r.random_range(0..4)] * size;
-            let d = n * (off - (vs[k] - c).dot(n));
-            for v in &mut desc.polygons[p].vertices {
-                *v += d;
-            }
-            format!("polygon {p} vertex {k} in the light's plane")
-        }
-        "translate-far" => {
-            let d = random_unit(r) * log_uniform(r, 3.0, 8.0) * size;
-            for v in all_vertices(desc) {
-                *v += d;
-            }
-            for view in &mut desc.views {
-                view.eye += d;
-                view.target += d;
-            }
-            format!("scene translated by {:.1e}", d.length())
-        }
-        "scale" => {
-            let s = log_uniform(r, -6.0, 6.0);
-            for v in all_vertices(desc) {
-                *v *= s;
-            }
-            format!("scene scaled by {s:.1e}")
-        }
-        "rotate" => {
-            let q = DQuat::from_axis_angle(random_unit(r), r.random_range(0.0..6.3));
-            for v in all_vertices(desc) {
-                *v = q * *v;
-            }
-            "scene rotated".into()
-        }
-        "delete-polygon" if np > 1 => {
-            let p = r.random_range(0..np);
-            desc.polygons.remove(p);
-            format!("polygon {p} deleted")
-        }
-        "delete-vertex" => {
-            let Some((p, v)) = pick_vertex(desc, r) else {
-                return name.into();
-            };
-            desc.polygons[p].vertices.remove(v);
-            format!("polygon {p} vertex {v} deleted")
-        }
+        "snap-vertex" => snap_vertex(desc, r),
+        "perturb-vertex" => perturb_vertex(desc, r, size),
+        "perturb-polygon" => perturb_polygon(desc, r, size, np),
+        "duplicate-polygon" if np > 0 => duplicate_polygon(desc, r, np),
+        "coplanar-polygon" if np > 1 => coplanar_polygon(desc, r, np),
+        "overlapping-polygon" if np > 0 => overlapping_polygon(desc, r, size, np),
+        "touching-polygon" if np > 1 => touching_polygon(desc, r, np),
+        "into-light-plane" if np > 0 => into_light_plane(desc, r, size, np),
+        "vertex-in-light-plane" if np > 0 => vertex_in_light_plane(desc, r, size, np),
+        "translate-far" => translate_far(desc, r, size),
+        "scale" => scale(desc, r),
+        "rotate" => rotate(desc, r),
+        "delete-polygon" if np > 1 => delete_polygon(desc, r, np),
+        "delete-vertex" => delete_vertex(desc, r),
         _ => return format!("{name} (not applicable)"),
     };
-    format!("{name}: {detail}")
+    match detail {
+        Some(detail) => format!("{name}: {detail}"),
+        None => name.into(),
+    }
+}
+
+/// `snap-vertex`: A vertex moved onto a vertex of another polygon or of the light.
+fn snap_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> {
+    let Some((p, v)) = pick_vertex(desc, r) else {
+        return None;
+    };
+    // Onto a vertex of another polygon or of the light.
+    let others: Vec<DVec3> = desc
+        .polygons
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != p)
+        .flat_map(|(_, q)| q.vertices.iter().copied())
+        .chain(desc.light.vertices.iter().copied())
+        .collect();
+    let target = others[r.random_range(0..others.len())];
+    desc.polygons[p].vertices[v] = target;
+    Some(format!("polygon {p} vertex {v} onto {target}"))
+}
+
+/// `perturb-vertex`: A vertex moved by `1e-15..1e-3` of the scene's size, in the polygon's plane half of the time.
+fn perturb_vertex(desc: &mut SceneDescription, r: &mut impl Rng, size: f64) -> Option<String> {
+    let Some((p, v)) = pick_vertex(desc, r) else {
+        return None;
+    };
+    let eps = log_uniform(r, -15.0, -3.0) * size;
+    // In the polygon's plane half of the time (the polygon stays planar).
+    let n = newell(&desc.polygons[p].vertices).normalize_or_zero();
+    let mut d = random_unit(r);
+    if r.random_bool(0.5) {
+        d = d.reject_from(n).normalize_or(d);
+    }
+    desc.polygons[p].vertices[v] += d * eps;
+    Some(format!("polygon {p} vertex {v} by {eps:.1e}"))
+}
+
+/// `perturb-polygon`: A polygon moved by `1e-15..1e-3` of the scene's size.
+fn perturb_polygon(
+    desc: &mut SceneDescription,
+    r: &mut impl Rng,
+    size: f64,
+    np: usize,
+) -> Option<String> {
+    let p = r.random_range(0..np.max(1)).min(np.saturating_sub(1));
+    let eps = log_uniform(r, -15.0, -3.0) * size;
+    let d = random_unit(r) * eps;
+    if let Some(poly) = desc.polygons.get_mut(p) {
+        for v in &mut poly.vertices {
+            *v += d;
+        }
+    }
+    Some(format!("polygon {p} moved by {eps:.1e}"))
+}
+
+/// `duplicate-polygon`: A polygon present twice: exactly, with its vertices rotated, or reversed.
+fn duplicate_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -> Option<String> {
+    let p = r.random_range(0..np);
+    let mut copy = desc.polygons[p].clone();
+    let how = r.random_range(0..3);
+    match how {
+        1 => {
+            let n = copy.vertices.len().max(1);
+            let k = r.random_range(1..n.max(2));
+            copy.vertices.rotate_left(k % n);
+        }
+        2 => copy.vertices.reverse(),
+        _ => {}
+    }
+    desc.polygons.push(copy);
+    Some(format!(
+        "polygon {p} {}",
+        ["exactly", "rotated", "reversed"][how as usize]
+    ))
+}
+
+/// `coplanar-polygon`: One polygon projected into the plane of another.
+fn coplanar_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -> Option<String> {
+    // Polygon b projected onto polygon a's plane.
+    let (a, b) = (r.random_range(0..np), r.random_range(0..np));
+    let va = desc.polygons[a].vertices.clone();
+    let n = newell(&va).normalize_or_zero();
+    let c = centroid(&va);
+    for v in &mut desc.polygons[b].vertices {
+        *v -= n * (*v - c).dot(n);
+    }
+    Some(format!("polygon {b} into the plane of {a}"))
+}
+
+/// `overlapping-polygon`: A copy of a polygon shrunk and shifted within its own plane.
+fn overlapping_polygon(
+    desc: &mut SceneDescription,
+    r: &mut impl Rng,
+    size: f64,
+    np: usize,
+) -> Option<String> {
+    // A copy of a polygon shrunk and shifted within its own plane.
+    let p = r.random_range(0..np);
+    let mut copy = desc.polygons[p].clone();
+    let c = centroid(&copy.vertices);
+    let n = newell(&copy.vertices).normalize_or_zero();
+    let s = r.random_range(0.2..1.2);
+    let shift = random_unit(r).reject_from(n) * r.random_range(0.0..0.3) * size;
+    for v in &mut copy.vertices {
+        *v = c + (*v - c) * s + shift;
+    }
+    desc.polygons.push(copy);
+    Some(format!("scaled {s:.2} copy of polygon {p} in its plane"))
+}
+
+/// `touching-polygon`: One polygon moved so that a vertex lands on a vertex, or an edge's midpoint, of another.
+fn touching_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -> Option<String> {
+    // Move polygon b so one of its vertices lands on a vertex, or on
+    // an edge's midpoint, of polygon a.
+    let (a, b) = (r.random_range(0..np), r.random_range(0..np));
+    let va = &desc.polygons[a].vertices;
+    let vb = &desc.polygons[b].vertices;
+    if va.is_empty() || vb.is_empty() {
+        return None;
+    }
+    let i = r.random_range(0..va.len());
+    let target = if r.random_bool(0.5) {
+        va[i]
+    } else {
+        0.5 * (va[i] + va[(i + 1) % va.len()])
+    };
+    let d = target - vb[r.random_range(0..vb.len())];
+    for v in &mut desc.polygons[b].vertices {
+        *v += d;
+    }
+    Some(format!("polygon {b} moved to touch {a}"))
+}
+
+/// `into-light-plane`: A polygon flattened into the light's plane, exactly or within rounding.
+fn into_light_plane(
+    desc: &mut SceneDescription,
+    r: &mut impl Rng,
+    size: f64,
+    np: usize,
+) -> Option<String> {
+    // A polygon flattened into the light's plane, exactly or within rounding.
+    let p = r.random_range(0..np);
+    let (c, n) = light_plane(&desc.light);
+    let off = [0.0, 1e-16, 1e-13, 1e-10][r.random_range(0..4)] * size;
+    for v in &mut desc.polygons[p].vertices {
+        *v -= n * ((*v - c).dot(n) - off);
+    }
+    Some(format!(
+        "polygon {p} into the light's plane (offset {off:.0e})"
+    ))
+}
+
+/// `vertex-in-light-plane`: A polygon translated so that one vertex lies in the light's plane.
+fn vertex_in_light_plane(
+    desc: &mut SceneDescription,
+    r: &mut impl Rng,
+    size: f64,
+    np: usize,
+) -> Option<String> {
+    // A polygon translated so that one vertex lies in the light's plane.
+    let p = r.random_range(0..np);
+    let (c, n) = light_plane(&desc.light);
+    let vs = &desc.polygons[p].vertices;
+    if vs.is_empty() {
+        return None;
+    }
+    let k = r.random_range(0..vs.len());
+    let off = [0.0, 1e-15, -1e-15, 1e-12][r.random_range(0..4)] * size;
+    let d = n * (off - (vs[k] - c).dot(n));
+    for v in &mut desc.polygons[p].vertices {
+        *v += d;
+    }
+    Some(format!("polygon {p} vertex {k} in the light's plane"))
+}
+
+/// `translate-far`: The scene translated by `1e3..1e8` times its size.
+fn translate_far(desc: &mut SceneDescription, r: &mut impl Rng, size: f64) -> Option<String> {
+    let d = random_unit(r) * log_uniform(r, 3.0, 8.0) * size;
+    for v in all_vertices(desc) {
+        *v += d;
+    }
+    for view in &mut desc.views {
+        view.eye += d;
+        view.target += d;
+    }
+    Some(format!("scene translated by {:.1e}", d.length()))
+}
+
+/// `scale`: The scene scaled by `1e-6..1e6`.
+fn scale(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> {
+    let s = log_uniform(r, -6.0, 6.0);
+    for v in all_vertices(desc) {
+        *v *= s;
+    }
+    Some(format!("scene scaled by {s:.1e}"))
+}
+
+/// `rotate`: The scene rotated about a random axis.
+fn rotate(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> {
+    let q = DQuat::from_axis_angle(random_unit(r), r.random_range(0.0..6.3));
+    for v in all_vertices(desc) {
+        *v = q * *v;
+    }
+    Some("scene rotated".into())
+}
+
+/// `delete-polygon`: A polygon deleted.
+fn delete_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -> Option<String> {
+    let p = r.random_range(0..np);
+    desc.polygons.remove(p);
+    Some(format!("polygon {p} deleted"))
+}
+
+/// `delete-vertex`: A vertex deleted.
+fn delete_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> {
+    let Some((p, v)) = pick_vertex(desc, r) else {
+        return None;
+    };
+    desc.polygons[p].vertices.remove(v);
+    Some(format!("polygon {p} vertex {v} deleted"))
 }
 
 /// A point of the light's plane and its unit normal.
