@@ -156,50 +156,21 @@ fn triangulate(m: &ReceiverMesh, f: usize) -> Vec<[DVec2; 3]> {
 /// We write the small GLB container ourselves (header, JSON chunk, binary
 /// chunk) with `serde_json`: no writer crate adds anything for one mesh.
 pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
-    let mut positions: Vec<[f32; 3]> = Vec::new();
-    let mut radiance: Vec<[f64; 3]> = Vec::new();
-    for m in &mesh.receivers {
-        let rho = scene.polygons()[m.receiver.polygon as usize].reflectance;
-        // Lift the drawing off the surface a hair towards the light, so the
-        // receiver's two sides do not fight in a viewer.
-        let lift = m.receiver.plane.normal * (EXPORT_LIFT * scene.tolerance().diameter);
-        for f in 0..m.faces.len() {
-            for tri in triangulate(m, f) {
-                for p in tri {
-                    let e = m.face_irradiance::<f64>(scene, f, p).max(0.0);
-                    let w = m.receiver.frame.to_world(p) + lift;
-                    positions.push([w.x as f32, w.y as f32, w.z as f32]);
-                    let k = std::f64::consts::FRAC_1_PI * e;
-                    radiance.push([rho[0] * k, rho[1] * k, rho[2] * k]);
-                }
-            }
-        }
-    }
-    let mut lum: Vec<f64> = radiance
+    let (positions, radiance) = shaded_triangles(scene, mesh);
+    let peaks: Vec<f64> = radiance
         .iter()
         .map(|c| c.iter().copied().fold(0.0, f64::max))
-        .filter(|&x| x > 0.0)
         .collect();
-    lum.sort_by(|a, b| a.total_cmp(b));
-    let exposure = lum
-        .get(((lum.len().max(1) - 1) as f64 * 0.98) as usize)
-        .map_or(1.0, |&p| 0.85 / p);
+    let exposure = crate::render::auto_exposure(peaks, 1.0);
     let colours: Vec<[f32; 3]> = radiance
         .iter()
         .map(|c| c.map(|x| (x * exposure).min(1.0) as f32))
         .collect();
     let mut bin: Vec<u8> = Vec::with_capacity(positions.len() * 24);
-    for p in &positions {
-        for x in p {
-            bin.extend_from_slice(&x.to_le_bytes());
-        }
+    for x in positions.iter().chain(&colours).flatten() {
+        bin.extend_from_slice(&x.to_le_bytes());
     }
-    let colour_offset = bin.len();
-    for c in &colours {
-        for x in c {
-            bin.extend_from_slice(&x.to_le_bytes());
-        }
-    }
+    let colour_offset = positions.len() * 12;
     let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
     for p in &positions {
         for k in 0..3 {
@@ -245,6 +216,29 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
         &serde_json::to_vec(&doc).expect("JSON of plain values"),
         &bin,
     )
+}
+
+/// Every face's triangles as vertex positions (single precision, in the
+/// scene's local frame) with the outgoing radiance `rho E / pi` at each.
+fn shaded_triangles(scene: &Scene, mesh: &SceneMesh) -> (Vec<[f32; 3]>, Vec<[f64; 3]>) {
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut radiance: Vec<[f64; 3]> = Vec::new();
+    for m in &mesh.receivers {
+        let rho = scene.polygons()[m.receiver.polygon as usize].reflectance;
+        // Lift the drawing off the surface a hair towards the light, so the
+        // receiver's two sides do not fight in a viewer.
+        let lift = m.receiver.plane.normal * (EXPORT_LIFT * scene.tolerance().diameter);
+        for f in 0..m.faces.len() {
+            for p in triangulate(m, f).into_iter().flatten() {
+                let e = m.face_irradiance::<f64>(scene, f, p).max(0.0);
+                let w = m.receiver.frame.to_world(p) + lift;
+                positions.push([w.x as f32, w.y as f32, w.z as f32]);
+                let k = std::f64::consts::FRAC_1_PI * e;
+                radiance.push([rho[0] * k, rho[1] * k, rho[2] * k]);
+            }
+        }
+    }
+    (positions, radiance)
 }
 
 /// The GLB container: 12-byte header, then a JSON and (if not empty) a BIN

@@ -196,9 +196,7 @@ pub fn mutate_scene(desc: &mut SceneDescription, which: usize, r: &mut impl Rng)
 
 /// `snap-vertex`: A vertex moved onto a vertex of another polygon or of the light.
 fn snap_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> {
-    let Some((p, v)) = pick_vertex(desc, r) else {
-        return None;
-    };
+    let (p, v) = pick_vertex(desc, r)?;
     // Onto a vertex of another polygon or of the light.
     let others: Vec<DVec3> = desc
         .polygons
@@ -215,9 +213,7 @@ fn snap_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> 
 
 /// `perturb-vertex`: A vertex moved by `1e-15..1e-3` of the scene's size, in the polygon's plane half of the time.
 fn perturb_vertex(desc: &mut SceneDescription, r: &mut impl Rng, size: f64) -> Option<String> {
-    let Some((p, v)) = pick_vertex(desc, r) else {
-        return None;
-    };
+    let (p, v) = pick_vertex(desc, r)?;
     let eps = log_uniform(r, -15.0, -3.0) * size;
     // In the polygon's plane half of the time (the polygon stays planar).
     let n = newell(&desc.polygons[p].vertices).normalize_or_zero();
@@ -407,9 +403,7 @@ fn delete_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -> O
 
 /// `delete-vertex`: A vertex deleted.
 fn delete_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> {
-    let Some((p, v)) = pick_vertex(desc, r) else {
-        return None;
-    };
+    let (p, v) = pick_vertex(desc, r)?;
     desc.polygons[p].vertices.remove(v);
     Some(format!("polygon {p} vertex {v} deleted"))
 }

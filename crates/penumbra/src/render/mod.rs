@@ -135,15 +135,17 @@ pub fn render(
         width: w,
         height: h,
         radiance,
-        auto_exposure: auto_exposure(unshadowed, scene.light().radiance),
+        auto_exposure: auto_exposure(unshadowed, 0.85 / scene.light().radiance),
     }
 }
 
-/// Exposure mapping the 98th percentile of unshadowed radiance to 0.85.
-fn auto_exposure(mut values: Vec<f64>, light_radiance: f64) -> f64 {
+/// Exposure mapping the 98th percentile of the positive radiances `values`
+/// to 0.85 (`fallback` if there are none): the automatic exposure of renders
+/// (of unshadowed radiance) and of exported meshes.
+pub(crate) fn auto_exposure(mut values: Vec<f64>, fallback: f64) -> f64 {
     values.retain(|v| *v > 0.0 && v.is_finite());
     if values.is_empty() {
-        return 0.85 / light_radiance;
+        return fallback;
     }
     values.sort_by(|a, b| a.total_cmp(b));
     let p = values[((values.len() - 1) as f64 * 0.98) as usize];
