@@ -216,66 +216,79 @@ where
         .map(|s| s.s)
         .fold(0.0, f64::max)
         .max(TINY);
-    for (panel, (name, get)) in panels.iter().zip(quantities) {
-        let values: Vec<f64> = profiles
-            .iter()
-            .flat_map(|p| p.samples.iter().map(get))
-            .filter(|v| v.is_finite())
-            .collect();
-        let (mut lo, mut hi) = values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-        if !(hi > lo) {
-            (lo, hi) = (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
-        }
-        let pad = 0.05 * (hi - lo);
-        let mut chart = ChartBuilder::on(panel)
-            .caption(name, ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(28)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..s_max, (lo - pad)..(hi + pad))
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("distance along the segment")
-            .y_desc(name.split(' ').next().unwrap_or(name))
-            .label_style(("sans-serif", 11))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (k, p) in profiles.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
-            for &c in &p.crossings {
-                chart
-                    .draw_series(LineSeries::new(
-                        [(c, lo - pad), (c, hi + pad)],
-                        colour.mix(0.25),
-                    ))
-                    .map_err(|e| e.to_string())?;
-            }
-            let series = chart
-                .draw_series(LineSeries::new(
-                    p.samples.iter().map(|s| (s.s, get(s))),
-                    colour.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?;
-            series
-                .label(format!("segment {} (receiver {})", k + 1, p.receiver))
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 11))
-            .draw()
-            .map_err(|e| e.to_string())?;
+    for (panel, quantity) in panels.iter().zip(quantities) {
+        draw_panel(panel, profiles, quantity, s_max)?;
     }
     area.present().map_err(|e| e.to_string())
+}
+
+/// One panel: quantity `get` of every profile against the distance along
+/// its segment, with the profile's mesh crossings as faint vertical lines.
+fn draw_panel<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, plotters::coord::Shift>,
+    profiles: &[LineProfile],
+    (name, get): Quantity,
+    s_max: f64,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let values: Vec<f64> = profiles
+        .iter()
+        .flat_map(|p| p.samples.iter().map(get))
+        .filter(|v| v.is_finite())
+        .collect();
+    let (mut lo, mut hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if !(hi > lo) {
+        (lo, hi) = (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
+    }
+    let pad = 0.05 * (hi - lo);
+    let mut chart = ChartBuilder::on(panel)
+        .caption(name, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(28)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..s_max, (lo - pad)..(hi + pad))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("distance along the segment")
+        .y_desc(name.split(' ').next().unwrap_or(name))
+        .label_style(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (k, p) in profiles.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        for &c in &p.crossings {
+            chart
+                .draw_series(LineSeries::new(
+                    [(c, lo - pad), (c, hi + pad)],
+                    colour.mix(0.25),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
+        let series = chart
+            .draw_series(LineSeries::new(
+                p.samples.iter().map(|s| (s.s, get(s))),
+                colour.stroke_width(2),
+            ))
+            .map_err(|e| e.to_string())?;
+        series
+            .label(format!("segment {} (receiver {})", k + 1, p.receiver))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], colour.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 /// The plot as SVG text.
