@@ -178,6 +178,7 @@ fn face_instance(scene: &Scene, rm: &ReceiverMesh, f: usize, q: &Query) -> Insta
         class: face.class,
         degenerate: false,
         carriers: Vec::new(),
+        overlap: Vec::new(),
     }
 }
 

@@ -104,9 +104,17 @@ fn scene_carriers(topo: &Topology, l: Label, out: &mut Vec<u32>) {
 }
 
 /// Every event that vertices of the structure's loops can meet in: with the
-/// next vertex of their loop (see the module documentation), and with any
-/// boundary edge of any loop, which splits or joins loops.
-pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Event>) {
+/// next vertex of their loop (see the module documentation), with any
+/// boundary edge of any loop, which splits or joins loops, and, for a
+/// crossing of two edges' projections, with every edge of the effective
+/// source (`source_edges` of them: the crossing leaves the source there,
+/// across an edge whose vertices are hidden and so not in the structure).
+pub fn candidate_events(
+    topo: &Topology,
+    structure: &Structure,
+    source_edges: u32,
+    out: &mut Vec<Event>,
+) {
     let mut carriers = Vec::new();
     for lp in structure {
         let n = lp.len();
@@ -126,6 +134,12 @@ pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Ev
                 scene_carriers(topo, l, &mut v);
                 v
             };
+            if let Label::EE(a, b) = l {
+                out.extend((0..source_edges).map(|j| Event::SourceEdgeEdgeEdge {
+                    source_edge: j,
+                    edges: [a, b],
+                }));
+            }
             for &c in carriers.iter().filter(|c| !own.contains(c)) {
                 match l {
                     Label::V(v) => out.push(Event::VertexEdge { vertex: v, edge: c }),
