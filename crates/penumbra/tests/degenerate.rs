@@ -879,7 +879,6 @@ fn kinds_of(l: &penumbra::backprojection::Loop) -> BTreeSet<&'static str> {
         class: FaceClass::Penumbra,
         degenerate: false,
         carriers: Vec::new(),
-        overlap: Vec::new(),
     })
 }
 

@@ -178,7 +178,6 @@ fn face_instance(scene: &Scene, rm: &ReceiverMesh, f: usize, q: &Query) -> Insta
         class: face.class,
         degenerate: false,
         carriers: Vec::new(),
-        overlap: Vec::new(),
     }
 }
 

@@ -24,8 +24,6 @@ pub(super) struct Extracted {
     pub degenerate: bool,
     /// Scene edges whose projections reach the source (visible or not).
     pub carriers: Vec<crate::topology::EdgeId>,
-    /// Loops bounding the part of the source covered by at most one object.
-    pub overlap: Vec<Vec<Label>>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -156,34 +154,17 @@ pub(super) fn visible_loops(
     carriers.sort_unstable();
     carriers.dedup();
 
-    // How many objects cover a point, up to two (outside the source: two).
-    // The visible part is where none does; where at most one does is the
-    // region whose boundary (the *overlap*) names the events at which light
-    // appears between two objects' shadows inside an umbra or across a
-    // penumbra (two projections swapping sides), which no visible vertex names.
-    let coverage = |x: DVec2| -> u8 {
-        if !edges.inside(x) {
-            return 2;
-        }
-        let mut first: Option<u32> = None;
-        for o in occluders {
-            if x.x >= o.lo.x
-                && x.x <= o.hi.x
-                && x.y >= o.lo.y
-                && x.y <= o.hi.y
-                && first != Some(o.object)
-                && winding_number(&o.points, x) != 0
-            {
-                if first.is_some() {
-                    return 2;
-                }
-                first = Some(o.object);
-            }
-        }
-        u8::from(first.is_some())
+    let covered = |x: DVec2| {
+        !edges.inside(x)
+            || occluders.iter().any(|o| {
+                x.x >= o.lo.x
+                    && x.x <= o.hi.x
+                    && x.y >= o.lo.y
+                    && x.y <= o.hi.y
+                    && winding_number(&o.points, x) != 0
+            })
     };
     let mut pieces = Vec::new();
-    let mut overlap = Vec::new();
     for seg in &mut segments {
         seg.splits.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut chain = Vec::with_capacity(seg.splits.len() + 2);
@@ -205,23 +186,19 @@ pub(super) fn visible_loops(
                 continue;
             }
             let mid = seg.a + dir * (0.5 * (t0 + t1));
-            let (cl, cr) = (coverage(mid + left), coverage(mid - left));
-            for (level, out) in [(0, &mut pieces), (1, &mut overlap)] {
-                if (cl <= level) != (cr <= level) {
-                    let (from, to) = if cr > level { (n0, n1) } else { (n1, n0) };
-                    out.push(Piece {
-                        from,
-                        to,
-                        carrier: seg.carrier,
-                    });
-                }
+            let (cl, cr) = (covered(mid + left), covered(mid - left));
+            if cl != cr {
+                let (from, to) = if cr { (n0, n1) } else { (n1, n0) };
+                pieces.push(Piece {
+                    from,
+                    to,
+                    carrier: seg.carrier,
+                });
             }
         }
     }
-    let overlap = chain_loops(scene, source, overlap, &mut nodes).loops;
     let mut extracted = chain_loops(scene, source, pieces, &mut nodes);
     extracted.carriers = carriers;
-    extracted.overlap = overlap;
     extracted
 }
 
@@ -413,7 +390,6 @@ fn chain_loops(
         loops,
         degenerate,
         carriers: Vec::new(),
-        overlap: Vec::new(),
     }
 }
 

@@ -43,8 +43,6 @@ pub(super) struct ProjectedOccluder {
     pub carriers: Vec<Carrier>,
     /// Identity of vertex `k`.
     pub keys: Vec<EndKey>,
-    /// The object (`crate::topology::Topology::object`) of the polygon.
-    pub object: u32,
     /// Bounding box (min, max).
     pub lo: DVec2,
     /// Bounding box max.
@@ -229,7 +227,6 @@ fn clip_and_project(
         points,
         carriers,
         keys,
-        object: topo.object(id),
         lo,
         hi,
     })

@@ -92,11 +92,6 @@ pub struct Instance {
     /// or hidden: the features a nearby change of structure can involve.
     #[serde(skip)]
     pub carriers: Vec<crate::topology::EdgeId>,
-    /// Loops bounding the part of the source that at most one object covers
-    /// (the visible part among it): where two objects' shadows overlap, the
-    /// events that open light between them (discovery only).
-    #[serde(skip)]
-    pub overlap: Structure,
 }
 
 impl Instance {
@@ -152,7 +147,6 @@ pub fn from_point(scene: &Scene, query: &Query) -> Instance {
             class: FaceClass::Umbra,
             degenerate: false,
             carriers: Vec::new(),
-            overlap: Vec::new(),
         };
     };
     let occluders = clip::occluders_in_pyramid(scene, query, &source);
@@ -183,6 +177,5 @@ pub fn from_point(scene: &Scene, query: &Query) -> Instance {
         class,
         degenerate: extracted.degenerate,
         carriers: extracted.carriers,
-        overlap: extracted.overlap,
     }
 }

@@ -382,7 +382,6 @@ fn proposed_events(
             let st = inst.structure();
             let mut out = Vec::new();
             events::candidate_events(scene.topology(), &st, source_edges, &mut out);
-            events::candidate_events(scene.topology(), &inst.overlap, source_edges, &mut out);
             events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
             acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
             acc
