@@ -78,6 +78,7 @@ pub mod events;
 pub mod export;
 pub mod fuzz;
 pub mod geometry;
+pub mod interpolation;
 pub mod irradiance;
 pub mod mesh;
 pub mod montecarlo;
