@@ -117,8 +117,9 @@ pub(super) fn occluders_in_pyramid(
 ) -> Vec<ProjectedOccluder> {
     let planes = pyramid(scene, q, source);
     let slack = scene.tolerance().weld;
-    // Only polygons lying in these planes (to the welding tolerance) are
-    // skipped: one a hair in front of the light or above the receiver still hides.
+    // Only polygons lying in these planes (to the welding tolerance), or on
+    // their far sides, are skipped: one a hair in front of the light or above
+    // the receiver still hides.
     let in_receiver_plane = scene.tolerance().weld;
     let light_plane = scene.light().plane;
     let mut out = Vec::new();
@@ -142,9 +143,15 @@ pub(super) fn occluders_in_pyramid(
             let verts = &scene.polygons()[id as usize].vertices;
             if verts
                 .iter()
-                .all(|&v| (v - q.point).dot(q.normal).abs() <= in_receiver_plane)
+                .all(|&v| (v - q.point).dot(q.normal) <= in_receiver_plane)
             {
-                return; // lies in the receiver's plane: only touches the horizon
+                // Lies in the receiver's plane or below it: it only touches
+                // the horizon. (A polygon below the plane but for a vertex or
+                // edge within the weld distance above it, such as a box face
+                // next to the receiver with a welded corner, would otherwise
+                // hide exactly a sliver at the horizon that the events, for
+                // which those heights are in the plane, do not bound.)
+                return;
             }
             if verts
                 .iter()
