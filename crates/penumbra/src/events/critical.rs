@@ -112,6 +112,80 @@ impl Critical<'_> {
         (winding_number(&self.source_local, light.frame.to_local(w)) != 0).then_some(w)
     }
 
+    /// Generator parameters where the event's critical line passes through
+    /// an end of another generator or leaves the source: the valid runs of
+    /// [`Critical::point`] start and end at such parameters. A run can be
+    /// far shorter than the uniform sampling step (a vertex next to the edge
+    /// it sees, an edge ending next to another), so the sweep samples around
+    /// these too.
+    fn critical_params(&self, event: &Event) -> Vec<f64> {
+        // Where the segment `x0 x1` meets the plane of the point `y` and the line `l`.
+        let through = |x0: DVec3, x1: DVec3, y: DVec3, l: [DVec3; 2], out: &mut Vec<f64>| {
+            let n = (l[0] - y).cross(l[1] - y);
+            let (d0, d1) = (n.dot(x0 - y), n.dot(x1 - y));
+            if d0 != d1 {
+                let t = d0 / (d0 - d1);
+                if (0.0..=1.0).contains(&t) {
+                    out.push(t);
+                }
+            }
+        };
+        let mut out = Vec::new();
+        match *event {
+            Event::SourceEdgeEdgeEdge {
+                edges: [e1, e2], ..
+            }
+            | Event::TraceEdgeEdge {
+                edges: [e1, e2], ..
+            } => {
+                let Some((w0, w1)) = self.segment else {
+                    return out;
+                };
+                let (l1, l2) = (self.edge(e1), self.edge(e2));
+                for (l, other) in [(l1, l2), (l2, l1)] {
+                    for y in l {
+                        through(w0, w1, y, other, &mut out);
+                    }
+                }
+            }
+            Event::EdgeEdgeEdge {
+                edges: [e1, e2, e3],
+            } => {
+                let (l1, l2, l3) = (self.edge(e1), self.edge(e2), self.edge(e3));
+                for (l, other) in [(l2, l3), (l3, l2)] {
+                    for y in l {
+                        through(l1[0], l1[1], y, other, &mut out);
+                    }
+                }
+            }
+            Event::VertexEdge { vertex, edge } => {
+                // The chord of the event's plane across the source: the
+                // critical lines through its ends bound the valid run.
+                let v = self.scene.topology().vertex(vertex);
+                let l = self.edge(edge);
+                let n = (l[0] - v).cross(l[1] - v);
+                let Some(source) = &self.r.source else {
+                    return out;
+                };
+                let src = &source.vertices;
+                for k in 0..src.len() {
+                    let (a, b) = (src[k], src[(k + 1) % src.len()]);
+                    let (da, db) = (n.dot(a - v), n.dot(b - v));
+                    if (da <= 0.0) != (db <= 0.0) {
+                        let w = a + (b - a) * (da / (da - db));
+                        if let Some((t, _)) = meet(w, v - w, l[0], l[1]) {
+                            if (0.0..=1.0).contains(&t) {
+                                out.push(t);
+                            }
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+        out
+    }
+
     /// The trace point for parameter `t` of the event's first generator.
     fn point(&self, event: &Event, t: f64) -> Option<DVec2> {
         match *event {
@@ -275,16 +349,36 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event, coarsening: f64) 
 fn sweep(c: &Critical, event: &Event, tol: f64) -> Vec<Trace> {
     let straight = matches!(event, Event::VertexEdge { .. });
     let mut out = Vec::new();
-    let ts: Vec<f64> = (0..=SAMPLES).map(|k| k as f64 / SAMPLES as f64).collect();
+    let mut ts: Vec<f64> = (0..=SAMPLES).map(|k| k as f64 / SAMPLES as f64).collect();
+    let critical = c.critical_params(event);
+    if !critical.is_empty() {
+        // The critical parameters and the midpoints of the gaps next to
+        // them, so that a valid run between two of them is sampled.
+        ts.extend_from_slice(&critical);
+        ts.sort_unstable_by(f64::total_cmp);
+        ts.dedup();
+        let mut with_mid = Vec::with_capacity(ts.len() + 2 * critical.len());
+        for (i, &t) in ts.iter().enumerate() {
+            with_mid.push(t);
+            if let Some(&u) = ts.get(i + 1) {
+                let m = 0.5 * (t + u);
+                if (critical.contains(&t) || critical.contains(&u)) && m > t && m < u {
+                    with_mid.push(m);
+                }
+            }
+        }
+        ts = with_mid;
+    }
+    let last = ts.len() - 1;
     let valid: Vec<bool> = ts.iter().map(|&t| c.point(event, t).is_some()).collect();
     let mut k = 0;
-    while k <= SAMPLES {
+    while k <= last {
         if !valid[k] {
             k += 1;
             continue;
         }
         let start = k;
-        while k < SAMPLES && valid[k + 1] {
+        while k < last && valid[k + 1] {
             k += 1;
         }
         // Refine the ends of the valid run by bisection against invalid neighbours.
@@ -305,7 +399,7 @@ fn sweep(c: &Critical, event: &Event, tol: f64) -> Vec<Trace> {
         } else {
             0.0
         };
-        let t1 = if k < SAMPLES {
+        let t1 = if k < last {
             refine(ts[k], ts[k + 1])
         } else {
             1.0
