@@ -120,7 +120,6 @@ pub(super) fn occluders_in_pyramid(
     // Only polygons lying in these planes (to the welding tolerance) are
     // skipped: one a hair in front of the light or above the receiver still hides.
     let in_receiver_plane = scene.tolerance().weld;
-    let light_plane = scene.light().plane;
     let mut out = Vec::new();
     scene.bvh().for_each_candidate(
         |b| {
@@ -146,10 +145,7 @@ pub(super) fn occluders_in_pyramid(
             {
                 return; // lies in the receiver's plane: only touches the horizon
             }
-            if verts
-                .iter()
-                .all(|&v| light_plane.signed_distance(v).abs() <= in_receiver_plane)
-            {
+            if verts.iter().all(|&v| scene.light_height(v) == 0.0) {
                 return; // lies in the light's plane (a ceiling around the light): touches it from the side
             }
             if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
@@ -180,12 +176,11 @@ fn clip_and_project(
         })
         .collect();
     let last = planes.len() - 1;
-    // Scene points within the weld distance of the light's plane lie in it: a
-    // polygon touching the light from the front (a vertex a rounding error
-    // behind its plane) keeps those vertices, and pierces it only with
-    // vertices beyond that behind it. (The planarity tolerance, used for
-    // events, is too coarse here: an occluder a few of them from the light
-    // would hide, exactly, slivers that no traced event bounds.)
+    // Scene points within the weld distance of the light's plane lie in it
+    // (`Scene::light_height`, the rule event tracing uses too): a polygon
+    // touching the light from the front (a vertex a rounding error behind its
+    // plane) keeps those vertices, and pierces it only with vertices beyond
+    // that behind it.
     let in_light_plane = scene.tolerance().weld;
     for (k, plane) in planes.iter().enumerate() {
         let mut plane = *plane;

@@ -32,8 +32,8 @@ pub struct EffectiveSource {
 
 impl EffectiveSource {
     /// The effective source for a query point, or `None` when no light reaches
-    /// it: the point is not strictly on the lit side of the light, or the light
-    /// lies entirely below the receiver's horizon.
+    /// it: the point is not on the lit side of the light beyond the weld
+    /// distance, or the light lies entirely below the receiver's horizon.
     ///
     /// A light vertex within `tol.horizon` of the receiver's plane counts as
     /// lying *in* it (the horizon passes through it). Without this, rounding
@@ -43,6 +43,11 @@ impl EffectiveSource {
     /// receiver whose plane holds the whole light within the tolerance gets no
     /// light anywhere (the light grazes it).
     pub fn new(light: &LightGeometry, q: &Query, tol: &Tolerance) -> Option<EffectiveSource> {
+        // A point within the weld distance of the light's plane lies in it
+        // (the light-plane rule of `Tolerance`) and sees the light edge-on.
+        if !(light.height(q.point, tol) > 0.0) {
+            return None;
+        }
         let height = light.plane.signed_distance(q.point);
         if !(height > 0.0) {
             return None;

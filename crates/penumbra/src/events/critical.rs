@@ -71,7 +71,6 @@ impl Critical<'_> {
     /// its bounding box, with every `between` point strictly between.
     fn land(&self, from: DVec3, d: DVec3, source_side: DVec3, between: &[DVec3]) -> Option<DVec2> {
         let plane = &self.r.plane;
-        let light = &self.scene.light().plane;
         let denom = plane.normal.dot(d);
         if denom == 0.0 {
             return None;
@@ -86,7 +85,7 @@ impl Critical<'_> {
             let ordered = if self.on_light(y) {
                 h > 0.0
             } else {
-                h > 0.0 && h < top && light.signed_distance(y) >= 0.0
+                h > 0.0 && h < top && self.scene.light_height(y) >= 0.0
             };
             if !ordered {
                 return None;
@@ -96,9 +95,10 @@ impl Critical<'_> {
         (q.cmpge(self.lo).all() && q.cmple(self.hi).all()).then_some(q)
     }
 
-    /// Whether scene point `y` lies in the light's plane (within the planarity tolerance).
+    /// Whether scene point `y` lies in the light's plane (within the weld
+    /// distance: `Scene::light_height`, as in the from-point clipping).
     fn on_light(&self, y: DVec3) -> bool {
-        self.scene.light().plane.signed_distance(y).abs() <= self.scene.tolerance().planarity
+        self.scene.light_height(y) == 0.0
     }
 
     /// Where the line through `x` along `d` meets the light's plane, if inside the effective source.

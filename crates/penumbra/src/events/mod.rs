@@ -246,7 +246,7 @@ impl Receiver {
         // tolerance, and a light within that of the plane would have another
         // horizon seen from there.
         let light = scene.light();
-        let probe = if light.plane.signed_distance(q.point) > 0.0 {
+        let probe = if scene.light_height(q.point) > 0.0 {
             q.point
         } else {
             local
@@ -573,8 +573,8 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
             continue;
         }
         // The part of the edge above the receiver and in front of the light.
-        let Some((a, b)) = clip_segment(a, b, h)
-            .and_then(|(a, b)| clip_segment(a, b, |x| light_plane.signed_distance(x)))
+        let Some((a, b)) =
+            clip_segment(a, b, h).and_then(|(a, b)| clip_segment(a, b, |x| scene.light_height(x)))
         else {
             counts.of("EV(source vertex, edge)").enumerated += src.len();
             counts.of("EV(source vertex, edge)").culled += src.len();
@@ -639,7 +639,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
         let x = topo.vertex(v);
         let dx = h(x);
         let relevant = dx >= -tol.weld
-            && light_plane.signed_distance(x) >= 0.0
+            && scene.light_height(x) >= 0.0
             && topo
                 .vertex_edges(v)
                 .iter()
@@ -689,7 +689,7 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
                 })
                 .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
                 let Some((w0, w1)) =
-                    piece.filter(|_| dx >= -tol.weld && light_plane.signed_distance(x) >= 0.0)
+                    piece.filter(|_| dx >= -tol.weld && scene.light_height(x) >= 0.0)
                 else {
                     c.culled += 1;
                     continue;
@@ -743,8 +743,15 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     // Cut in the receiver's plane, where its queries are: its polygon's own
     // vertices lie off it by up to the planarity tolerance, which moves the
     // line far where the light's plane is nearly parallel to the receiver's.
+    // Receiver points within the weld distance of the light's plane lie in
+    // it and get no light (`Scene::light_height`): the cut is the weld
+    // distance in front of it.
     let corners: Vec<DVec3> = r.local.iter().map(|&p| r.frame.to_world(p)).collect();
-    for (a, b) in polygon_plane_section(&corners, &light_plane, 0.0) {
+    let lit_side = Plane {
+        normal: light_plane.normal,
+        offset: light_plane.offset + tol.weld,
+    };
+    for (a, b) in polygon_plane_section(&corners, &lit_side, 0.0) {
         traces.push(Trace {
             event: Event::SourcePlane,
             a: local(a),
@@ -785,11 +792,22 @@ pub(crate) fn receiver_plane_point(scene: &Scene, r: &Receiver, e: EdgeId) -> Op
 }
 
 /// The pieces, inside the effective source, of the trace of polygon `f` on
-/// the light's plane (empty unless `f` pierces the light).
+/// the light's plane (empty unless `f` pierces the light: vertices beyond the
+/// weld distance on both sides of it).
+///
+/// Heights are those of `Scene::light_height`, as in the from-point
+/// clipping: a vertex within the weld distance lies in the light's plane, on
+/// its lit side, so that the trace ends there and an edge lying in the plane
+/// is not part of it (it is an edge fixed on the light).
 pub fn trace_pieces(scene: &Scene, source: &EffectiveSource, f: PolygonId) -> Vec<(DVec3, DVec3)> {
     let light = scene.light();
-    let tol = scene.tolerance().planarity;
-    let sections = plane_section(scene, f, &light.plane, tol);
+    let vs = &scene.polygons()[f as usize].vertices;
+    let ds: Vec<f64> = vs.iter().map(|&v| scene.light_height(v)).collect();
+    let sections = if ds.iter().any(|&x| x > 0.0) && ds.iter().any(|&x| x < 0.0) {
+        section_by_heights(vs, &ds, light.plane.normal)
+    } else {
+        Vec::new()
+    };
     let n = source.local.len();
     let mut out = Vec::new();
     for (a, b) in sections {
@@ -920,11 +938,34 @@ fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, D
             pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
         }
     }
+    pair_crossings(pts, vs, plane.normal)
+}
+
+/// The segments of the plane with normal `normal` inside the polygon `vs`,
+/// given its vertices' (snapped) heights `ds` above the plane: a height of
+/// zero lies in the plane, on its positive side (as a vertex kept by the
+/// from-point clipping), so that a crossing at such a vertex is the vertex
+/// itself.
+fn section_by_heights(vs: &[DVec3], ds: &[f64], normal: DVec3) -> Vec<(DVec3, DVec3)> {
+    let n = vs.len();
+    let mut pts = Vec::new();
+    for i in 0..n {
+        let (da, db) = (ds[i], ds[(i + 1) % n]);
+        if (da >= 0.0) != (db >= 0.0) {
+            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
+        }
+    }
+    pair_crossings(pts, vs, normal)
+}
+
+/// Crossings of polygon `vs` with a plane of normal `normal`, paired into
+/// segments along their line.
+fn pair_crossings(mut pts: Vec<DVec3>, vs: &[DVec3], normal: DVec3) -> Vec<(DVec3, DVec3)> {
     if pts.len() < 2 {
         return Vec::new();
     }
     // Order the crossings along the line where the polygon's plane meets `plane`.
-    let dir = plane.normal.cross(crate::geometry::newell_normal(vs));
+    let dir = normal.cross(crate::geometry::newell_normal(vs));
     pts.sort_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)));
     pts.chunks_exact(2).map(|c| (c[0], c[1])).collect()
 }

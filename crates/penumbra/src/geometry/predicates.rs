@@ -27,8 +27,8 @@ pub fn parallel(u: DVec3, v: DVec3) -> bool {
 }
 
 /// A signed distance from a plane, zero when within `tolerance`: the point
-/// lies in the plane (scene points within the planarity tolerance of the
-/// light's plane lie in it).
+/// lies in the plane (scene points within the weld distance of the light's
+/// plane lie in it: `crate::scene::Scene::light_height`).
 ///
 /// ```
 /// use penumbra::geometry::predicates::snap_to_plane;

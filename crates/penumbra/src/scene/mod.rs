@@ -230,6 +230,14 @@ pub struct LightGeometry {
     pub centroid: DVec3,
 }
 
+impl LightGeometry {
+    /// Signed height of scene point `x` in front of the light's plane, zero
+    /// within `tol.weld` (the light-plane rule of [`Tolerance`]).
+    pub fn height(&self, x: DVec3, tol: &Tolerance) -> f64 {
+        crate::geometry::predicates::snap_to_plane(self.plane.signed_distance(x), tol.weld)
+    }
+}
+
 /// A validated scene, ready for visibility and irradiance queries.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -338,6 +346,13 @@ impl Scene {
     /// The light, in local coordinates.
     pub fn light(&self) -> &LightGeometry {
         &self.light
+    }
+    /// Signed height of scene point `x` in front of the light's plane, zero
+    /// within the weld distance: such a point lies *in* the light's plane
+    /// (the light-plane rule of [`Tolerance`]). Event tracing and the
+    /// from-point backprojection both decide with it.
+    pub fn light_height(&self, x: DVec3) -> f64 {
+        self.light.height(x, &self.tolerance)
     }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
