@@ -143,6 +143,28 @@ pub fn candidate_events(topo: &Topology, structure: &Structure, out: &mut Vec<Ev
     }
 }
 
+/// Events where a crossing `EE(a, b)` of two projected edges leaves the
+/// source through one of its `source_len` edges (EEE with that source edge),
+/// hidden ones included: a source edge wholly hidden is on no loop, and the
+/// region beyond the event, where it is, may be one no face's sample point
+/// has seen yet (an island inside a face).
+pub fn candidate_events_with_source(
+    structure: &Structure,
+    source_len: usize,
+    out: &mut Vec<Event>,
+) {
+    for l in structure.iter().flatten() {
+        if let Label::EE(a, b) = *l {
+            for j in 0..source_len as u32 {
+                out.push(Event::SourceEdgeEdgeEdge {
+                    source_edge: j,
+                    edges: sorted2(a, b),
+                });
+            }
+        }
+    }
+}
+
 /// Events between the boundary of a structure and every edge whose projection
 /// reaches the source (`carriers`, hidden ones included): a hidden edge
 /// appears on the boundary by sweeping over one of its vertices (EV or EEE

@@ -15,7 +15,9 @@ mod critical;
 mod discover;
 
 pub use critical::{trace, TraceError, CURVE_TOLERANCE};
-pub use discover::{candidate_events, candidate_events_with_carriers};
+pub use discover::{
+    candidate_events, candidate_events_with_carriers, candidate_events_with_source,
+};
 
 use glam::{DVec2, DVec3};
 use serde::Serialize;

@@ -262,7 +262,7 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
                 failures,
             );
         }
-        let mut candidates = proposed_events(scene, &instances, &dirty, &traced);
+        let mut candidates = proposed_events(scene, &instances, &dirty, &traced, source_len);
         candidates.retain(|e| traced.insert(*e));
         if candidates.is_empty() {
             break (arr, instances);
@@ -369,6 +369,7 @@ fn proposed_events(
     instances: &[Option<Instance>],
     dirty: &[bool],
     traced: &HashSet<Event>,
+    source_len: usize,
 ) -> Vec<Event> {
     // Neighbouring faces propose mostly the same events: each thread drops
     // the ones traced already and its own repeats as it goes, so that the
@@ -381,6 +382,7 @@ fn proposed_events(
             let st = inst.structure();
             let mut out = Vec::new();
             events::candidate_events(scene.topology(), &st, &mut out);
+            events::candidate_events_with_source(&st, source_len, &mut out);
             events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
             acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
             acc
