@@ -145,7 +145,7 @@ pub(super) fn occluders_in_pyramid(
             {
                 return; // lies in the receiver's plane: only touches the horizon
             }
-            if verts.iter().all(|&v| scene.light_height(v) == 0.0) {
+            if scene.lies_in_light_plane(id) {
                 return; // lies in the light's plane (a ceiling around the light): touches it from the side
             }
             if let Some(p) = clip_and_project(scene, q, source, id, &planes) {

@@ -2,7 +2,7 @@ use glam::{DVec2, DVec3};
 
 use super::Query;
 use crate::geometry::{polygon2d, Tolerance};
-use crate::scene::LightGeometry;
+use crate::scene::{LightGeometry, Scene};
 
 /// Where a vertex of the effective source comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -32,8 +32,8 @@ pub struct EffectiveSource {
 
 impl EffectiveSource {
     /// The effective source for a query point, or `None` when no light reaches
-    /// it: the point is not on the lit side of the light beyond the weld
-    /// distance, or the light lies entirely below the receiver's horizon.
+    /// it: the point is not strictly on the lit side of the light, or the light
+    /// lies entirely below the receiver's horizon.
     ///
     /// A light vertex within `tol.horizon` of the receiver's plane counts as
     /// lying *in* it (the horizon passes through it). Without this, rounding
@@ -43,11 +43,6 @@ impl EffectiveSource {
     /// receiver whose plane holds the whole light within the tolerance gets no
     /// light anywhere (the light grazes it).
     pub fn new(light: &LightGeometry, q: &Query, tol: &Tolerance) -> Option<EffectiveSource> {
-        // A point within the weld distance of the light's plane lies in it
-        // (the light-plane rule of `Tolerance`) and sees the light edge-on.
-        if !(light.height(q.point, tol) > 0.0) {
-            return None;
-        }
         let height = light.plane.signed_distance(q.point);
         if !(height > 0.0) {
             return None;
@@ -104,6 +99,18 @@ impl EffectiveSource {
             area,
             height,
         })
+    }
+
+    /// The effective source for a query point of a scene: as [`Self::new`],
+    /// but `None` on a receiver polygon lying in the light's plane (every
+    /// vertex within the weld distance of it: `Scene::lies_in_light_plane`),
+    /// which sees the light edge-on, as it hides nothing as an occluder.
+    /// Event tracing and the from-point path both take the source from here.
+    pub fn for_query(scene: &Scene, q: &Query) -> Option<EffectiveSource> {
+        if q.receiver.is_some_and(|id| scene.lies_in_light_plane(id)) {
+            return None;
+        }
+        Self::new(scene.light(), q, scene.tolerance())
     }
 
     /// Whether the whole light is above the receiver's horizon.

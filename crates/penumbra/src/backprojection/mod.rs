@@ -141,7 +141,7 @@ impl Instance {
 /// the point and the effective source; polygons lying in the receiver's plane
 /// are skipped (they cannot hide anything above it).
 pub fn from_point(scene: &Scene, query: &Query) -> Instance {
-    let Some(source) = EffectiveSource::new(scene.light(), query, scene.tolerance()) else {
+    let Some(source) = EffectiveSource::for_query(scene, query) else {
         return Instance {
             loops: Vec::new(),
             class: FaceClass::Umbra,

@@ -248,7 +248,7 @@ impl Receiver {
         // tolerance, and a light within that of the plane would have another
         // horizon seen from there.
         let light = scene.light();
-        let probe = if scene.light_height(q.point) > 0.0 {
+        let probe = if light.plane.signed_distance(q.point) > 0.0 {
             q.point
         } else {
             local
@@ -262,7 +262,7 @@ impl Receiver {
                 })
                 .unwrap_or(q.point)
         };
-        let source = EffectiveSource::new(light, &Query { point: probe, ..q }, scene.tolerance());
+        let source = EffectiveSource::for_query(scene, &Query { point: probe, ..q });
         Receiver {
             polygon: id,
             plane,
@@ -745,15 +745,8 @@ pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
     // Cut in the receiver's plane, where its queries are: its polygon's own
     // vertices lie off it by up to the planarity tolerance, which moves the
     // line far where the light's plane is nearly parallel to the receiver's.
-    // Receiver points within the weld distance of the light's plane lie in
-    // it and get no light (`Scene::light_height`): the cut is the weld
-    // distance in front of it.
     let corners: Vec<DVec3> = r.local.iter().map(|&p| r.frame.to_world(p)).collect();
-    let lit_side = Plane {
-        normal: light_plane.normal,
-        offset: light_plane.offset + tol.weld,
-    };
-    for (a, b) in polygon_plane_section(&corners, &lit_side, 0.0) {
+    for (a, b) in polygon_plane_section(&corners, &light_plane, 0.0) {
         traces.push(Trace {
             event: Event::SourcePlane,
             a: local(a),

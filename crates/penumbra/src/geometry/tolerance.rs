@@ -137,16 +137,18 @@ pub const TINY: f64 = 1e-300;
 /// | `ray_epsilon` | `1e-9 D` | shadow and camera rays ignore hits closer than this |
 /// | `horizon` | `1e-12 D` | a light vertex this close to a receiver's plane lies in it |
 ///
-/// **Scene points near the light's plane.** A scene point (a polygon vertex, a
-/// point of an edge, a receiver point) whose distance from the light's plane
-/// is at most `weld` lies *in* it (`Scene::light_height` is zero there), as
-/// one within `weld` of a receiver's plane lies in that. Event tracing and
-/// the from-point backprojection decide with this one rule, so that they
-/// agree: a polygon all of whose vertices lie in the light's plane touches
-/// the light from the side and hides nothing; a vertex in it is fixed on the
-/// light, like a light vertex; a polygon pierces the light only with
-/// vertices beyond `weld` on both sides; and a receiver point in it gets no
-/// light (it sees the light edge-on).
+/// **Scene points near the light's plane.** A polygon vertex (or a point of
+/// an edge) whose distance from the light's plane is at most `weld` lies
+/// *in* it (`Scene::light_height` is zero there), as one within `weld` of a
+/// receiver's plane lies in that. Event tracing and the from-point
+/// backprojection decide with this one rule, so that they agree: a polygon
+/// all of whose vertices lie in the light's plane (`Scene::lies_in_light_plane`)
+/// touches the light from the side, hides nothing, and as a receiver gets no
+/// light (it sees the light edge-on); a vertex in the plane is fixed on the
+/// light, like a light vertex; a polygon pierces the light only with vertices
+/// beyond `weld` on both sides. A query point of any other receiver is lit
+/// when it is strictly in front of the light: just in front, its irradiance
+/// is the limit of the exact one.
 ///
 /// `D` must lie in [`MIN_DIAMETER`, `MAX_DIAMETER`] and every coordinate within
 /// [`MAX_COORDINATE`] (checked by scene validation), so that no tolerance

@@ -112,7 +112,7 @@ pub fn from_structure<T: Real>(
 /// ```
 pub fn at_point(scene: &Scene, q: &Query) -> PointIrradiance {
     let instance = from_point(scene, q);
-    let Some(source) = EffectiveSource::new(scene.light(), q, scene.tolerance()) else {
+    let Some(source) = EffectiveSource::for_query(scene, q) else {
         return PointIrradiance {
             irradiance: 0.0,
             gradient: DVec3::ZERO,
@@ -135,7 +135,7 @@ pub fn at_point(scene: &Scene, q: &Query) -> PointIrradiance {
 
 /// Exact irradiance at a point, without the gradient (the fast path for images).
 pub fn value_at_point(scene: &Scene, q: &Query) -> f64 {
-    let Some(source) = EffectiveSource::new(scene.light(), q, scene.tolerance()) else {
+    let Some(source) = EffectiveSource::for_query(scene, q) else {
         return 0.0;
     };
     let instance = from_point(scene, q);
@@ -151,7 +151,7 @@ pub fn value_at_point(scene: &Scene, q: &Query) -> f64 {
 /// Irradiance at a point if nothing occluded the light (the effective source
 /// only: the part of the light above the receiver's horizon).
 pub fn unoccluded(scene: &Scene, q: &Query) -> f64 {
-    match EffectiveSource::new(scene.light(), q, scene.tolerance()) {
+    match EffectiveSource::for_query(scene, q) {
         Some(source) => {
             lambert_polygon(q.point, q.normal, &source.vertices, scene.light().radiance)
         }

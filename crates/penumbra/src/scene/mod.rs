@@ -354,6 +354,16 @@ impl Scene {
     pub fn light_height(&self, x: DVec3) -> f64 {
         self.light.height(x, &self.tolerance)
     }
+    /// Whether polygon `id` lies in the light's plane: every vertex within
+    /// the weld distance of it ([`Self::light_height`]). Such a polygon
+    /// touches the light from the side: it hides nothing, and as a receiver
+    /// it sees the light edge-on and gets none.
+    pub fn lies_in_light_plane(&self, id: u32) -> bool {
+        self.polygons[id as usize]
+            .vertices
+            .iter()
+            .all(|&v| self.light_height(v) == 0.0)
+    }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
         &self.topology
