@@ -121,7 +121,6 @@ pub(super) fn occluders_in_pyramid(
     // their far sides, are skipped: one a hair in front of the light or above
     // the receiver still hides.
     let in_receiver_plane = scene.tolerance().weld;
-    let light_plane = scene.light().plane;
     let mut out = Vec::new();
     scene.bvh().for_each_candidate(
         |b| {
@@ -153,10 +152,7 @@ pub(super) fn occluders_in_pyramid(
                 // which those heights are in the plane, do not bound.)
                 return;
             }
-            if verts
-                .iter()
-                .all(|&v| light_plane.signed_distance(v).abs() <= in_receiver_plane)
-            {
+            if scene.lies_in_light_plane(id) {
                 return; // lies in the light's plane (a ceiling around the light): touches it from the side
             }
             if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
@@ -187,12 +183,11 @@ fn clip_and_project(
         })
         .collect();
     let last = planes.len() - 1;
-    // Scene points within the weld distance of the light's plane lie in it: a
-    // polygon touching the light from the front (a vertex a rounding error
-    // behind its plane) keeps those vertices, and pierces it only with
-    // vertices beyond that behind it. (The planarity tolerance, used for
-    // events, is too coarse here: an occluder a few of them from the light
-    // would hide, exactly, slivers that no traced event bounds.)
+    // Scene points within the weld distance of the light's plane lie in it
+    // (`Scene::light_height`, the rule event tracing uses too): a polygon
+    // touching the light from the front (a vertex a rounding error behind its
+    // plane) keeps those vertices, and pierces it only with vertices beyond
+    // that behind it.
     let in_light_plane = scene.tolerance().weld;
     for (k, plane) in planes.iter().enumerate() {
         let mut plane = *plane;

@@ -2,7 +2,7 @@ use glam::{DVec2, DVec3};
 
 use super::Query;
 use crate::geometry::{polygon2d, Tolerance};
-use crate::scene::LightGeometry;
+use crate::scene::{LightGeometry, Scene};
 
 /// Where a vertex of the effective source comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,6 +99,18 @@ impl EffectiveSource {
             area,
             height,
         })
+    }
+
+    /// The effective source for a query point of a scene: as [`Self::new`],
+    /// but `None` on a receiver polygon lying in the light's plane (every
+    /// vertex within the weld distance of it: `Scene::lies_in_light_plane`),
+    /// which sees the light edge-on, as it hides nothing as an occluder.
+    /// Event tracing and the from-point path both take the source from here.
+    pub fn for_query(scene: &Scene, q: &Query) -> Option<EffectiveSource> {
+        if q.receiver.is_some_and(|id| scene.lies_in_light_plane(id)) {
+            return None;
+        }
+        Self::new(scene.light(), q, scene.tolerance())
     }
 
     /// Whether the whole light is above the receiver's horizon.

@@ -232,6 +232,14 @@ pub struct LightGeometry {
     pub centroid: DVec3,
 }
 
+impl LightGeometry {
+    /// Signed height of scene point `x` in front of the light's plane, zero
+    /// within `tol.weld` (the light-plane rule of [`Tolerance`]).
+    pub fn height(&self, x: DVec3, tol: &Tolerance) -> f64 {
+        crate::geometry::predicates::snap_to_plane(self.plane.signed_distance(x), tol.weld)
+    }
+}
+
 /// A validated scene, ready for visibility and irradiance queries.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -345,6 +353,23 @@ impl Scene {
     /// The light, in local coordinates.
     pub fn light(&self) -> &LightGeometry {
         &self.light
+    }
+    /// Signed height of scene point `x` in front of the light's plane, zero
+    /// within the weld distance: such a point lies *in* the light's plane
+    /// (the light-plane rule of [`Tolerance`]). Event tracing and the
+    /// from-point backprojection both decide with it.
+    pub fn light_height(&self, x: DVec3) -> f64 {
+        self.light.height(x, &self.tolerance)
+    }
+    /// Whether polygon `id` lies in the light's plane: every vertex within
+    /// the weld distance of it ([`Self::light_height`]). Such a polygon
+    /// touches the light from the side: it hides nothing, and as a receiver
+    /// it sees the light edge-on and gets none.
+    pub fn lies_in_light_plane(&self, id: u32) -> bool {
+        self.polygons[id as usize]
+            .vertices
+            .iter()
+            .all(|&v| self.light_height(v) == 0.0)
     }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
