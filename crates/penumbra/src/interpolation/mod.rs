@@ -18,9 +18,11 @@
 //! let scene = builtin::load("simple-desk", 0).unwrap();
 //! let m = mesh::mesh_receiver(&scene, 0);
 //! let i = interpolation::ReceiverInterpolant::new(&scene, &m, Degree::Quadratic);
-//! let p = m.faces[0].sample;
-//! let exact = m.irradiance_value(&scene, p).unwrap();
-//! assert!((i.value(p).unwrap() - exact).abs() <= 0.05 * exact.max(1e-3));
+//! // At an element's corner the interpolant is the exact irradiance of its face.
+//! let e = &i.elements[0];
+//! let corner = i.nodes[e.triangle.nodes[0] as usize];
+//! let exact: f64 = m.face_irradiance(&scene, e.triangle.face as usize, corner);
+//! assert!((i.element_value(0, corner) - exact).abs() <= 1e-12);
 //! ```
 
 pub mod basis;
