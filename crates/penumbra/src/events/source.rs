@@ -1,0 +1,541 @@
+//! The traces of the events whose generators involve the source (paper Sec.
+//! II-B), enumerated once per receiver: EV events of source vertices and
+//! edges (and of the fixed points and pieces of the traces of polygons
+//! piercing the light) with scene edges and vertices, culled to the shaft
+//! between the receiver and the light and to silhouette edges; the planes of
+//! polygons seen edge-on; and the degenerate D0 traces where occluders touch
+//! or cut the receiver, with the receiver's boundary and the light's plane.
+//! The events that involve no source feature are found later, from the
+//! structures of faces (`super::discover`).
+
+use glam::DVec3;
+
+use super::{plane_line_in_box, receiver_box, receiver_plane_point, trace_pieces};
+use super::{Event, EventCounts, Receiver, Trace};
+use crate::backprojection::{EffectiveSource, SourceVertex};
+use crate::geometry::tolerance::STRICT_MARGIN;
+use crate::geometry::Plane;
+use crate::scene::Scene;
+use crate::topology::{EdgeId, PolygonId, VertexId};
+
+/// A fixed point of the light that edges can sweep over.
+#[derive(Clone, Copy)]
+enum LightFeature {
+    /// Vertex of the effective source.
+    Vertex(u32),
+    /// End `point` of the trace of a piercing polygon.
+    TracePoint(PolygonId, u32),
+}
+
+impl LightFeature {
+    fn family(self) -> &'static str {
+        match self {
+            LightFeature::Vertex(_) => "EV(source vertex, edge)",
+            LightFeature::TracePoint(..) => "EV(trace point, edge)",
+        }
+    }
+    fn with_edge(self, edge: EdgeId) -> Event {
+        match self {
+            LightFeature::Vertex(i) => Event::SourceVertexEdge {
+                source_vertex: i,
+                edge,
+            },
+            LightFeature::TracePoint(polygon, point) => Event::TracePointEdge {
+                polygon,
+                point,
+                edge,
+            },
+        }
+    }
+}
+
+/// Centre-projection of `x` from `c` onto the plane (distances `dc`, `dx` from it).
+#[inline]
+fn project_from(c: DVec3, dc: f64, x: DVec3, dx: f64) -> DVec3 {
+    c + (x - c) * (dc / (dc - dx))
+}
+
+/// Whether scene edge `e` is a silhouette (its two polygons project on the same
+/// side of it) seen from `w`; edges of one polygon, or of more than two, always are.
+fn silhouette_from(scene: &Scene, e: EdgeId, w: DVec3) -> bool {
+    match edge_sides(scene, e) {
+        EdgeSides::Free => true,
+        EdgeSides::FlatSeam => false,
+        EdgeSides::Fold(a, n1, n2) => ((w - a).dot(n1) > 0.0) != ((w - a).dot(n2) > 0.0),
+    }
+}
+
+/// How the polygons around a scene edge lie, for silhouette culling.
+enum EdgeSides {
+    /// One polygon, more than two, or two coplanar ones on the same side of the
+    /// edge (a duplicated or overlapping polygon): the edge bounds what they
+    /// hide from every point, so it is a silhouette from everywhere.
+    Free,
+    /// Two coplanar polygons on opposite sides: the edge is inside their union
+    /// seen from everywhere, never a silhouette.
+    FlatSeam,
+    /// Two polygons at an angle: a point of the edge and each polygon's normal
+    /// oriented towards the other polygon.
+    Fold(DVec3, DVec3, DVec3),
+}
+
+/// Classify the polygons around edge `e` ([`EdgeSides`]).
+fn edge_sides(scene: &Scene, e: EdgeId) -> EdgeSides {
+    let topo = scene.topology();
+    let polys = topo.edge_polygons(e);
+    if polys.len() != 2 {
+        return EdgeSides::Free;
+    }
+    let a = topo.vertex(topo.edge(e)[0]);
+    let (g1, g2) = (
+        scene.geometry(polys[0] as usize),
+        scene.geometry(polys[1] as usize),
+    );
+    let (c1, c2) = (g1.frame.origin, g2.frame.origin);
+    let planarity = scene.tolerance().planarity;
+    if g1.plane.signed_distance(c2).abs() <= planarity
+        && g2.plane.signed_distance(c1).abs() <= planarity
+    {
+        // Coplanar: which side of the edge each polygon lies on follows from
+        // its vertex order (its interior is left of its edges about its normal).
+        let inward = |p: PolygonId| {
+            let (vs, es) = (topo.polygon_vertices(p), topo.polygon_edges(p));
+            let k = es
+                .iter()
+                .position(|&x| x == e)
+                .expect("the edge is the polygon's");
+            let (from, to) = (topo.vertex(vs[k]), topo.vertex(vs[(k + 1) % vs.len()]));
+            scene.geometry(p as usize).plane.normal.cross(to - from)
+        };
+        return if inward(polys[0]).dot(inward(polys[1])) > 0.0 {
+            EdgeSides::Free
+        } else {
+            EdgeSides::FlatSeam
+        };
+    }
+    let orient = |n: DVec3, towards: DVec3| if n.dot(towards - a) >= 0.0 { n } else { -n };
+    EdgeSides::Fold(a, orient(g1.plane.normal, c2), orient(g2.plane.normal, c1))
+}
+
+/// Whether edge `e` is a silhouette from some point of the convex polygon `ws`.
+fn silhouette_from_some(scene: &Scene, e: EdgeId, ws: &[DVec3]) -> bool {
+    let (a, n1, n2) = match edge_sides(scene, e) {
+        EdgeSides::Free => return true,
+        EdgeSides::FlatSeam => return false,
+        EdgeSides::Fold(a, n1, n2) => (a, n1, n2),
+    };
+    let (mut both_front, mut both_back) = (false, false);
+    for &w in ws {
+        let (s1, s2) = ((w - a).dot(n1) > 0.0, (w - a).dot(n2) > 0.0);
+        if s1 != s2 {
+            return true;
+        }
+        both_front |= s1;
+        both_back |= !s1;
+    }
+    both_front && both_back
+}
+
+/// The polygons that may stand between the receiver and the effective source:
+/// in the bounding box of both, in front of the light and above the receiver.
+fn shaft_polygons(scene: &Scene, r: &Receiver, source: &EffectiveSource) -> Vec<PolygonId> {
+    let mut pts: Vec<DVec3> = source.vertices.clone();
+    pts.extend(
+        scene.polygons()[r.polygon as usize]
+            .vertices
+            .iter()
+            .copied(),
+    );
+    let bounds = crate::accel::Aabb::from_points(&pts);
+    let slack = scene.tolerance().weld;
+    let light = scene.light().plane;
+    let mut out = Vec::new();
+    scene.bvh().for_each_candidate(
+        |b| {
+            b.max.cmpge(bounds.min - slack).all()
+                && b.min.cmple(bounds.max + slack).all()
+                && !b.below_plane(light.normal, light.offset, slack)
+                && !b.below_plane(r.plane.normal, r.plane.offset, slack)
+        },
+        |id| {
+            let b = &scene.geometry(id as usize).bounds;
+            if id != r.polygon
+                && b.max.cmpge(bounds.min - slack).all()
+                && b.min.cmple(bounds.max + slack).all()
+                && !b.below_plane(light.normal, light.offset, slack)
+                && !b.below_plane(r.plane.normal, r.plane.offset, slack)
+            {
+                out.push(id);
+            }
+        },
+    );
+    out.sort_unstable();
+    out
+}
+
+/// Traces of every event involving the source on receiver `r`, plus contact,
+/// intersection, source-plane and boundary traces, with counts.
+pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
+    let mut traces = Vec::new();
+    let mut counts = EventCounts::default();
+    let topo = scene.topology();
+    let tol = scene.tolerance();
+    let n_r = r.local.len();
+    let redges = topo.polygon_edges(r.polygon);
+    for (k, &edge) in redges.iter().enumerate() {
+        traces.push(Trace {
+            event: Event::Boundary { edge },
+            a: r.local[k],
+            b: r.local[(k + 1) % n_r],
+        });
+    }
+    let Some(source) = &r.source else {
+        return (traces, counts);
+    };
+    // Height above the receiver's plane, of light points (`d`) and of scene
+    // points (`h`): a scene point within the weld distance lies in it, so
+    // that an edge touching the receiver at a vertex has traces ending
+    // exactly there. The from-point backprojection clips occluders at the
+    // same distance, so that a point a little further off (an occluder
+    // overhanging the receiver by less than the planarity tolerance) casts
+    // the events that bound the slivers it hides from there.
+    let d = |x: DVec3| r.plane.signed_distance(x);
+    let h = |x: DVec3| {
+        let height = d(x);
+        if height.abs() <= tol.weld {
+            0.0
+        } else {
+            height
+        }
+    };
+    let polys = shaft_polygons(scene, r, source);
+    let mut edges: Vec<EdgeId> = polys
+        .iter()
+        .flat_map(|&p| topo.polygon_edges(p).iter().copied())
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    let mut vertices: Vec<VertexId> = polys
+        .iter()
+        .flat_map(|&p| topo.polygon_vertices(p).iter().copied())
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let light_plane = scene.light().plane;
+    let local = |x: DVec3| r.frame.to_local(x);
+    let bbox = receiver_box(r);
+    // Source vertices strictly above the receiver (horizon vertices lie on it).
+    // Fixed points of the light that edges can sweep over: the effective
+    // source's vertices above the receiver (horizon vertices lie on it), and
+    // the ends of the traces of polygons piercing the light.
+    let pierced: Vec<(PolygonId, Vec<(DVec3, DVec3)>)> = polys
+        .iter()
+        .map(|&f| (f, trace_pieces(scene, source, f)))
+        .filter(|(_, pieces)| !pieces.is_empty())
+        .collect();
+    let mut src: Vec<(LightFeature, DVec3, f64)> = source
+        .kinds
+        .iter()
+        .zip(&source.vertices)
+        .enumerate()
+        .filter(|(_, (k, _))| matches!(k, SourceVertex::Light(_)))
+        .map(|(i, (_, &w))| (LightFeature::Vertex(i as u32), w, d(w)))
+        .collect();
+    for (f, pieces) in &pierced {
+        for (k, (a, b)) in pieces.iter().enumerate() {
+            for (end, w) in [(0, *a), (1, *b)] {
+                if d(w) > tol.weld {
+                    src.push((LightFeature::TracePoint(*f, 2 * k as u32 + end), w, d(w)));
+                }
+            }
+        }
+    }
+    for &e in &edges {
+        let [va, vb] = topo.edge(e);
+        let (a, b) = (topo.vertex(va), topo.vertex(vb));
+        let (da, db) = (d(a), d(b));
+        if da.abs() <= tol.weld && db.abs() <= tol.weld {
+            counts.of("D0(contact)").enumerated += 1;
+            counts.of("D0(contact)").traced += 1;
+            traces.push(Trace {
+                event: Event::Contact { edge: e },
+                a: local(a),
+                b: local(b),
+            });
+            continue;
+        }
+        // The part of the edge above the receiver and in front of the light.
+        let Some((a, b)) =
+            clip_segment(a, b, h).and_then(|(a, b)| clip_segment(a, b, |x| scene.light_height(x)))
+        else {
+            counts.of("EV(source vertex, edge)").enumerated += src.len();
+            counts.of("EV(source vertex, edge)").culled += src.len();
+            continue;
+        };
+        for &(feature, w, dw) in &src {
+            let family = feature.family();
+            counts.of(family).enumerated += 1;
+            if !silhouette_from(scene, e, w) {
+                counts.of(family).culled += 1;
+                continue;
+            }
+            // Keep the part of the edge strictly between the source point and the receiver.
+            let below = |x: DVec3| dw * (1.0 - STRICT_MARGIN) - h(x);
+            let Some((pa, pb)) =
+                clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
+            else {
+                counts.of(family).culled += 1;
+                continue;
+            };
+            counts.of(family).traced += 1;
+            let (qa, qb) = (
+                project_from(w, dw, pa, h(pa)),
+                project_from(w, dw, pb, h(pb)),
+            );
+            traces.push(Trace {
+                event: feature.with_edge(e),
+                a: local(qa),
+                b: local(qb),
+            });
+        }
+    }
+    // A horizon vertex of the effective source lies in the receiver's plane:
+    // its EV events are with edges piercing that plane, traced as the ray from
+    // the piercing point away from the vertex.
+    let reach = (bbox[0] - bbox[2]).length();
+    for (i, (kind, &s_h)) in source.kinds.iter().zip(&source.vertices).enumerate() {
+        if !matches!(kind, SourceVertex::Horizon(_)) {
+            continue;
+        }
+        for &e in &edges {
+            counts.of("EV(source vertex, edge)").enumerated += 1;
+            let Some(z) = receiver_plane_point(scene, r, e) else {
+                counts.of("EV(source vertex, edge)").culled += 1;
+                continue;
+            };
+            let u =
+                (z - s_h).normalize_or_zero() * (reach + z.distance(bbox[0]) + z.distance(bbox[2]));
+            counts.of("EV(source vertex, edge)").traced += 1;
+            traces.push(Trace {
+                event: Event::SourceVertexEdge {
+                    source_vertex: i as u32,
+                    edge: e,
+                },
+                a: local(z),
+                b: local(z + u),
+            });
+        }
+    }
+    let ns = source.vertices.len();
+    for &v in &vertices {
+        let x = topo.vertex(v);
+        let dx = h(x);
+        let relevant = dx >= -tol.weld
+            && scene.light_height(x) >= 0.0
+            && topo
+                .vertex_edges(v)
+                .iter()
+                .any(|&e| silhouette_from_some(scene, e, &source.vertices));
+        for j in 0..ns {
+            counts.of("EV(source edge, vertex)").enumerated += 1;
+            let (k0, k1) = (source.kinds[j], source.kinds[(j + 1) % ns]);
+            let horizon_edge =
+                matches!(k0, SourceVertex::Horizon(_)) && matches!(k1, SourceVertex::Horizon(_));
+            if !relevant || horizon_edge {
+                counts.of("EV(source edge, vertex)").culled += 1;
+                continue;
+            }
+            let (w0, w1) = (source.vertices[j], source.vertices[(j + 1) % ns]);
+            // The part of the source edge higher above the receiver than the vertex.
+            let Some((w0, w1)) = clip_segment(w0, w1, |w| {
+                d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - tol.weld
+            })
+            .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true)) else {
+                counts.of("EV(source edge, vertex)").culled += 1;
+                continue;
+            };
+            counts.of("EV(source edge, vertex)").traced += 1;
+            let (qa, qb) = (
+                project_from(w0, d(w0), x, dx),
+                project_from(w1, d(w1), x, dx),
+            );
+            traces.push(Trace {
+                event: Event::SourceEdgeVertex {
+                    source_edge: j as u32,
+                    vertex: v,
+                },
+                a: local(qa),
+                b: local(qb),
+            });
+        }
+    }
+    for (f, pieces) in &pierced {
+        for (k, &(w0, w1)) in pieces.iter().enumerate() {
+            for &v in &vertices {
+                let x = topo.vertex(v);
+                let dx = h(x);
+                let c = counts.of("EV(trace, vertex)");
+                c.enumerated += 1;
+                let piece = clip_segment(w0, w1, |w| {
+                    d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - tol.weld
+                })
+                .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
+                let Some((w0, w1)) =
+                    piece.filter(|_| dx >= -tol.weld && scene.light_height(x) >= 0.0)
+                else {
+                    c.culled += 1;
+                    continue;
+                };
+                c.traced += 1;
+                let (qa, qb) = (
+                    project_from(w0, d(w0), x, dx),
+                    project_from(w1, d(w1), x, dx),
+                );
+                traces.push(Trace {
+                    event: Event::TraceEdgeVertex {
+                        polygon: *f,
+                        segment: k as u32,
+                        vertex: v,
+                    },
+                    a: local(qa),
+                    b: local(qb),
+                });
+            }
+        }
+    }
+    for &p in &polys {
+        counts.of("EV(face plane)").enumerated += 1;
+        let plane = scene.geometry(p as usize).plane;
+        let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
+        let (above, below) = sides.fold((false, false), |(a, b), x| {
+            (a || x > tol.weld, b || x < -tol.weld)
+        });
+        match (above && below)
+            .then(|| plane_line_in_box(&r.plane, &plane, &r.frame, &bbox))
+            .flatten()
+        {
+            Some((a, b)) => {
+                counts.of("EV(face plane)").traced += 1;
+                traces.push(Trace {
+                    event: Event::FacePlane { polygon: p },
+                    a,
+                    b,
+                });
+            }
+            None => counts.of("EV(face plane)").culled += 1,
+        }
+        for (a, b) in plane_section(scene, p, &r.plane, tol.weld) {
+            traces.push(Trace {
+                event: Event::Intersection { polygon: p },
+                a: local(a),
+                b: local(b),
+            });
+        }
+    }
+    // Cut in the receiver's plane, where its queries are: its polygon's own
+    // vertices lie off it by up to the planarity tolerance, which moves the
+    // line far where the light's plane is nearly parallel to the receiver's.
+    let corners: Vec<DVec3> = r.local.iter().map(|&p| r.frame.to_world(p)).collect();
+    for (a, b) in polygon_plane_section(&corners, &light_plane, 0.0) {
+        traces.push(Trace {
+            event: Event::SourcePlane,
+            a: local(a),
+            b: local(b),
+        });
+    }
+    (traces, counts)
+}
+
+/// Clip segment `ab` to the cone with apex `c` over the rectangle `corners`
+/// (`reflected`: the opposite cone, the points whose line through `c` hits the
+/// rectangle beyond `c`). Projections of what remains stay inside the
+/// rectangle, so no trace carries far-away coordinates.
+fn clip_to_cone(
+    a: DVec3,
+    b: DVec3,
+    c: DVec3,
+    corners: &[DVec3; 4],
+    reflected: bool,
+) -> Option<(DVec3, DVec3)> {
+    let centre = corners.iter().copied().sum::<DVec3>() / 4.0;
+    let mut seg = (a, b);
+    for k in 0..4 {
+        let mut n = (corners[k] - c).cross(corners[(k + 1) % 4] - c);
+        if n.dot(centre - c) < 0.0 {
+            n = -n;
+        }
+        if reflected {
+            n = -n;
+        }
+        seg = clip_segment(seg.0, seg.1, |x| n.dot(x - c))?;
+    }
+    Some(seg)
+}
+
+/// The part of segment `ab` where `f >= 0` (`f` affine along the segment).
+fn clip_segment(a: DVec3, b: DVec3, f: impl Fn(DVec3) -> f64) -> Option<(DVec3, DVec3)> {
+    let (fa, fb) = (f(a), f(b));
+    match (fa >= 0.0, fb >= 0.0) {
+        (true, true) => Some((a, b)),
+        (false, false) => None,
+        (true, false) => Some((a, a + (b - a) * (fa / (fa - fb)))),
+        (false, true) => Some((a + (b - a) * (fa / (fa - fb)), b)),
+    }
+}
+
+/// Segments where polygon `p` cuts through `plane` (vertices strictly on both
+/// sides beyond `tol`); touching polygons are handled as contact edges.
+fn plane_section(scene: &Scene, p: PolygonId, plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
+    let vs = &scene.polygons()[p as usize].vertices;
+    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
+    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
+        return Vec::new();
+    }
+    polygon_plane_section(vs, plane, tol)
+}
+
+/// The segments of `plane` inside the polygon `vs` (crossings paired along the line).
+fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
+    let n = vs.len();
+    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
+    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
+        return Vec::new();
+    }
+    let mut pts = Vec::new();
+    for i in 0..n {
+        let (da, db) = (ds[i], ds[(i + 1) % n]);
+        if (da > 0.0) != (db > 0.0) {
+            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
+        }
+    }
+    pair_crossings(pts, vs, plane.normal)
+}
+
+/// The segments of the plane with normal `normal` inside the polygon `vs`,
+/// given its vertices' (snapped) heights `ds` above the plane: a height of
+/// zero lies in the plane, on its positive side (as a vertex kept by the
+/// from-point clipping), so that a crossing at such a vertex is the vertex
+/// itself.
+pub(super) fn section_by_heights(vs: &[DVec3], ds: &[f64], normal: DVec3) -> Vec<(DVec3, DVec3)> {
+    let n = vs.len();
+    let mut pts = Vec::new();
+    for i in 0..n {
+        let (da, db) = (ds[i], ds[(i + 1) % n]);
+        if (da >= 0.0) != (db >= 0.0) {
+            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
+        }
+    }
+    pair_crossings(pts, vs, normal)
+}
+
+/// Crossings of polygon `vs` with a plane of normal `normal`, paired into
+/// segments along their line.
+fn pair_crossings(mut pts: Vec<DVec3>, vs: &[DVec3], normal: DVec3) -> Vec<(DVec3, DVec3)> {
+    if pts.len() < 2 {
+        return Vec::new();
+    }
+    // Order the crossings along the line where the polygon's plane meets `plane`.
+    let dir = normal.cross(crate::geometry::newell_normal(vs));
+    pts.sort_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)));
+    pts.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+}
