@@ -15,9 +15,9 @@ mod critical;
 mod discover;
 mod source;
 
+use crate::geometry::plane::section_by_heights;
 pub use critical::{trace, TraceError, CURVE_TOLERANCE};
 pub use discover::{candidate_events, candidate_events_with_carriers};
-use source::section_by_heights;
 pub use source::source_traces;
 
 use glam::{DVec2, DVec3};

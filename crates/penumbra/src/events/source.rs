@@ -13,6 +13,7 @@ use glam::DVec3;
 use super::{plane_line_in_box, receiver_box, receiver_plane_point, trace_pieces};
 use super::{Event, EventCounts, Receiver, Trace};
 use crate::backprojection::{EffectiveSource, SourceVertex};
+use crate::geometry::plane::polygon_plane_section;
 use crate::geometry::tolerance::STRICT_MARGIN;
 use crate::geometry::Plane;
 use crate::scene::Scene;
@@ -176,274 +177,376 @@ fn shaft_polygons(scene: &Scene, r: &Receiver, source: &EffectiveSource) -> Vec<
 /// Traces of every event involving the source on receiver `r`, plus contact,
 /// intersection, source-plane and boundary traces, with counts.
 pub fn source_traces(scene: &Scene, r: &Receiver) -> (Vec<Trace>, EventCounts) {
-    let mut traces = Vec::new();
-    let mut counts = EventCounts::default();
-    let topo = scene.topology();
-    let tol = scene.tolerance();
-    let n_r = r.local.len();
-    let redges = topo.polygon_edges(r.polygon);
-    for (k, &edge) in redges.iter().enumerate() {
-        traces.push(Trace {
-            event: Event::Boundary { edge },
-            a: r.local[k],
-            b: r.local[(k + 1) % n_r],
-        });
-    }
+    let mut out = Traced::default();
+    boundary(scene, r, &mut out);
     let Some(source) = &r.source else {
-        return (traces, counts);
+        return (out.traces, out.counts);
     };
-    // Height above the receiver's plane, of light points (`d`) and of scene
-    // points (`h`): a scene point within the weld distance lies in it, so
-    // that an edge touching the receiver at a vertex has traces ending
-    // exactly there. The from-point backprojection clips occluders at the
-    // same distance, so that a point a little further off (an occluder
-    // overhanging the receiver by less than the planarity tolerance) casts
-    // the events that bound the slivers it hides from there.
-    let d = |x: DVec3| r.plane.signed_distance(x);
-    let h = |x: DVec3| {
-        let height = d(x);
-        if height.abs() <= tol.weld {
+    let shaft = Shaft::new(scene, r, source);
+    shaft.edges_from_light_points(&mut out);
+    shaft.edges_from_horizon_vertices(&mut out);
+    shaft.vertices_from_source_edges(&mut out);
+    shaft.vertices_from_trace_pieces(&mut out);
+    shaft.face_planes_and_intersections(&mut out);
+    source_plane(scene, r, &mut out);
+    (out.traces, out.counts)
+}
+
+/// The traces found so far and the counts of their families.
+#[derive(Default)]
+struct Traced {
+    traces: Vec<Trace>,
+    counts: EventCounts,
+}
+
+impl Traced {
+    fn push(&mut self, event: Event, a: glam::DVec2, b: glam::DVec2) {
+        self.traces.push(Trace { event, a, b });
+    }
+}
+
+/// The receiver polygon's own boundary.
+fn boundary(scene: &Scene, r: &Receiver, out: &mut Traced) {
+    let n = r.local.len();
+    for (k, &edge) in scene.topology().polygon_edges(r.polygon).iter().enumerate() {
+        out.push(Event::Boundary { edge }, r.local[k], r.local[(k + 1) % n]);
+    }
+}
+
+/// The light's plane crossing the receiver, cut in the receiver's plane, where
+/// its queries are: its polygon's own vertices lie off it by up to the
+/// planarity tolerance, which moves the line far where the light's plane is
+/// nearly parallel to the receiver's.
+fn source_plane(scene: &Scene, r: &Receiver, out: &mut Traced) {
+    let corners: Vec<DVec3> = r.local.iter().map(|&p| r.frame.to_world(p)).collect();
+    for (a, b) in polygon_plane_section(&corners, &scene.light().plane, 0.0) {
+        out.push(Event::SourcePlane, r.frame.to_local(a), r.frame.to_local(b));
+    }
+}
+
+/// What the events with the source on one receiver are made of: the
+/// polygons, edges and vertices in the shaft between the receiver and the
+/// effective source, and the fixed points of the light that edges sweep over.
+struct Shaft<'a> {
+    scene: &'a Scene,
+    r: &'a Receiver,
+    source: &'a EffectiveSource,
+    polys: Vec<PolygonId>,
+    edges: Vec<EdgeId>,
+    vertices: Vec<VertexId>,
+    /// The pieces, inside the source, of the traces of polygons piercing the light.
+    pierced: Vec<(PolygonId, Vec<(DVec3, DVec3)>)>,
+    /// Fixed points of the light: the effective source's vertices above the
+    /// receiver (horizon vertices lie on it) and the ends of the traces of
+    /// piercing polygons, with their heights above the receiver.
+    light_points: Vec<(LightFeature, DVec3, f64)>,
+    bbox: [DVec3; 4],
+}
+
+impl<'a> Shaft<'a> {
+    fn new(scene: &'a Scene, r: &'a Receiver, source: &'a EffectiveSource) -> Shaft<'a> {
+        let topo = scene.topology();
+        let polys = shaft_polygons(scene, r, source);
+        let mut edges: Vec<EdgeId> = polys
+            .iter()
+            .flat_map(|&p| topo.polygon_edges(p).iter().copied())
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        let mut vertices: Vec<VertexId> = polys
+            .iter()
+            .flat_map(|&p| topo.polygon_vertices(p).iter().copied())
+            .collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let pierced: Vec<(PolygonId, Vec<(DVec3, DVec3)>)> = polys
+            .iter()
+            .map(|&f| (f, trace_pieces(scene, source, f)))
+            .filter(|(_, pieces)| !pieces.is_empty())
+            .collect();
+        let d = |x: DVec3| r.plane.signed_distance(x);
+        let mut light_points: Vec<(LightFeature, DVec3, f64)> = source
+            .kinds
+            .iter()
+            .zip(&source.vertices)
+            .enumerate()
+            .filter(|(_, (k, _))| matches!(k, SourceVertex::Light(_)))
+            .map(|(i, (_, &w))| (LightFeature::Vertex(i as u32), w, d(w)))
+            .collect();
+        let weld = scene.tolerance().weld;
+        for (f, pieces) in &pierced {
+            for (k, (a, b)) in pieces.iter().enumerate() {
+                for (end, w) in [(0, *a), (1, *b)] {
+                    if d(w) > weld {
+                        light_points.push((
+                            LightFeature::TracePoint(*f, 2 * k as u32 + end),
+                            w,
+                            d(w),
+                        ));
+                    }
+                }
+            }
+        }
+        Shaft {
+            scene,
+            r,
+            source,
+            polys,
+            edges,
+            vertices,
+            pierced,
+            light_points,
+            bbox: receiver_box(r),
+        }
+    }
+
+    /// Height above the receiver's plane of a light point.
+    fn d(&self, x: DVec3) -> f64 {
+        self.r.plane.signed_distance(x)
+    }
+
+    /// Height above the receiver's plane of a scene point: a scene point
+    /// within the weld distance lies in it, so that an edge touching the
+    /// receiver at a vertex has traces ending exactly there. The from-point
+    /// backprojection clips occluders at the same distance, so that a point a
+    /// little further off (an occluder overhanging the receiver by less than
+    /// the planarity tolerance) casts the events that bound the slivers it
+    /// hides from there.
+    fn h(&self, x: DVec3) -> f64 {
+        let height = self.d(x);
+        if height.abs() <= self.scene.tolerance().weld {
             0.0
         } else {
             height
         }
-    };
-    let polys = shaft_polygons(scene, r, source);
-    let mut edges: Vec<EdgeId> = polys
-        .iter()
-        .flat_map(|&p| topo.polygon_edges(p).iter().copied())
-        .collect();
-    edges.sort_unstable();
-    edges.dedup();
-    let mut vertices: Vec<VertexId> = polys
-        .iter()
-        .flat_map(|&p| topo.polygon_vertices(p).iter().copied())
-        .collect();
-    vertices.sort_unstable();
-    vertices.dedup();
-    let light_plane = scene.light().plane;
-    let local = |x: DVec3| r.frame.to_local(x);
-    let bbox = receiver_box(r);
-    // Source vertices strictly above the receiver (horizon vertices lie on it).
-    // Fixed points of the light that edges can sweep over: the effective
-    // source's vertices above the receiver (horizon vertices lie on it), and
-    // the ends of the traces of polygons piercing the light.
-    let pierced: Vec<(PolygonId, Vec<(DVec3, DVec3)>)> = polys
-        .iter()
-        .map(|&f| (f, trace_pieces(scene, source, f)))
-        .filter(|(_, pieces)| !pieces.is_empty())
-        .collect();
-    let mut src: Vec<(LightFeature, DVec3, f64)> = source
-        .kinds
-        .iter()
-        .zip(&source.vertices)
-        .enumerate()
-        .filter(|(_, (k, _))| matches!(k, SourceVertex::Light(_)))
-        .map(|(i, (_, &w))| (LightFeature::Vertex(i as u32), w, d(w)))
-        .collect();
-    for (f, pieces) in &pierced {
-        for (k, (a, b)) in pieces.iter().enumerate() {
-            for (end, w) in [(0, *a), (1, *b)] {
-                if d(w) > tol.weld {
-                    src.push((LightFeature::TracePoint(*f, 2 * k as u32 + end), w, d(w)));
-                }
-            }
-        }
     }
-    for &e in &edges {
-        let [va, vb] = topo.edge(e);
-        let (a, b) = (topo.vertex(va), topo.vertex(vb));
-        let (da, db) = (d(a), d(b));
-        if da.abs() <= tol.weld && db.abs() <= tol.weld {
-            counts.of("D0(contact)").enumerated += 1;
-            counts.of("D0(contact)").traced += 1;
-            traces.push(Trace {
-                event: Event::Contact { edge: e },
-                a: local(a),
-                b: local(b),
-            });
-            continue;
-        }
-        // The part of the edge above the receiver and in front of the light.
-        let Some((a, b)) =
-            clip_segment(a, b, h).and_then(|(a, b)| clip_segment(a, b, |x| scene.light_height(x)))
-        else {
-            counts.of("EV(source vertex, edge)").enumerated += src.len();
-            counts.of("EV(source vertex, edge)").culled += src.len();
-            continue;
-        };
-        for &(feature, w, dw) in &src {
-            let family = feature.family();
-            counts.of(family).enumerated += 1;
-            if !silhouette_from(scene, e, w) {
-                counts.of(family).culled += 1;
+
+    fn local(&self, x: DVec3) -> glam::DVec2 {
+        self.r.frame.to_local(x)
+    }
+
+    /// D0 contacts of edges lying on the receiver, and the EV events of every
+    /// fixed light point with every other edge in the shaft.
+    fn edges_from_light_points(&self, out: &mut Traced) {
+        let (scene, topo) = (self.scene, self.scene.topology());
+        let weld = scene.tolerance().weld;
+        for &e in &self.edges {
+            let [va, vb] = topo.edge(e);
+            let (a, b) = (topo.vertex(va), topo.vertex(vb));
+            if self.d(a).abs() <= weld && self.d(b).abs() <= weld {
+                out.counts.of("D0(contact)").enumerated += 1;
+                out.counts.of("D0(contact)").traced += 1;
+                out.push(Event::Contact { edge: e }, self.local(a), self.local(b));
                 continue;
             }
-            // Keep the part of the edge strictly between the source point and the receiver.
-            let below = |x: DVec3| dw * (1.0 - STRICT_MARGIN) - h(x);
-            let Some((pa, pb)) =
-                clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &bbox, false))
+            // The part of the edge above the receiver and in front of the light.
+            let Some((a, b)) = clip_segment(a, b, |x| self.h(x))
+                .and_then(|(a, b)| clip_segment(a, b, |x| scene.light_height(x)))
             else {
-                counts.of(family).culled += 1;
+                let c = out.counts.of("EV(source vertex, edge)");
+                c.enumerated += self.light_points.len();
+                c.culled += self.light_points.len();
                 continue;
             };
-            counts.of(family).traced += 1;
-            let (qa, qb) = (
-                project_from(w, dw, pa, h(pa)),
-                project_from(w, dw, pb, h(pb)),
-            );
-            traces.push(Trace {
-                event: feature.with_edge(e),
-                a: local(qa),
-                b: local(qb),
-            });
+            for &(feature, w, dw) in &self.light_points {
+                self.light_point_with_edge(feature, w, dw, e, (a, b), out);
+            }
         }
     }
-    // A horizon vertex of the effective source lies in the receiver's plane:
-    // its EV events are with edges piercing that plane, traced as the ray from
-    // the piercing point away from the vertex.
-    let reach = (bbox[0] - bbox[2]).length();
-    for (i, (kind, &s_h)) in source.kinds.iter().zip(&source.vertices).enumerate() {
-        if !matches!(kind, SourceVertex::Horizon(_)) {
-            continue;
+
+    /// The EV event of light point `w` (height `dw`) and edge `e`, whose part
+    /// above the receiver and in front of the light is `ab`.
+    fn light_point_with_edge(
+        &self,
+        feature: LightFeature,
+        w: DVec3,
+        dw: f64,
+        e: EdgeId,
+        (a, b): (DVec3, DVec3),
+        out: &mut Traced,
+    ) {
+        let family = feature.family();
+        out.counts.of(family).enumerated += 1;
+        if !silhouette_from(self.scene, e, w) {
+            out.counts.of(family).culled += 1;
+            return;
         }
-        for &e in &edges {
-            counts.of("EV(source vertex, edge)").enumerated += 1;
-            let Some(z) = receiver_plane_point(scene, r, e) else {
-                counts.of("EV(source vertex, edge)").culled += 1;
+        // Keep the part of the edge strictly between the source point and the receiver.
+        let below = |x: DVec3| dw * (1.0 - STRICT_MARGIN) - self.h(x);
+        let Some((pa, pb)) =
+            clip_segment(a, b, below).and_then(|(a, b)| clip_to_cone(a, b, w, &self.bbox, false))
+        else {
+            out.counts.of(family).culled += 1;
+            return;
+        };
+        out.counts.of(family).traced += 1;
+        let (qa, qb) = (
+            project_from(w, dw, pa, self.h(pa)),
+            project_from(w, dw, pb, self.h(pb)),
+        );
+        out.push(feature.with_edge(e), self.local(qa), self.local(qb));
+    }
+
+    /// A horizon vertex of the effective source lies in the receiver's plane:
+    /// its EV events are with edges piercing that plane, traced as the ray
+    /// from the piercing point away from the vertex.
+    fn edges_from_horizon_vertices(&self, out: &mut Traced) {
+        let bbox = &self.bbox;
+        let reach = (bbox[0] - bbox[2]).length();
+        let horizon = self
+            .source
+            .kinds
+            .iter()
+            .zip(&self.source.vertices)
+            .enumerate();
+        for (i, (kind, &s_h)) in horizon {
+            if !matches!(kind, SourceVertex::Horizon(_)) {
                 continue;
-            };
-            let u =
-                (z - s_h).normalize_or_zero() * (reach + z.distance(bbox[0]) + z.distance(bbox[2]));
-            counts.of("EV(source vertex, edge)").traced += 1;
-            traces.push(Trace {
-                event: Event::SourceVertexEdge {
+            }
+            for &e in &self.edges {
+                let c = out.counts.of("EV(source vertex, edge)");
+                c.enumerated += 1;
+                let Some(z) = receiver_plane_point(self.scene, self.r, e) else {
+                    c.culled += 1;
+                    continue;
+                };
+                c.traced += 1;
+                let u = (z - s_h).normalize_or_zero()
+                    * (reach + z.distance(bbox[0]) + z.distance(bbox[2]));
+                let event = Event::SourceVertexEdge {
                     source_vertex: i as u32,
                     edge: e,
-                },
-                a: local(z),
-                b: local(z + u),
-            });
-        }
-    }
-    let ns = source.vertices.len();
-    for &v in &vertices {
-        let x = topo.vertex(v);
-        let dx = h(x);
-        let relevant = dx >= -tol.weld
-            && scene.light_height(x) >= 0.0
-            && topo
-                .vertex_edges(v)
-                .iter()
-                .any(|&e| silhouette_from_some(scene, e, &source.vertices));
-        for j in 0..ns {
-            counts.of("EV(source edge, vertex)").enumerated += 1;
-            let (k0, k1) = (source.kinds[j], source.kinds[(j + 1) % ns]);
-            let horizon_edge =
-                matches!(k0, SourceVertex::Horizon(_)) && matches!(k1, SourceVertex::Horizon(_));
-            if !relevant || horizon_edge {
-                counts.of("EV(source edge, vertex)").culled += 1;
-                continue;
+                };
+                out.push(event, self.local(z), self.local(z + u));
             }
-            let (w0, w1) = (source.vertices[j], source.vertices[(j + 1) % ns]);
-            // The part of the source edge higher above the receiver than the vertex.
-            let Some((w0, w1)) = clip_segment(w0, w1, |w| {
-                d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - tol.weld
-            })
-            .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true)) else {
-                counts.of("EV(source edge, vertex)").culled += 1;
-                continue;
-            };
-            counts.of("EV(source edge, vertex)").traced += 1;
-            let (qa, qb) = (
-                project_from(w0, d(w0), x, dx),
-                project_from(w1, d(w1), x, dx),
-            );
-            traces.push(Trace {
-                event: Event::SourceEdgeVertex {
-                    source_edge: j as u32,
-                    vertex: v,
-                },
-                a: local(qa),
-                b: local(qb),
-            });
         }
     }
-    for (f, pieces) in &pierced {
-        for (k, &(w0, w1)) in pieces.iter().enumerate() {
-            for &v in &vertices {
-                let x = topo.vertex(v);
-                let dx = h(x);
-                let c = counts.of("EV(trace, vertex)");
+
+    /// The part of light segment `w0 w1` higher above the receiver than the
+    /// scene point `x` (height `dx`), within the cone from `x` over the
+    /// receiver, projected through `x` onto the receiver.
+    fn segment_through_point(
+        &self,
+        w0: DVec3,
+        w1: DVec3,
+        x: DVec3,
+        dx: f64,
+    ) -> Option<(DVec3, DVec3)> {
+        let weld = self.scene.tolerance().weld;
+        let (w0, w1) = clip_segment(w0, w1, |w| {
+            self.d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - weld
+        })
+        .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &self.bbox, true))?;
+        Some((
+            project_from(w0, self.d(w0), x, dx),
+            project_from(w1, self.d(w1), x, dx),
+        ))
+    }
+
+    /// EV events of every source edge (but horizon edges) with every vertex
+    /// in front of the light whose edges are silhouettes from some source point.
+    fn vertices_from_source_edges(&self, out: &mut Traced) {
+        let (scene, topo, source) = (self.scene, self.scene.topology(), self.source);
+        let weld = scene.tolerance().weld;
+        let ns = source.vertices.len();
+        for &v in &self.vertices {
+            let x = topo.vertex(v);
+            let dx = self.h(x);
+            let relevant = dx >= -weld
+                && scene.light_height(x) >= 0.0
+                && topo
+                    .vertex_edges(v)
+                    .iter()
+                    .any(|&e| silhouette_from_some(scene, e, &source.vertices));
+            for j in 0..ns {
+                let c = out.counts.of("EV(source edge, vertex)");
                 c.enumerated += 1;
-                let piece = clip_segment(w0, w1, |w| {
-                    d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - tol.weld
-                })
-                .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &bbox, true));
-                let Some((w0, w1)) =
-                    piece.filter(|_| dx >= -tol.weld && scene.light_height(x) >= 0.0)
+                let (k0, k1) = (source.kinds[j], source.kinds[(j + 1) % ns]);
+                let horizon_edge = matches!(k0, SourceVertex::Horizon(_))
+                    && matches!(k1, SourceVertex::Horizon(_));
+                let (w0, w1) = (source.vertices[j], source.vertices[(j + 1) % ns]);
+                let Some((qa, qb)) = (relevant && !horizon_edge)
+                    .then(|| self.segment_through_point(w0, w1, x, dx))
+                    .flatten()
                 else {
                     c.culled += 1;
                     continue;
                 };
                 c.traced += 1;
-                let (qa, qb) = (
-                    project_from(w0, d(w0), x, dx),
-                    project_from(w1, d(w1), x, dx),
-                );
-                traces.push(Trace {
-                    event: Event::TraceEdgeVertex {
+                let event = Event::SourceEdgeVertex {
+                    source_edge: j as u32,
+                    vertex: v,
+                };
+                out.push(event, self.local(qa), self.local(qb));
+            }
+        }
+    }
+
+    /// EV events of every piece of the trace of a polygon piercing the light
+    /// (a fixed segment of the light, like a source edge) with every vertex.
+    fn vertices_from_trace_pieces(&self, out: &mut Traced) {
+        let (scene, topo) = (self.scene, self.scene.topology());
+        let weld = scene.tolerance().weld;
+        for (f, pieces) in &self.pierced {
+            for (k, &(w0, w1)) in pieces.iter().enumerate() {
+                for &v in &self.vertices {
+                    let x = topo.vertex(v);
+                    let dx = self.h(x);
+                    let c = out.counts.of("EV(trace, vertex)");
+                    c.enumerated += 1;
+                    let Some((qa, qb)) = self
+                        .segment_through_point(w0, w1, x, dx)
+                        .filter(|_| dx >= -weld && scene.light_height(x) >= 0.0)
+                    else {
+                        c.culled += 1;
+                        continue;
+                    };
+                    c.traced += 1;
+                    let event = Event::TraceEdgeVertex {
                         polygon: *f,
                         segment: k as u32,
                         vertex: v,
-                    },
-                    a: local(qa),
-                    b: local(qb),
-                });
+                    };
+                    out.push(event, self.local(qa), self.local(qb));
+                }
             }
         }
     }
-    for &p in &polys {
-        counts.of("EV(face plane)").enumerated += 1;
-        let plane = scene.geometry(p as usize).plane;
-        let sides = source.vertices.iter().map(|&w| plane.signed_distance(w));
-        let (above, below) = sides.fold((false, false), |(a, b), x| {
-            (a || x > tol.weld, b || x < -tol.weld)
-        });
-        match (above && below)
-            .then(|| plane_line_in_box(&r.plane, &plane, &r.frame, &bbox))
-            .flatten()
-        {
-            Some((a, b)) => {
-                counts.of("EV(face plane)").traced += 1;
-                traces.push(Trace {
-                    event: Event::FacePlane { polygon: p },
-                    a,
-                    b,
-                });
+
+    /// The plane of every polygon in the shaft that cuts the source (the
+    /// polygon seen edge-on: its silhouette switches between its own edges),
+    /// and the D0 section of every polygon cutting the receiver.
+    fn face_planes_and_intersections(&self, out: &mut Traced) {
+        let weld = self.scene.tolerance().weld;
+        for &p in &self.polys {
+            out.counts.of("EV(face plane)").enumerated += 1;
+            let plane = self.scene.geometry(p as usize).plane;
+            let sides = self
+                .source
+                .vertices
+                .iter()
+                .map(|&w| plane.signed_distance(w));
+            let (above, below) =
+                sides.fold((false, false), |(a, b), x| (a || x > weld, b || x < -weld));
+            match (above && below)
+                .then(|| plane_line_in_box(&self.r.plane, &plane, &self.r.frame, &self.bbox))
+                .flatten()
+            {
+                Some((a, b)) => {
+                    out.counts.of("EV(face plane)").traced += 1;
+                    out.push(Event::FacePlane { polygon: p }, a, b);
+                }
+                None => out.counts.of("EV(face plane)").culled += 1,
             }
-            None => counts.of("EV(face plane)").culled += 1,
-        }
-        for (a, b) in plane_section(scene, p, &r.plane, tol.weld) {
-            traces.push(Trace {
-                event: Event::Intersection { polygon: p },
-                a: local(a),
-                b: local(b),
-            });
+            for (a, b) in plane_section(self.scene, p, &self.r.plane, weld) {
+                out.push(
+                    Event::Intersection { polygon: p },
+                    self.local(a),
+                    self.local(b),
+                );
+            }
         }
     }
-    // Cut in the receiver's plane, where its queries are: its polygon's own
-    // vertices lie off it by up to the planarity tolerance, which moves the
-    // line far where the light's plane is nearly parallel to the receiver's.
-    let corners: Vec<DVec3> = r.local.iter().map(|&p| r.frame.to_world(p)).collect();
-    for (a, b) in polygon_plane_section(&corners, &light_plane, 0.0) {
-        traces.push(Trace {
-            event: Event::SourcePlane,
-            a: local(a),
-            b: local(b),
-        });
-    }
-    (traces, counts)
 }
 
 /// Clip segment `ab` to the cone with apex `c` over the rectangle `corners`
@@ -492,50 +595,4 @@ fn plane_section(scene: &Scene, p: PolygonId, plane: &Plane, tol: f64) -> Vec<(D
         return Vec::new();
     }
     polygon_plane_section(vs, plane, tol)
-}
-
-/// The segments of `plane` inside the polygon `vs` (crossings paired along the line).
-fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
-    let n = vs.len();
-    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
-    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
-        return Vec::new();
-    }
-    let mut pts = Vec::new();
-    for i in 0..n {
-        let (da, db) = (ds[i], ds[(i + 1) % n]);
-        if (da > 0.0) != (db > 0.0) {
-            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
-        }
-    }
-    pair_crossings(pts, vs, plane.normal)
-}
-
-/// The segments of the plane with normal `normal` inside the polygon `vs`,
-/// given its vertices' (snapped) heights `ds` above the plane: a height of
-/// zero lies in the plane, on its positive side (as a vertex kept by the
-/// from-point clipping), so that a crossing at such a vertex is the vertex
-/// itself.
-pub(super) fn section_by_heights(vs: &[DVec3], ds: &[f64], normal: DVec3) -> Vec<(DVec3, DVec3)> {
-    let n = vs.len();
-    let mut pts = Vec::new();
-    for i in 0..n {
-        let (da, db) = (ds[i], ds[(i + 1) % n]);
-        if (da >= 0.0) != (db >= 0.0) {
-            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
-        }
-    }
-    pair_crossings(pts, vs, normal)
-}
-
-/// Crossings of polygon `vs` with a plane of normal `normal`, paired into
-/// segments along their line.
-fn pair_crossings(mut pts: Vec<DVec3>, vs: &[DVec3], normal: DVec3) -> Vec<(DVec3, DVec3)> {
-    if pts.len() < 2 {
-        return Vec::new();
-    }
-    // Order the crossings along the line where the polygon's plane meets `plane`.
-    let dir = normal.cross(crate::geometry::newell_normal(vs));
-    pts.sort_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)));
-    pts.chunks_exact(2).map(|c| (c[0], c[1])).collect()
 }

@@ -7,7 +7,7 @@
 
 pub mod box_index;
 pub mod clip;
-mod plane;
+pub mod plane;
 pub mod polygon2d;
 pub mod predicates;
 pub mod tolerance;

@@ -1,3 +1,5 @@
+//! Oriented planes, frames on them, and the sections of polygons by planes.
+
 use glam::{DVec2, DVec3};
 
 use super::tolerance::{FRAME_HINT_SINE2, TINY};
@@ -83,4 +85,50 @@ impl Frame {
     pub fn to_world(&self, q: DVec2) -> DVec3 {
         self.origin + self.u * q.x + self.v * q.y
     }
+}
+
+/// The segments of `plane` inside the polygon `vs` (crossings paired along the line).
+pub fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
+    let n = vs.len();
+    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
+    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
+        return Vec::new();
+    }
+    let mut pts = Vec::new();
+    for i in 0..n {
+        let (da, db) = (ds[i], ds[(i + 1) % n]);
+        if (da > 0.0) != (db > 0.0) {
+            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
+        }
+    }
+    pair_crossings(pts, vs, plane.normal)
+}
+
+/// The segments of the plane with normal `normal` inside the polygon `vs`,
+/// given its vertices' (snapped) heights `ds` above the plane: a height of
+/// zero lies in the plane, on its positive side (as a vertex kept by the
+/// from-point clipping), so that a crossing at such a vertex is the vertex
+/// itself.
+pub fn section_by_heights(vs: &[DVec3], ds: &[f64], normal: DVec3) -> Vec<(DVec3, DVec3)> {
+    let n = vs.len();
+    let mut pts = Vec::new();
+    for i in 0..n {
+        let (da, db) = (ds[i], ds[(i + 1) % n]);
+        if (da >= 0.0) != (db >= 0.0) {
+            pts.push(vs[i] + (vs[(i + 1) % n] - vs[i]) * (da / (da - db)));
+        }
+    }
+    pair_crossings(pts, vs, normal)
+}
+
+/// Crossings of polygon `vs` with a plane of normal `normal`, paired into
+/// segments along their line.
+fn pair_crossings(mut pts: Vec<DVec3>, vs: &[DVec3], normal: DVec3) -> Vec<(DVec3, DVec3)> {
+    if pts.len() < 2 {
+        return Vec::new();
+    }
+    // Order the crossings along the line where the polygon's plane meets `plane`.
+    let dir = normal.cross(super::newell_normal(vs));
+    pts.sort_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)));
+    pts.chunks_exact(2).map(|c| (c[0], c[1])).collect()
 }
