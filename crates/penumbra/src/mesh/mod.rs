@@ -36,7 +36,7 @@ pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
 use crate::arrangement::{Arrangement, Builder, Segment};
 use crate::backprojection::{from_point, Instance, Structure};
-use crate::events::{self, Event, Receiver};
+use crate::events::{self, Event, EventCounts, Receiver, Trace};
 use crate::geometry::box_index::bounding_box;
 use crate::geometry::clip::clip_to_polygon;
 use crate::geometry::polygon2d::winding_number;
@@ -192,118 +192,39 @@ pub fn mesh_receiver_reporting(scene: &Scene, id: PolygonId) -> (ReceiverMesh, V
 }
 
 fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
-    let mut failures = Vec::new();
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
-    let (mut traces, mut counts) = events::source_traces(scene, &receiver);
-    traces.retain(|t| {
-        let finite = t.a.is_finite() && t.b.is_finite();
-        if !finite {
-            failures.push(MeshFailure {
-                polygon: id,
-                event: Some(t.event),
-                message: "a point of its trace is not finite".into(),
-            });
-        }
-        finite
-    });
-    let (lo, hi) = bounding_box(receiver.local.iter().copied());
-    // Points closer than this are one node: a tiny fraction of the receiver's
-    // size, far above the round-off of trace crossings.
-    let merge = ARRANGEMENT_MERGE * (hi - lo).length();
-    let mut traced: HashSet<Event> = HashSet::default();
-    let (mut t_mesh, mut t_bp) = (0.0, 0.0);
+    let (traces, counts) = events::source_traces(scene, &receiver);
+    let mut d = Discovery::new(scene, &receiver, counts);
+    let mut traces = d.finite(traces);
+    let mut start_arr = start;
     // Arrange, read the structure of every face, and trace the events those
     // structures can meet in; repeat until no new event turns up.
-    let mut start_arr = start;
-    // The previous pass's faces, whose backprojections are reused where no
-    // newly traced event touches a face (such a face is an old one, up to
-    // snapping), and the events traced since.
-    let mut previous: Option<PassFaces> = None;
-    let mut fresh: HashSet<Event> = HashSet::default();
-    let mut builder: Option<Builder<Event>> = None;
     let (arr, instances) = loop {
-        // Only the traces found since the last pass go in: the arrangement
-        // is built incrementally.
-        let segments = receiver_segments(&traces, &receiver.local);
-        traces.clear();
-        let builder = builder.get_or_insert_with(|| Builder::new(lo, hi, merge, segments.len()));
-        builder.insert(segments);
-        let arr = builder.arrangement();
-        t_mesh += start_arr.elapsed().as_secs_f64();
-        let start_bp = Instant::now();
-        let dirty = match &previous {
-            None => vec![true; arr.faces.len()],
-            Some(_) => faces_touched_by(&arr, &fresh),
-        };
-        let instances = pass_instances(scene, &receiver, &arr, previous.as_ref(), &dirty);
-        t_bp += start_bp.elapsed().as_secs_f64();
-        let source_len = receiver.source.as_ref().map_or(0, |s| s.vertices.len());
-        if let Some(f) = (0..arr.faces.len()).find(|&f| {
-            instances[f]
-                .as_ref()
-                .is_some_and(|inst| !fits_source(&inst.structure(), source_len))
-        }) {
-            failures.push(MeshFailure {
-                polygon: id,
-                event: None,
-                message: format!(
-                    "the backprojection at {} names a source vertex the receiver's \
-                     effective source ({source_len} vertices) lacks",
-                    arr.interior_point(f)
-                ),
-            });
+        let (arr, instances, dirty) = d.pass(std::mem::take(&mut traces), start_arr);
+        if let Some(failure) = d.unfit_face(&arr, &instances) {
+            d.failures.push(failure);
+            let (t_mesh, t_bp) = (d.t_mesh, d.t_bp);
+            let value = ReceiverMesh::empty(scene, id);
             return (
                 Timed {
-                    value: ReceiverMesh::empty(scene, id),
+                    value,
                     t_mesh,
                     t_bp,
                 },
-                failures,
+                d.failures,
             );
         }
-        let mut candidates = proposed_events(scene, &instances, &dirty, &traced, source_len as u32);
-        candidates.retain(|e| traced.insert(*e));
-        if candidates.is_empty() {
+        let mut candidates =
+            proposed_events(scene, &instances, &dirty, &d.traced, d.source_len as u32);
+        candidates.retain(|e| d.traced.insert(*e));
+        if candidates.is_empty() || d.over_bound() {
             break (arr, instances);
         }
-
-        let bound =
-            (DISCOVERED_EVENTS_PER_POLYGON * scene.polygons().len()).max(MIN_DISCOVERED_EVENTS);
-        if traced.len() > bound {
-            failures.push(MeshFailure {
-                polygon: id,
-                event: None,
-                message: format!("more than {bound} events discovered; the mesh may miss some"),
-            });
-            break (arr, instances);
-        }
-        previous = Some(PassFaces::new(arr, instances));
+        d.previous = Some(PassFaces::new(arr, instances));
         let start_tr = Instant::now();
-        fresh.clear();
-        for (e, t) in candidates
-            .iter()
-            .zip(trace_events(scene, &receiver, &candidates))
-        {
-            let t = t.unwrap_or_else(|message| {
-                failures.push(MeshFailure {
-                    polygon: id,
-                    event: Some(*e),
-                    message,
-                });
-                Vec::new()
-            });
-            let c = counts.of(e.family());
-            c.enumerated += 1;
-            if t.is_empty() {
-                c.culled += 1;
-            } else {
-                c.traced += 1;
-                fresh.insert(*e);
-            }
-            traces.extend(t);
-        }
-        t_mesh += start_tr.elapsed().as_secs_f64();
+        traces = d.trace(&candidates);
+        d.t_mesh += start_tr.elapsed().as_secs_f64();
         start_arr = Instant::now();
     };
     let start = Instant::now();
@@ -314,9 +235,10 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         kept.extend(e.events.iter().copied());
     }
     for e in kept {
-        counts.of(e.family()).kept += 1;
+        d.counts.of(e.family()).kept += 1;
     }
-    t_mesh += start.elapsed().as_secs_f64();
+    d.t_mesh += start.elapsed().as_secs_f64();
+    let (t_mesh, t_bp, counts, failures) = (d.t_mesh, d.t_bp, d.counts, d.failures);
     let timed = Timed {
         value: ReceiverMesh {
             index: map::face_index(&nodes, &edges, &faces),
@@ -331,6 +253,173 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         t_bp,
     };
     (timed, failures)
+}
+
+/// The state of the discovery loop on one receiver (Sec. II-B): the
+/// arrangement built so far, the events traced, the previous pass's faces
+/// and what went wrong.
+struct Discovery<'a> {
+    scene: &'a Scene,
+    receiver: &'a Receiver,
+    /// Vertices of the receiver's effective source.
+    source_len: usize,
+    /// The receiver's bounding box and merge distance of its arrangement.
+    lo: DVec2,
+    hi: DVec2,
+    merge: f64,
+    builder: Option<Builder<Event>>,
+    counts: EventCounts,
+    /// Every event proposed so far.
+    traced: HashSet<Event>,
+    /// Events traced in the last pass with a non-empty trace.
+    fresh: HashSet<Event>,
+    /// The previous pass's faces, whose backprojections are reused where no
+    /// newly traced event touches a face (such a face is an old one, up to
+    /// snapping).
+    previous: Option<PassFaces>,
+    failures: Vec<MeshFailure>,
+    t_mesh: f64,
+    t_bp: f64,
+}
+
+impl<'a> Discovery<'a> {
+    fn new(scene: &'a Scene, receiver: &'a Receiver, counts: EventCounts) -> Discovery<'a> {
+        let (lo, hi) = bounding_box(receiver.local.iter().copied());
+        Discovery {
+            scene,
+            receiver,
+            source_len: receiver.source.as_ref().map_or(0, |s| s.vertices.len()),
+            lo,
+            hi,
+            // Points closer than this are one node: a tiny fraction of the
+            // receiver's size, far above the round-off of trace crossings.
+            merge: ARRANGEMENT_MERGE * (hi - lo).length(),
+            builder: None,
+            counts,
+            traced: HashSet::default(),
+            fresh: HashSet::default(),
+            previous: None,
+            failures: Vec::new(),
+            t_mesh: 0.0,
+            t_bp: 0.0,
+        }
+    }
+
+    /// The traces with finite ends; the others are failures of their events.
+    fn finite(&mut self, mut traces: Vec<Trace>) -> Vec<Trace> {
+        traces.retain(|t| {
+            let finite = t.a.is_finite() && t.b.is_finite();
+            if !finite {
+                self.failures.push(MeshFailure {
+                    polygon: self.receiver.polygon,
+                    event: Some(t.event),
+                    message: "a point of its trace is not finite".into(),
+                });
+            }
+            finite
+        });
+        traces
+    }
+
+    /// One pass: the new traces into the arrangement (built incrementally),
+    /// and the backprojection of every face a fresh event touched. Returns
+    /// the arrangement, the instances and which faces were recomputed.
+    fn pass(
+        &mut self,
+        traces: Vec<Trace>,
+        start: Instant,
+    ) -> (Arrangement<Event>, Vec<Option<Instance>>, Vec<bool>) {
+        let segments = receiver_segments(&traces, &self.receiver.local);
+        let (lo, hi, merge) = (self.lo, self.hi, self.merge);
+        let builder = self
+            .builder
+            .get_or_insert_with(|| Builder::new(lo, hi, merge, segments.len()));
+        builder.insert(segments);
+        let arr = builder.arrangement();
+        self.t_mesh += start.elapsed().as_secs_f64();
+        let start_bp = Instant::now();
+        let dirty = match &self.previous {
+            None => vec![true; arr.faces.len()],
+            Some(_) => faces_touched_by(&arr, &self.fresh),
+        };
+        let instances = pass_instances(
+            self.scene,
+            self.receiver,
+            &arr,
+            self.previous.as_ref(),
+            &dirty,
+        );
+        self.t_bp += start_bp.elapsed().as_secs_f64();
+        (arr, instances, dirty)
+    }
+
+    /// A face whose structure names a source vertex the effective source
+    /// lacks (a numerical failure of the backprojection), if any.
+    fn unfit_face(
+        &self,
+        arr: &Arrangement<Event>,
+        instances: &[Option<Instance>],
+    ) -> Option<MeshFailure> {
+        let source_len = self.source_len;
+        let f = (0..arr.faces.len()).find(|&f| {
+            instances[f]
+                .as_ref()
+                .is_some_and(|inst| !fits_source(&inst.structure(), source_len))
+        })?;
+        Some(MeshFailure {
+            polygon: self.receiver.polygon,
+            event: None,
+            message: format!(
+                "the backprojection at {} names a source vertex the receiver's \
+                 effective source ({source_len} vertices) lacks",
+                arr.interior_point(f)
+            ),
+        })
+    }
+
+    /// Whether more events were discovered than a scene of this size can
+    /// have (a failure: the mesh may miss some).
+    fn over_bound(&mut self) -> bool {
+        let bound = (DISCOVERED_EVENTS_PER_POLYGON * self.scene.polygons().len())
+            .max(MIN_DISCOVERED_EVENTS);
+        let over = self.traced.len() > bound;
+        if over {
+            self.failures.push(MeshFailure {
+                polygon: self.receiver.polygon,
+                event: None,
+                message: format!("more than {bound} events discovered; the mesh may miss some"),
+            });
+        }
+        over
+    }
+
+    /// The traces of the candidate events (in parallel), counted by family;
+    /// an event that fails to trace is a failure of its own.
+    fn trace(&mut self, candidates: &[Event]) -> Vec<Trace> {
+        self.fresh.clear();
+        let mut traces = Vec::new();
+        let traced = trace_events(self.scene, self.receiver, candidates);
+        for (e, t) in candidates.iter().zip(traced) {
+            let t = t.unwrap_or_else(|message| {
+                self.failures.push(MeshFailure {
+                    polygon: self.receiver.polygon,
+                    event: Some(*e),
+                    message,
+                });
+                Vec::new()
+            });
+            let c = self.counts.of(e.family());
+            c.enumerated += 1;
+            if t.is_empty() {
+                c.culled += 1;
+            } else {
+                c.traced += 1;
+                self.fresh.insert(*e);
+            }
+            traces.extend(t);
+        }
+        traces
+    }
 }
 
 /// The backprojection of every face of a pass's arrangement inside the
