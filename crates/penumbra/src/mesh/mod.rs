@@ -21,6 +21,7 @@
 //! need no separate trimming: they separate equal structures and are merged
 //! away.
 
+mod discovery;
 mod map;
 mod verify;
 
@@ -31,16 +32,14 @@ use rayon::prelude::*;
 use rustc_hash::FxHashSet as HashSet;
 use serde::Serialize;
 
-use self::map::{FaceData, FaceIndex};
+use self::discovery::discover;
+use self::map::FaceData;
 pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
-use crate::arrangement::{Arrangement, Builder, Segment};
-use crate::backprojection::{from_point, Instance, Structure};
-use crate::events::{self, Event, EventCounts, Receiver, Trace};
-use crate::geometry::box_index::bounding_box;
-use crate::geometry::clip::clip_to_polygon;
-use crate::geometry::polygon2d::winding_number;
-use crate::geometry::tolerance::{ARRANGEMENT_MERGE, COVERAGE_CHECK};
+use crate::arrangement::Arrangement;
+use crate::backprojection::{Instance, Structure};
+use crate::events::{self, Event, Receiver};
+use crate::geometry::tolerance::COVERAGE_CHECK;
 use crate::irradiance;
 use crate::scene::Scene;
 use crate::topology::PolygonId;
@@ -95,24 +94,6 @@ fn injected_fault() -> Option<PolygonId> {
             .and_then(|v| v.parse().ok())
     })
 }
-
-/// Whether every source label of a structure indexes a vertex of an effective
-/// source with `n` vertices (the one per receiver that its faces are evaluated with).
-fn fits_source(structure: &Structure, n: usize) -> bool {
-    use crate::backprojection::Label;
-    structure.iter().flatten().all(|l| match *l {
-        Label::S(i) | Label::SE(i, _) | Label::ST(i, _) => (i as usize) < n,
-        _ => true,
-    })
-}
-
-/// Safety bound on events discovered per receiver: this many per polygon of
-/// the scene (a receiver under n polygons meets O(n) events in practice,
-/// and the tables-16 floor under 9,218 polygons about 220,000), and never
-/// fewer than [`MIN_DISCOVERED_EVENTS`].
-const DISCOVERED_EVENTS_PER_POLYGON: usize = 1_000;
-/// The bound on discovered events of a receiver in a small scene.
-const MIN_DISCOVERED_EVENTS: usize = 200_000;
 
 struct Timed<T> {
     value: T,
@@ -195,37 +176,18 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
     let start = Instant::now();
     let receiver = Receiver::new(scene, id);
     let (traces, counts) = events::source_traces(scene, &receiver);
-    let mut d = Discovery::new(scene, &receiver, counts);
-    let mut traces = d.finite(traces);
-    let mut start_arr = start;
-    // Arrange, read the structure of every face, and trace the events those
-    // structures can meet in; repeat until no new event turns up.
-    let (arr, instances) = loop {
-        let (arr, instances, dirty) = d.pass(std::mem::take(&mut traces), start_arr);
-        if let Some(failure) = d.unfit_face(&arr, &instances) {
-            d.failures.push(failure);
-            let (t_mesh, t_bp) = (d.t_mesh, d.t_bp);
-            let value = ReceiverMesh::empty(scene, id);
-            return (
-                Timed {
-                    value,
-                    t_mesh,
-                    t_bp,
-                },
-                d.failures,
-            );
-        }
-        let mut candidates =
-            proposed_events(scene, &instances, &dirty, &d.traced, d.source_len as u32);
-        candidates.retain(|e| d.traced.insert(*e));
-        if candidates.is_empty() || d.over_bound() {
-            break (arr, instances);
-        }
-        d.previous = Some(PassFaces::new(arr, instances));
-        let start_tr = Instant::now();
-        traces = d.trace(&candidates);
-        d.t_mesh += start_tr.elapsed().as_secs_f64();
-        start_arr = Instant::now();
+    let mut d = discover(scene, &receiver, traces, counts, start);
+    let Some((arr, instances)) = d.found.take() else {
+        let value = ReceiverMesh::empty(scene, id);
+        let (t_mesh, t_bp) = (d.t_mesh, d.t_bp);
+        return (
+            Timed {
+                value,
+                t_mesh,
+                t_bp,
+            },
+            d.failures,
+        );
     };
     let start = Instant::now();
     let arrangement_faces = instances.iter().filter(|i| i.is_some()).count();
@@ -238,7 +200,6 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
         d.counts.of(e.family()).kept += 1;
     }
     d.t_mesh += start.elapsed().as_secs_f64();
-    let (t_mesh, t_bp, counts, failures) = (d.t_mesh, d.t_bp, d.counts, d.failures);
     let timed = Timed {
         value: ReceiverMesh {
             index: map::face_index(&nodes, &edges, &faces),
@@ -246,262 +207,13 @@ fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Ve
             nodes,
             edges,
             faces,
-            counts,
+            counts: d.counts,
             arrangement_faces,
         },
-        t_mesh,
-        t_bp,
+        t_mesh: d.t_mesh,
+        t_bp: d.t_bp,
     };
-    (timed, failures)
-}
-
-/// The state of the discovery loop on one receiver (Sec. II-B): the
-/// arrangement built so far, the events traced, the previous pass's faces
-/// and what went wrong.
-struct Discovery<'a> {
-    scene: &'a Scene,
-    receiver: &'a Receiver,
-    /// Vertices of the receiver's effective source.
-    source_len: usize,
-    /// The receiver's bounding box and merge distance of its arrangement.
-    lo: DVec2,
-    hi: DVec2,
-    merge: f64,
-    builder: Option<Builder<Event>>,
-    counts: EventCounts,
-    /// Every event proposed so far.
-    traced: HashSet<Event>,
-    /// Events traced in the last pass with a non-empty trace.
-    fresh: HashSet<Event>,
-    /// The previous pass's faces, whose backprojections are reused where no
-    /// newly traced event touches a face (such a face is an old one, up to
-    /// snapping).
-    previous: Option<PassFaces>,
-    failures: Vec<MeshFailure>,
-    t_mesh: f64,
-    t_bp: f64,
-}
-
-impl<'a> Discovery<'a> {
-    fn new(scene: &'a Scene, receiver: &'a Receiver, counts: EventCounts) -> Discovery<'a> {
-        let (lo, hi) = bounding_box(receiver.local.iter().copied());
-        Discovery {
-            scene,
-            receiver,
-            source_len: receiver.source.as_ref().map_or(0, |s| s.vertices.len()),
-            lo,
-            hi,
-            // Points closer than this are one node: a tiny fraction of the
-            // receiver's size, far above the round-off of trace crossings.
-            merge: ARRANGEMENT_MERGE * (hi - lo).length(),
-            builder: None,
-            counts,
-            traced: HashSet::default(),
-            fresh: HashSet::default(),
-            previous: None,
-            failures: Vec::new(),
-            t_mesh: 0.0,
-            t_bp: 0.0,
-        }
-    }
-
-    /// The traces with finite ends; the others are failures of their events.
-    fn finite(&mut self, mut traces: Vec<Trace>) -> Vec<Trace> {
-        traces.retain(|t| {
-            let finite = t.a.is_finite() && t.b.is_finite();
-            if !finite {
-                self.failures.push(MeshFailure {
-                    polygon: self.receiver.polygon,
-                    event: Some(t.event),
-                    message: "a point of its trace is not finite".into(),
-                });
-            }
-            finite
-        });
-        traces
-    }
-
-    /// One pass: the new traces into the arrangement (built incrementally),
-    /// and the backprojection of every face a fresh event touched. Returns
-    /// the arrangement, the instances and which faces were recomputed.
-    fn pass(
-        &mut self,
-        traces: Vec<Trace>,
-        start: Instant,
-    ) -> (Arrangement<Event>, Vec<Option<Instance>>, Vec<bool>) {
-        let segments = receiver_segments(&traces, &self.receiver.local);
-        let (lo, hi, merge) = (self.lo, self.hi, self.merge);
-        let builder = self
-            .builder
-            .get_or_insert_with(|| Builder::new(lo, hi, merge, segments.len()));
-        builder.insert(segments);
-        let arr = builder.arrangement();
-        self.t_mesh += start.elapsed().as_secs_f64();
-        let start_bp = Instant::now();
-        let dirty = match &self.previous {
-            None => vec![true; arr.faces.len()],
-            Some(_) => faces_touched_by(&arr, &self.fresh),
-        };
-        let instances = pass_instances(
-            self.scene,
-            self.receiver,
-            &arr,
-            self.previous.as_ref(),
-            &dirty,
-        );
-        self.t_bp += start_bp.elapsed().as_secs_f64();
-        (arr, instances, dirty)
-    }
-
-    /// A face whose structure names a source vertex the effective source
-    /// lacks (a numerical failure of the backprojection), if any.
-    fn unfit_face(
-        &self,
-        arr: &Arrangement<Event>,
-        instances: &[Option<Instance>],
-    ) -> Option<MeshFailure> {
-        let source_len = self.source_len;
-        let f = (0..arr.faces.len()).find(|&f| {
-            instances[f]
-                .as_ref()
-                .is_some_and(|inst| !fits_source(&inst.structure(), source_len))
-        })?;
-        Some(MeshFailure {
-            polygon: self.receiver.polygon,
-            event: None,
-            message: format!(
-                "the backprojection at {} names a source vertex the receiver's \
-                 effective source ({source_len} vertices) lacks",
-                arr.interior_point(f)
-            ),
-        })
-    }
-
-    /// Whether more events were discovered than a scene of this size can
-    /// have (a failure: the mesh may miss some).
-    fn over_bound(&mut self) -> bool {
-        let bound = (DISCOVERED_EVENTS_PER_POLYGON * self.scene.polygons().len())
-            .max(MIN_DISCOVERED_EVENTS);
-        let over = self.traced.len() > bound;
-        if over {
-            self.failures.push(MeshFailure {
-                polygon: self.receiver.polygon,
-                event: None,
-                message: format!("more than {bound} events discovered; the mesh may miss some"),
-            });
-        }
-        over
-    }
-
-    /// The traces of the candidate events (in parallel), counted by family;
-    /// an event that fails to trace is a failure of its own.
-    fn trace(&mut self, candidates: &[Event]) -> Vec<Trace> {
-        self.fresh.clear();
-        let mut traces = Vec::new();
-        let traced = trace_events(self.scene, self.receiver, candidates);
-        for (e, t) in candidates.iter().zip(traced) {
-            let t = t.unwrap_or_else(|message| {
-                self.failures.push(MeshFailure {
-                    polygon: self.receiver.polygon,
-                    event: Some(*e),
-                    message,
-                });
-                Vec::new()
-            });
-            let c = self.counts.of(e.family());
-            c.enumerated += 1;
-            if t.is_empty() {
-                c.culled += 1;
-            } else {
-                c.traced += 1;
-                self.fresh.insert(*e);
-            }
-            traces.extend(t);
-        }
-        traces
-    }
-}
-
-/// The backprojection of every face of a pass's arrangement inside the
-/// receiver (`None` outside it): inherited where no new event touches the
-/// face, else from the point inside it.
-fn pass_instances(
-    scene: &Scene,
-    receiver: &Receiver,
-    arr: &Arrangement<Event>,
-    previous: Option<&PassFaces>,
-    dirty: &[bool],
-) -> Vec<Option<Instance>> {
-    (0..arr.faces.len())
-        .into_par_iter()
-        .map(|f| {
-            let prev = previous.filter(|_| !dirty[f]);
-            if let Some(old) = prev.and_then(|prev| prev.inherit(arr, f)) {
-                return old;
-            }
-            let p = arr.interior_point(f);
-            if winding_number(&receiver.local, p) == 0 {
-                return None;
-            }
-            let reused = prev.and_then(|prev| prev.instance_at(p));
-            Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(p))))
-        })
-        .collect()
-}
-
-/// Every event the boundaries of the `dirty` faces can meet, with their own
-/// features and with the hidden edges whose projections reach the source,
-/// but those traced already; sorted. (Faces no new event touches were
-/// asked already, as the old faces they are.)
-fn proposed_events(
-    scene: &Scene,
-    instances: &[Option<Instance>],
-    dirty: &[bool],
-    traced: &HashSet<Event>,
-    source_edges: u32,
-) -> Vec<Event> {
-    // Neighbouring faces propose mostly the same events: each thread drops
-    // the ones traced already and its own repeats as it goes, so that the
-    // proposals of a million faces never sit in memory at once.
-    let mut candidates: Vec<Event> = instances
-        .par_iter()
-        .zip(dirty)
-        .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
-        .fold(HashSet::default, |mut acc: HashSet<Event>, inst| {
-            let st = inst.structure();
-            let mut out = Vec::new();
-            events::candidate_events(scene.topology(), &st, source_edges, &mut out);
-            events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
-            acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
-            acc
-        })
-        .reduce(HashSet::default, |mut a, b| {
-            a.extend(b);
-            a
-        })
-        .into_iter()
-        .collect();
-    candidates.sort_unstable();
-    candidates
-}
-
-/// The traces of `candidates` on the receiver, in parallel (a failure as its message).
-fn trace_events(
-    scene: &Scene,
-    receiver: &Receiver,
-    candidates: &[Event],
-) -> Vec<Result<Vec<events::Trace>, String>> {
-    let fault = injected_fault() == Some(receiver.polygon);
-    candidates
-        .par_iter()
-        .enumerate()
-        .map(|(k, e)| {
-            if fault && k == 0 {
-                return Err("injected numerical failure (PENUMBRA_FAULT_RECEIVER)".into());
-            }
-            events::trace(scene, receiver, e).map_err(|err| err.to_string())
-        })
-        .collect()
+    (timed, d.failures)
 }
 
 /// The planar map of the final arrangement once edges between equal
@@ -536,80 +248,4 @@ fn merged_map(
         })
         .collect();
     map::planar_map(&arr, data, |ev| ev.order(scene, receiver.source.as_ref()))
-}
-
-/// The segments of traces on a receiver: cut to the receiver polygon
-/// (`local`), but for its own boundary.
-fn receiver_segments(traces: &[events::Trace], local: &[DVec2]) -> Vec<Segment<Event>> {
-    traces
-        .iter()
-        .flat_map(|t| {
-            match t.event {
-                Event::Boundary { .. } => vec![(t.a, t.b)],
-                _ => clip_to_polygon(t.a, t.b, local),
-            }
-            .into_iter()
-            .map(|(a, b)| Segment { a, b, tag: t.event })
-        })
-        .collect()
-}
-
-/// One discovery pass's faces with their backprojections and an index to
-/// find the face containing a point.
-struct PassFaces {
-    arr: Arrangement<Event>,
-    instances: Vec<Option<Instance>>,
-    index: FaceIndex,
-    /// The faces left and right of every edge, by its nodes (node ids stay
-    /// from pass to pass: the arrangement only grows).
-    sides: rustc_hash::FxHashMap<[u32; 2], [Option<u32>; 2]>,
-}
-
-impl PassFaces {
-    fn new(arr: Arrangement<Event>, instances: Vec<Option<Instance>>) -> PassFaces {
-        let boxes: Vec<(DVec2, DVec2)> = (0..arr.faces.len())
-            .map(|f| bounding_box(arr.faces[f].outer.iter().map(|&n| arr.nodes[n as usize])))
-            .collect();
-        PassFaces {
-            index: FaceIndex::from_boxes(&boxes),
-            sides: arr.edges.iter().map(|e| (e.nodes, e.faces)).collect(),
-            arr,
-            instances,
-        }
-    }
-
-    /// What face `f` of `arr`, untouched by new events, was in this pass:
-    /// the face on the same side of its first boundary edge, if that edge
-    /// is still whole (`Some(None)`: it lay outside the receiver).
-    fn inherit(&self, arr: &Arrangement<Event>, f: usize) -> Option<Option<Instance>> {
-        let outer = &arr.faces[f].outer;
-        let (u, v) = (outer[0], outer[1 % outer.len()]);
-        let sides = self.sides.get(&[u.min(v), u.max(v)])?;
-        let old = sides[usize::from(u > v)]?;
-        Some(self.instances[old as usize].clone())
-    }
-
-    /// The backprojection of the face containing `p`, if it has one.
-    fn instance_at(&self, p: DVec2) -> Option<Instance> {
-        let f = self
-            .index
-            .candidates(p)
-            .iter()
-            .map(|&f| f as usize)
-            .find(|&f| self.arr.face_contains(f, p))?;
-        self.instances[f].clone()
-    }
-}
-
-/// Faces with an edge carrying one of `events`.
-fn faces_touched_by(arr: &Arrangement<Event>, events: &HashSet<Event>) -> Vec<bool> {
-    let mut touched = vec![false; arr.faces.len()];
-    for e in &arr.edges {
-        if e.tags.iter().any(|t| events.contains(t)) {
-            for f in e.faces.iter().flatten() {
-                touched[*f as usize] = true;
-            }
-        }
-    }
-    touched
 }
