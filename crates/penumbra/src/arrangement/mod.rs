@@ -33,12 +33,9 @@
 //! ```
 
 use glam::DVec2;
-use rayon::prelude::*;
 
-use crate::geometry::box_index::{bounding_box, BoxIndex};
-use crate::geometry::polygon2d::{orient, signed_area, winding_number};
-use crate::geometry::predicates::angular_cmp;
-use crate::geometry::tolerance::HOLE_PROBE;
+use crate::geometry::box_index::bounding_box;
+use crate::geometry::polygon2d::winding_number;
 
 /// An input segment with a payload.
 #[derive(Clone, Debug, PartialEq)]
@@ -112,135 +109,16 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
         arr
     }
 
-    /// Trace the faces of the current edges (replacing any previous faces).
+    /// Trace the faces of the current edges (replacing any previous faces):
+    /// the boundary cycles of half-edges (each turning at every node to the
+    /// next edge clockwise), positive ones bounding faces, the others holes
+    /// of the smallest face containing them.
     fn trace_faces(&mut self) {
-        let n_half = self.edges.len() * 2;
-        let origin = |h: usize, edges: &[Edge<T>]| edges[h / 2].nodes[h % 2];
-        let dest = |h: usize, edges: &[Edge<T>]| edges[h / 2].nodes[1 - h % 2];
-        // Outgoing half-edges around every node, counter-clockwise by angle,
-        // in one array (node `v`'s from `start[v]` to `start[v + 1]`).
-        let mut start = vec![0usize; self.nodes.len() + 1];
-        for e in &self.edges {
-            start[e.nodes[0] as usize + 1] += 1;
-            start[e.nodes[1] as usize + 1] += 1;
-        }
-        for v in 0..self.nodes.len() {
-            start[v + 1] += start[v];
-        }
-        let mut around = vec![0usize; n_half];
-        let mut fill = start.clone();
-        for h in 0..n_half {
-            let v = origin(h, &self.edges) as usize;
-            around[fill[v]] = h;
-            fill[v] += 1;
-        }
-        {
-            let (edges, nodes) = (&self.edges, &self.nodes);
-            let mut lists: Vec<(usize, &mut [usize])> = Vec::with_capacity(nodes.len());
-            let mut rest: &mut [usize] = &mut around;
-            for v in 0..nodes.len() {
-                let (list, tail) = rest.split_at_mut(start[v + 1] - start[v]);
-                lists.push((v, list));
-                rest = tail;
-            }
-            lists.par_iter_mut().for_each(|(v, list)| {
-                let head = |h: usize| nodes[dest(h, edges) as usize];
-                list.sort_by(|&a, &b| angular_cmp(nodes[*v], head(a), head(b)));
-            });
-        }
-        let mut position = vec![0usize; n_half];
-        for (k, &h) in around.iter().enumerate() {
-            position[h] = k;
-        }
-        // next(h): at h's destination, the outgoing half-edge just clockwise of twin(h).
-        let next = |h: usize| {
-            let twin = h ^ 1;
-            let v = origin(twin, &self.edges) as usize;
-            let k = position[twin];
-            if k == start[v] {
-                around[start[v + 1] - 1]
-            } else {
-                around[k - 1]
-            }
-        };
-        let mut cycle_of = vec![usize::MAX; n_half];
-        let mut cycles: Vec<Vec<usize>> = Vec::new();
-        for start in 0..n_half {
-            if cycle_of[start] != usize::MAX {
-                continue;
-            }
-            let id = cycles.len();
-            let mut cycle = Vec::new();
-            let mut h = start;
-            while cycle_of[h] == usize::MAX {
-                cycle_of[h] = id;
-                cycle.push(h);
-                h = next(h);
-            }
-            cycles.push(cycle);
-        }
-        let poly = |c: &Vec<usize>| -> Vec<DVec2> {
-            c.iter()
-                .map(|&h| self.nodes[origin(h, &self.edges) as usize])
-                .collect()
-        };
-        let areas: Vec<f64> = cycles.par_iter().map(|c| cycle_area(&poly(c))).collect();
-        // Positive cycles bound faces; each non-positive one is a hole of the
-        // smallest positive cycle containing it (or of the unbounded face).
-        let mut face_of_cycle = vec![None; cycles.len()];
-        let mut faces = Vec::new();
-        for (c, cycle) in cycles.iter().enumerate() {
-            if areas[c] > 0.0 {
-                face_of_cycle[c] = Some(faces.len() as u32);
-                faces.push(Face {
-                    outer: cycle.iter().map(|&h| origin(h, &self.edges)).collect(),
-                    holes: Vec::new(),
-                    area: areas[c],
-                });
-            }
-        }
-        let outers: Vec<(usize, Vec<DVec2>, DVec2, DVec2)> = (0..cycles.len())
-            .into_par_iter()
-            .filter(|&c| areas[c] > 0.0)
-            .map(|c| {
-                let p = poly(&cycles[c]);
-                let (lo, hi) = bounding_box(p.iter().copied());
-                (c, p, lo, hi)
-            })
-            .collect();
-        let holes: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] <= 0.0).collect();
-        let index = BoxIndex::new(&outers.iter().map(|o| (o.2, o.3)).collect::<Vec<_>>());
-        let containers: Vec<Option<usize>> = holes
-            .par_iter()
-            .map(|&c| {
-                // A point just left of the hole cycle's first edge lies in the containing face.
-                let probe = hole_probe(&poly(&cycles[c]));
-                index
-                    .candidates(probe)
-                    .iter()
-                    .map(|&o| &outers[o as usize])
-                    .filter(|(oc, p, lo, hi)| {
-                        *oc != c
-                            && probe.cmpge(*lo).all()
-                            && probe.cmple(*hi).all()
-                            && winding_number(p, probe) != 0
-                    })
-                    .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]).then(a.0.cmp(&b.0)))
-                    .map(|(oc, ..)| *oc)
-            })
-            .collect();
-        for (&c, container) in holes.iter().zip(containers) {
-            if let Some(oc) = container {
-                let f = face_of_cycle[oc].expect("positive cycle");
-                face_of_cycle[c] = Some(f);
-                faces[f as usize]
-                    .holes
-                    .push(cycles[c].iter().map(|&h| origin(h, &self.edges)).collect());
-                faces[f as usize].area += areas[c];
-            }
-        }
-        for h in 0..n_half {
-            self.edges[h / 2].faces[h % 2] = face_of_cycle[cycle_of[h]];
+        let rotation = faces::Rotation::new(&self.nodes, &self.edges);
+        let (cycles, cycle_of) = rotation.cycles();
+        let (faces, face_of_cycle) = faces::faces_of_cycles(&self.nodes, &self.edges, &cycles);
+        for (h, &c) in cycle_of.iter().enumerate() {
+            self.edges[h / 2].faces[h % 2] = face_of_cycle[c];
         }
         self.faces = faces;
     }
@@ -323,48 +201,9 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
     }
 }
 
-/// Signed area of a face cycle. The magnitude is the shoelace sum about the
-/// cycle's first point (not the origin: a face far smaller than its distance
-/// from the origin keeps its digits); the sign, where the cycle passes its
-/// lowest-leftmost point once without a straight angle, is the exact
-/// orientation of the turn there (the turn at an extreme point of a polygon
-/// has the polygon's orientation), so that no sliver face is taken for a hole.
-fn cycle_area(pts: &[DVec2]) -> f64 {
-    let n = pts.len();
-    let o = pts[0];
-    let area = signed_area(&pts.iter().map(|&p| p - o).collect::<Vec<_>>());
-    let lowest = (0..n)
-        .min_by(|&i, &j| {
-            (pts[i].x, pts[i].y)
-                .partial_cmp(&(pts[j].x, pts[j].y))
-                .unwrap_or(std::cmp::Ordering::Equal)
-        })
-        .unwrap_or(0);
-    if pts.iter().filter(|&&p| p == pts[lowest]).count() != 1 {
-        return area;
-    }
-    let turn = orient(
-        pts[(lowest + n - 1) % n],
-        pts[lowest],
-        pts[(lowest + 1) % n],
-    );
-    if turn == 0.0 {
-        area
-    } else {
-        area.abs().copysign(turn)
-    }
-}
-
-/// A point on the left of a cycle's first edge, close to its midpoint.
-fn hole_probe(pts: &[DVec2]) -> DVec2 {
-    let (a, b) = (pts[0], pts[1 % pts.len()]);
-    let d = b - a;
-    let mid = 0.5 * (a + b);
-    mid + DVec2::new(-d.y, d.x) * HOLE_PROBE
-}
-
 mod builder;
 mod clusters;
+mod faces;
 mod grid;
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,226 @@
+//! Faces of an arrangement from its edges: the rotation of half-edges around
+//! every node (exact angular order), the boundary cycles it defines, and the
+//! assignment of hole cycles to the faces around them.
+
+use glam::DVec2;
+use rayon::prelude::*;
+
+use super::{Edge, Face};
+use crate::geometry::box_index::{bounding_box, BoxIndex};
+use crate::geometry::polygon2d::{orient, signed_area, winding_number};
+use crate::geometry::predicates::angular_cmp;
+use crate::geometry::tolerance::HOLE_PROBE;
+
+/// Half-edge `h` of edge `h / 2` runs from `nodes[h % 2]` to `nodes[1 - h % 2]`.
+fn origin<T>(h: usize, edges: &[Edge<T>]) -> u32 {
+    edges[h / 2].nodes[h % 2]
+}
+
+fn destination<T>(h: usize, edges: &[Edge<T>]) -> u32 {
+    edges[h / 2].nodes[1 - h % 2]
+}
+
+/// The outgoing half-edges around every node, counter-clockwise by angle, in
+/// one array (node `v`'s from `start[v]` to `start[v + 1]`).
+pub(super) struct Rotation {
+    start: Vec<usize>,
+    around: Vec<usize>,
+    /// Where each half-edge is in `around`.
+    position: Vec<usize>,
+    /// Each half-edge's origin.
+    origins: Vec<u32>,
+}
+
+impl Rotation {
+    pub(super) fn new<T: Sync>(nodes: &[DVec2], edges: &[Edge<T>]) -> Rotation {
+        let n_half = edges.len() * 2;
+        let mut start = vec![0usize; nodes.len() + 1];
+        for e in edges {
+            start[e.nodes[0] as usize + 1] += 1;
+            start[e.nodes[1] as usize + 1] += 1;
+        }
+        for v in 0..nodes.len() {
+            start[v + 1] += start[v];
+        }
+        let origins: Vec<u32> = (0..n_half).map(|h| origin(h, edges)).collect();
+        let mut around = vec![0usize; n_half];
+        let mut fill = start.clone();
+        for (h, &v) in origins.iter().enumerate() {
+            around[fill[v as usize]] = h;
+            fill[v as usize] += 1;
+        }
+        let mut lists: Vec<(usize, &mut [usize])> = Vec::with_capacity(nodes.len());
+        let mut rest: &mut [usize] = &mut around;
+        for v in 0..nodes.len() {
+            let (list, tail) = rest.split_at_mut(start[v + 1] - start[v]);
+            lists.push((v, list));
+            rest = tail;
+        }
+        lists.par_iter_mut().for_each(|(v, list)| {
+            let head = |h: usize| nodes[destination(h, edges) as usize];
+            list.sort_by(|&a, &b| angular_cmp(nodes[*v], head(a), head(b)));
+        });
+        let mut position = vec![0usize; n_half];
+        for (k, &h) in around.iter().enumerate() {
+            position[h] = k;
+        }
+        Rotation {
+            start,
+            around,
+            position,
+            origins,
+        }
+    }
+
+    /// At `h`'s destination, the outgoing half-edge just clockwise of twin(h).
+    fn next(&self, h: usize) -> usize {
+        let twin = h ^ 1;
+        let v = self.origins[twin] as usize;
+        let k = self.position[twin];
+        if k == self.start[v] {
+            self.around[self.start[v + 1] - 1]
+        } else {
+            self.around[k - 1]
+        }
+    }
+
+    /// The boundary cycles of half-edges, and the cycle of each half-edge.
+    pub(super) fn cycles(&self) -> (Vec<Vec<usize>>, Vec<usize>) {
+        let n_half = self.origins.len();
+        let mut cycle_of = vec![usize::MAX; n_half];
+        let mut cycles: Vec<Vec<usize>> = Vec::new();
+        for first in 0..n_half {
+            if cycle_of[first] != usize::MAX {
+                continue;
+            }
+            let id = cycles.len();
+            let mut cycle = Vec::new();
+            let mut h = first;
+            while cycle_of[h] == usize::MAX {
+                cycle_of[h] = id;
+                cycle.push(h);
+                h = self.next(h);
+            }
+            cycles.push(cycle);
+        }
+        (cycles, cycle_of)
+    }
+}
+
+/// Faces from boundary cycles: positive cycles bound faces; each
+/// non-positive one is a hole of the smallest positive cycle containing it
+/// (or of the unbounded face). Returns the faces and the face of each cycle.
+pub(super) fn faces_of_cycles<T: Sync>(
+    nodes: &[DVec2],
+    edges: &[Edge<T>],
+    cycles: &[Vec<usize>],
+) -> (Vec<Face>, Vec<Option<u32>>) {
+    let ids = |c: &[usize]| -> Vec<u32> { c.iter().map(|&h| origin(h, edges)).collect() };
+    let poly = |c: &[usize]| -> Vec<DVec2> {
+        c.iter()
+            .map(|&h| nodes[origin(h, edges) as usize])
+            .collect()
+    };
+    let areas: Vec<f64> = cycles.par_iter().map(|c| cycle_area(&poly(c))).collect();
+    let mut face_of_cycle = vec![None; cycles.len()];
+    let mut faces = Vec::new();
+    for (c, cycle) in cycles.iter().enumerate() {
+        if areas[c] > 0.0 {
+            face_of_cycle[c] = Some(faces.len() as u32);
+            faces.push(Face {
+                outer: ids(cycle),
+                holes: Vec::new(),
+                area: areas[c],
+            });
+        }
+    }
+    let holes: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] <= 0.0).collect();
+    let containers = hole_containers(cycles, &areas, &holes, &poly);
+    for (&c, container) in holes.iter().zip(containers) {
+        if let Some(oc) = container {
+            let f = face_of_cycle[oc].expect("positive cycle");
+            face_of_cycle[c] = Some(f);
+            faces[f as usize].holes.push(ids(&cycles[c]));
+            faces[f as usize].area += areas[c];
+        }
+    }
+    (faces, face_of_cycle)
+}
+
+/// For every hole cycle, the smallest positive cycle containing a point just
+/// left of its first edge (`None`: the unbounded face).
+fn hole_containers(
+    cycles: &[Vec<usize>],
+    areas: &[f64],
+    holes: &[usize],
+    poly: &(impl Fn(&[usize]) -> Vec<DVec2> + Sync),
+) -> Vec<Option<usize>> {
+    let outers: Vec<(usize, Vec<DVec2>, DVec2, DVec2)> = (0..cycles.len())
+        .into_par_iter()
+        .filter(|&c| areas[c] > 0.0)
+        .map(|c| {
+            let p = poly(&cycles[c]);
+            let (lo, hi) = bounding_box(p.iter().copied());
+            (c, p, lo, hi)
+        })
+        .collect();
+    let index = BoxIndex::new(&outers.iter().map(|o| (o.2, o.3)).collect::<Vec<_>>());
+    holes
+        .par_iter()
+        .map(|&c| {
+            let probe = hole_probe(&poly(&cycles[c]));
+            index
+                .candidates(probe)
+                .iter()
+                .map(|&o| &outers[o as usize])
+                .filter(|(oc, p, lo, hi)| {
+                    *oc != c
+                        && probe.cmpge(*lo).all()
+                        && probe.cmple(*hi).all()
+                        && winding_number(p, probe) != 0
+                })
+                .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]).then(a.0.cmp(&b.0)))
+                .map(|(oc, ..)| *oc)
+        })
+        .collect()
+}
+
+/// Signed area of a face cycle. The magnitude is the shoelace sum about the
+/// cycle's first point (not the origin: a face far smaller than its distance
+/// from the origin keeps its digits); the sign, where the cycle passes its
+/// lowest-leftmost point once without a straight angle, is the exact
+/// orientation of the turn there (the turn at an extreme point of a polygon
+/// has the polygon's orientation), so that no sliver face is taken for a hole.
+fn cycle_area(pts: &[DVec2]) -> f64 {
+    let n = pts.len();
+    let o = pts[0];
+    let area = signed_area(&pts.iter().map(|&p| p - o).collect::<Vec<_>>());
+    let lowest = (0..n)
+        .min_by(|&i, &j| {
+            (pts[i].x, pts[i].y)
+                .partial_cmp(&(pts[j].x, pts[j].y))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .unwrap_or(0);
+    if pts.iter().filter(|&&p| p == pts[lowest]).count() != 1 {
+        return area;
+    }
+    let turn = orient(
+        pts[(lowest + n - 1) % n],
+        pts[lowest],
+        pts[(lowest + 1) % n],
+    );
+    if turn == 0.0 {
+        area
+    } else {
+        area.abs().copysign(turn)
+    }
+}
+
+/// A point on the left of a cycle's first edge, close to its midpoint.
+fn hole_probe(pts: &[DVec2]) -> DVec2 {
+    let (a, b) = (pts[0], pts[1 % pts.len()]);
+    let d = b - a;
+    let mid = 0.5 * (a + b);
+    mid + DVec2::new(-d.y, d.x) * HOLE_PROBE
+}
