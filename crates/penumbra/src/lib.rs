@@ -29,9 +29,10 @@
 //!     families `tables-K`, `clutter-N`, `sphere-N`).
 //!   * [`topology`]: welded vertex and edge ids, adjacency, objects.
 //! * Support, shared by every stage
-//!   * [`geometry`]: planes and frames, [`geometry::polygon2d`] (exact
-//!     orientation), [`geometry::clip`], the named predicates
-//!     ([`geometry::predicates`]) and the one tolerance policy
+//!   * [`geometry`]: planes, frames and plane sections ([`geometry::plane`]),
+//!     [`geometry::polygon2d`] (exact orientation), [`geometry::clip`], the
+//!     named predicates ([`geometry::predicates`]), dual numbers for exact
+//!     gradients ([`geometry::real`]) and the one tolerance policy
 //!     ([`geometry::tolerance`]).
 //!   * [`accel`]: the BVH behind every visibility query.
 //! * Events: [`events`], visual events (EV, EEE, D0) and their traces on a
@@ -39,13 +40,16 @@
 //!   (Sec. II-B).
 //! * Arrangement: [`arrangement`], the snap-rounded planar arrangement of the
 //!   traces, built incrementally by an [`arrangement::Builder`].
-//! * Mesh: [`mesh`], the discovery loop and the merging of equal structures;
+//! * Mesh: [`mesh`], the discovery loop (`mesh::discovery`) and the merging of equal structures;
 //!   [`mesh::ReceiverMesh`] is the planar map (half-edges, faces, point
 //!   location), [`mesh::verify`] checks its invariants.
 //! * Backprojection: [`backprojection`], the labelled visible part of the light
 //!   from a point, and its evaluation for any point of a face (Sec. II-B).
 //! * Irradiance: [`irradiance`], Lambert's formula over a backprojection and its
-//!   exact gradient through dual numbers ([`irradiance::real`], Sec. II-C).
+//!   exact gradient through dual numbers ([`geometry::real`], Sec. II-C).
+//! * Interpolants: [`interpolation`], every face triangulated (constrained
+//!   Delaunay, conforming across faces) with linear or quadratic elements
+//!   whose node values are exact (Secs. V-A, VI-B).
 //! * Consumers
 //!   * [`study`]: the monotonicity study of Sec. III (Tables I and II).
 //!   * [`export`]: SVG, glTF, JSON and statistics of a mesh.

@@ -4,12 +4,12 @@
 //! discontinuity mesh the labels stay the same and only these formulas are
 //! re-evaluated (paper Sec. II-B). Everything is generic over [`Real`], so the
 //! same code yields the gradient with respect to the receiver point when run
-//! on [`Dual3`](crate::irradiance::real::Dual3).
+//! on [`Dual3`](crate::geometry::real::Dual3).
 
 use glam::DVec3;
 
 use super::{EffectiveSource, Label, SourceVertex};
-use crate::irradiance::real::{Real, V3};
+use crate::geometry::real::{Real, V3};
 use crate::scene::Scene;
 
 /// The effective source's vertices as functions of the receiver point: light

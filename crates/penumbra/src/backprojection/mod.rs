@@ -10,7 +10,7 @@
 //!   extracting the boundary of the uncovered part of the source.
 //! * [`Label`]: what generates each vertex of an instance; [`evaluate`] places a
 //!   labelled vertex for any receiver point, generically over
-//!   [`Real`](crate::irradiance::real::Real) so that gradients come for free.
+//!   [`Real`](crate::geometry::real::Real) so that gradients come for free.
 //!
 //! ```
 //! use penumbra::backprojection::{from_point, FaceClass, Query};

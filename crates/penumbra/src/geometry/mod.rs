@@ -10,6 +10,7 @@ pub mod clip;
 pub mod plane;
 pub mod polygon2d;
 pub mod predicates;
+pub mod real;
 pub mod tolerance;
 
 pub use plane::{Frame, Plane};

@@ -26,7 +26,7 @@
 //! assert!((e - 0.7522747).abs() < 1e-6);
 //! ```
 
-pub mod real;
+pub use crate::geometry::real;
 
 use glam::DVec3;
 
