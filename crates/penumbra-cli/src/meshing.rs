@@ -4,10 +4,12 @@ use anyhow::{bail, Result};
 use penumbra::mesh::{self, SceneMesh};
 use penumbra::scene::Scene;
 
-/// Mesh the scene; a receiver whose meshing fails numerically is reported on
-/// standard error (receiver and event).
+/// Mesh the scene, with a progress bar over its receivers; a receiver whose
+/// meshing fails numerically is reported on standard error (receiver and event).
 pub fn build(scene: &Scene) -> SceneMesh {
-    let m = mesh::mesh_scene(scene);
+    let bar = crate::progress::bar(scene.polygons().len() as u64, "mesh");
+    let m = mesh::mesh_scene_with_progress(scene, &|| bar.inc(1));
+    bar.finish_and_clear();
     for f in &m.failures {
         eprintln!("error: {}: {f}", scene.name());
     }

@@ -103,10 +103,30 @@ struct Timed<T> {
 
 /// Mesh every polygon of the scene (in parallel).
 pub fn mesh_scene(scene: &Scene) -> SceneMesh {
+    mesh_scene_with_progress(scene, &|| {})
+}
+
+/// [`mesh_scene`], calling `receiver_done` as each receiver is meshed (from
+/// any thread), so that a caller can show progress.
+///
+/// ```
+/// use std::sync::atomic::{AtomicUsize, Ordering};
+/// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
+/// let done = AtomicUsize::new(0);
+/// let m = penumbra::mesh::mesh_scene_with_progress(&scene, &|| {
+///     done.fetch_add(1, Ordering::Relaxed);
+/// });
+/// assert_eq!(done.into_inner(), m.receivers.len());
+/// ```
+pub fn mesh_scene_with_progress(scene: &Scene, receiver_done: &(dyn Fn() + Sync)) -> SceneMesh {
     let timed: Vec<(Timed<ReceiverMesh>, Vec<MeshFailure>)> = (0..scene.polygons().len()
         as PolygonId)
         .into_par_iter()
-        .map(|id| mesh_receiver_checked(scene, id))
+        .map(|id| {
+            let meshed = mesh_receiver_checked(scene, id);
+            receiver_done();
+            meshed
+        })
         .collect();
     let (t_mesh, t_bp) = timed
         .iter()
