@@ -119,9 +119,10 @@ const BOUNDED_CASES: u64 = 450;
 
 /// Largest share of the bounded run's cases that may still break a mesh
 /// invariant (percent), while the open regressions (`tests/regressions/open/`)
-/// are not all fixed; measured: 7 of 450 (1.6%). Panics, hangs and unclear
-/// errors are never allowed.
-const OPEN_INVARIANT_PERCENT: u64 = 3;
+/// are not all fixed; measured: 3 of 450 (0.7%; it was 7 before the fixes of
+/// the light's plane, open surfaces and horizon slivers). Panics, hangs and
+/// unclear errors are never allowed.
+const OPEN_INVARIANT_PERCENT: u64 = 2;
 
 #[test]
 fn a_bounded_run_finds_no_panic_no_hang_and_few_broken_invariants() {
