@@ -3,8 +3,8 @@
 use crate::output;
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
-use penumbra::backprojection::{evaluate, Instance, Loop, Query};
-use penumbra::mesh::{ReceiverMesh, SceneMesh};
+use penumbra::backprojection::{Instance, Loop, Query};
+use penumbra::mesh::SceneMesh;
 use penumbra::scene::Scene;
 use penumbra::{irradiance, montecarlo};
 use rayon::prelude::*;
@@ -59,25 +59,12 @@ fn evaluate(
     args: &IrradianceArgs,
     mesh: Option<&SceneMesh>,
 ) -> Evaluation {
-    if let (PointMethod::Mesh, Some(m), Some(id)) = (args.method, mesh, q.receiver) {
-        let rm = &m.receivers[id as usize];
-        if rm.receiver.plane.normal.dot(q.normal) > 0.0 {
-            if let Some((e, g)) = rm.irradiance(scene, rm.receiver.frame.to_local(q.point)) {
-                let f = rm.locate(rm.receiver.frame.to_local(q.point));
-                let instance = f.map(|f| face_instance(scene, rm, f, q));
-                return Evaluation {
-                    irradiance: e,
-                    gradient: Some(g.to_array()),
-                    stderr: None,
-                    instance,
-                    query: Some(*q),
-                };
-            }
-        }
-    }
     match args.method {
         PointMethod::Exact | PointMethod::Mesh => {
-            let e = irradiance::at_point(scene, q);
+            let e = match (args.method, mesh) {
+                (PointMethod::Mesh, Some(m)) => m.at_point(scene, q),
+                _ => irradiance::at_point(scene, q),
+            };
             Evaluation {
                 irradiance: e.irradiance,
                 gradient: Some(e.gradient.to_array()),
@@ -156,31 +143,6 @@ fn run_batch(scene: &Scene, path: &std::path::Path, args: &IrradianceArgs) -> Re
     Ok(())
 }
 
-/// The instance of a mesh face at a point: its stored labels placed for the point.
-fn face_instance(scene: &Scene, rm: &ReceiverMesh, f: usize, q: &Query) -> Instance {
-    let face = &rm.faces[f];
-    let loops = match &rm.receiver.source {
-        Some(source) => face
-            .structure
-            .iter()
-            .map(|labels| Loop {
-                labels: labels.clone(),
-                positions: labels
-                    .iter()
-                    .map(|l| evaluate::position(scene, source, q.point, l))
-                    .collect(),
-            })
-            .collect(),
-        None => Vec::new(),
-    };
-    Instance {
-        loops,
-        class: face.class,
-        degenerate: false,
-        carriers: Vec::new(),
-    }
-}
-
 fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
     let q = eval.query.expect("evaluated at a query");
     let mut v = serde_json::json!({
@@ -189,7 +151,7 @@ fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
         "normal": q.normal.to_array(),
         "receiver": q.receiver,
         "irradiance": eval.irradiance,
-        "form_factor": eval.irradiance / (std::f64::consts::PI * scene.light().radiance),
+        "form_factor": irradiance::form_factor(eval.irradiance, scene.light().radiance),
         "gradient": eval.gradient,
         "stderr": eval.stderr,
     });
@@ -227,7 +189,7 @@ fn text_report(scene: &Scene, eval: &Evaluation) -> String {
     if let Some(r) = q.receiver {
         lines.push(format!("receiver    {}", scene.polygon_label(r as usize)));
     }
-    let ff = eval.irradiance / (std::f64::consts::PI * scene.light().radiance);
+    let ff = irradiance::form_factor(eval.irradiance, scene.light().radiance);
     match eval.stderr {
         Some(se) => lines.push(format!(
             "irradiance  {:.9} +- {:.3e} (Monte Carlo; form factor {ff:.7})",

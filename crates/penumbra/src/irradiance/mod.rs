@@ -46,6 +46,18 @@ pub struct PointIrradiance {
     pub instance: Instance,
 }
 
+/// The point-to-light form factor `E / (pi L)` of irradiance `E` from a light
+/// of radiance `L`.
+///
+/// ```
+/// // A point under an infinite light of radiance 2 receives E = 2 pi: form factor 1.
+/// let f = penumbra::irradiance::form_factor(2.0 * std::f64::consts::PI, 2.0);
+/// assert!((f - 1.0).abs() < 1e-15);
+/// ```
+pub fn form_factor(irradiance: f64, radiance: f64) -> f64 {
+    irradiance / (std::f64::consts::PI * radiance)
+}
+
 /// One edge's term of Lambert's formula: `theta n . normalize(u_b x u_a)`.
 #[inline]
 fn edge_term<T: Real>(ua: &V3<T>, ub: &V3<T>, normal: DVec3) -> T {

@@ -471,6 +471,39 @@ impl ReceiverMesh {
         Some((e.v, e.d))
     }
 
+    /// The backprojection instance of face `f` at local point `p`: the face's
+    /// labels placed for that point (no visibility query).
+    pub fn face_instance(
+        &self,
+        scene: &Scene,
+        f: usize,
+        p: DVec2,
+    ) -> crate::backprojection::Instance {
+        use crate::backprojection::{evaluate, Instance, Loop};
+        let face = &self.faces[f];
+        let point = self.receiver.frame.to_world(p);
+        let loops = match &self.receiver.source {
+            Some(source) => face
+                .structure
+                .iter()
+                .map(|labels| Loop {
+                    labels: labels.clone(),
+                    positions: labels
+                        .iter()
+                        .map(|l| evaluate::position(scene, source, point, l))
+                        .collect(),
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+        Instance {
+            loops,
+            class: face.class,
+            degenerate: false,
+            carriers: Vec::new(),
+        }
+    }
+
     /// Irradiance only (the fast path for images).
     pub fn irradiance_value(&self, scene: &Scene, p: DVec2) -> Option<f64> {
         Some(self.face_irradiance(scene, self.locate(p)?, p))

@@ -169,14 +169,50 @@ impl SceneMesh {
     /// backprojection. Points seen from the receiver's unlit side, or not on
     /// their receiver's mesh, fall back to the from-point evaluation.
     pub fn irradiance_value(&self, scene: &Scene, q: &crate::backprojection::Query) -> f64 {
-        if let Some(rm) = q.receiver.map(|id| &self.receivers[id as usize]) {
-            if rm.receiver.plane.normal.dot(q.normal) > 0.0 {
-                if let Some(e) = rm.irradiance_value(scene, rm.receiver.frame.to_local(q.point)) {
-                    return e;
-                }
+        if let Some((rm, p)) = self.lit_receiver(q) {
+            if let Some(e) = rm.irradiance_value(scene, p) {
+                return e;
             }
         }
         irradiance::value_at_point(scene, q)
+    }
+
+    /// Irradiance, gradient and backprojection at a query through the mesh
+    /// (the face's labels placed for the point), falling back to the
+    /// from-point evaluation as [`SceneMesh::irradiance_value`] does.
+    ///
+    /// ```
+    /// use penumbra::{backprojection::Query, irradiance, mesh, scene::builtin};
+    /// let scene = builtin::load("simple-desk", 0).unwrap();
+    /// let m = mesh::mesh_scene(&scene);
+    /// let q = Query::on_polygon(&scene, 0, scene.geometry(0).frame.origin);
+    /// let (through_mesh, exact) = (m.at_point(&scene, &q), irradiance::at_point(&scene, &q));
+    /// assert!((through_mesh.irradiance - exact.irradiance).abs() <= 1e-9 * exact.irradiance.max(1e-9));
+    /// ```
+    pub fn at_point(
+        &self,
+        scene: &Scene,
+        q: &crate::backprojection::Query,
+    ) -> irradiance::PointIrradiance {
+        if let Some((rm, p)) = self.lit_receiver(q) {
+            if let Some(f) = rm.locate(p) {
+                let e: crate::geometry::real::Dual3 = rm.face_irradiance(scene, f, p);
+                return irradiance::PointIrradiance {
+                    irradiance: e.v,
+                    gradient: e.d,
+                    instance: rm.face_instance(scene, f, p),
+                };
+            }
+        }
+        irradiance::at_point(scene, q)
+    }
+
+    /// The query's receiver mesh and its local point, if the query looks at
+    /// the receiver's lit side.
+    fn lit_receiver(&self, q: &crate::backprojection::Query) -> Option<(&ReceiverMesh, DVec2)> {
+        let rm = &self.receivers[q.receiver? as usize];
+        (rm.receiver.plane.normal.dot(q.normal) > 0.0)
+            .then(|| (rm, rm.receiver.frame.to_local(q.point)))
     }
 }
 
