@@ -12,11 +12,13 @@
 //! [`EXHAUSTIVE_SAMPLES`] evenly spaced points and calls the segment
 //! non-monotonic iff the sign changes anywhere.
 
+pub mod paper;
+
 use glam::{DVec2, DVec3};
 use serde::Serialize;
 
 use crate::backprojection::{BackprojectionType, FaceClass};
-use crate::irradiance::real::Dual3;
+use crate::geometry::real::Dual3;
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 
@@ -153,6 +155,18 @@ pub struct Study {
     pub edges: Row,
     /// Diagonals of penumbral faces.
     pub diagonals: Row,
+}
+
+impl Study {
+    /// The average of several studies (the rows of the paper's tables average
+    /// light positions).
+    pub fn mean(studies: &[Study]) -> Study {
+        let rows = |f: fn(&Study) -> Row| studies.iter().map(f).collect::<Vec<_>>();
+        Study {
+            edges: Row::mean(&rows(|s| s.edges)),
+            diagonals: Row::mean(&rows(|s| s.diagonals)),
+        }
+    }
 }
 
 fn record(row: &mut Row, t: SegmentTest, category: Option<u8>) {
