@@ -127,19 +127,11 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
     doc.to_string()
 }
 
-/// Triangles of a face (earcut over its outer ring and holes), as local points.
+/// Triangles of a face (ear clipping over its outer ring and holes), as local points.
 fn triangulate(m: &ReceiverMesh, f: usize) -> Vec<[DVec2; 3]> {
-    let rings = m.face_rings(f);
-    let mut pts: Vec<[f64; 2]> = rings[0].iter().map(|p| [p.x, p.y]).collect();
-    let mut holes: Vec<u32> = Vec::new();
-    for h in &rings[1..] {
-        holes.push(pts.len() as u32);
-        pts.extend(h.iter().map(|p| [p.x, p.y]));
-    }
-    let mut tris: Vec<u32> = Vec::new();
-    earcut::Earcut::new().earcut(pts.iter().copied(), &holes, &mut tris);
-    tris.chunks_exact(3)
-        .map(|t| [0, 1, 2].map(|k| DVec2::new(pts[t[k] as usize][0], pts[t[k] as usize][1])))
+    crate::interpolation::triangulation::ear_clipping(m, f)
+        .iter()
+        .map(|t| t.nodes.map(|n| m.nodes[n as usize]))
         .collect()
 }
 

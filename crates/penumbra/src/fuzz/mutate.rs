@@ -284,7 +284,6 @@ fn overlapping_polygon(
     size: f64,
     np: usize,
 ) -> Option<String> {
-    // A copy of a polygon shrunk and shifted within its own plane.
     let p = r.random_range(0..np);
     let mut copy = desc.polygons[p].clone();
     let c = centroid(&copy.vertices);
@@ -328,7 +327,6 @@ fn into_light_plane(
     size: f64,
     np: usize,
 ) -> Option<String> {
-    // A polygon flattened into the light's plane, exactly or within rounding.
     let p = r.random_range(0..np);
     let (c, n) = light_plane(&desc.light);
     let off = [0.0, 1e-16, 1e-13, 1e-10][r.random_range(0..4)] * size;
@@ -347,7 +345,6 @@ fn vertex_in_light_plane(
     size: f64,
     np: usize,
 ) -> Option<String> {
-    // A polygon translated so that one vertex lies in the light's plane.
     let p = r.random_range(0..np);
     let (c, n) = light_plane(&desc.light);
     let vs = &desc.polygons[p].vertices;

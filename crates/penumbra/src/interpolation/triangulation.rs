@@ -54,7 +54,11 @@ pub fn triangulate_face(mesh: &ReceiverMesh, f: usize) -> (Vec<Triangle>, Method
     if let Some(triangles) = delaunay(mesh, f).filter(|t| covers_face(mesh, f, t)) {
         return (triangles, Method::Delaunay);
     }
-    (ear_clipping(mesh, f), Method::EarClipping)
+    let triangles = ear_clipping(mesh, f)
+        .into_iter()
+        .map(|t| counter_clockwise(mesh, t))
+        .collect();
+    (triangles, Method::EarClipping)
 }
 
 /// Every face's triangles, face by face.
@@ -193,8 +197,10 @@ fn covers_face(mesh: &ReceiverMesh, f: usize, triangles: &[Triangle]) -> bool {
         })
 }
 
-/// Ear clipping of the face's outer cycle with its holes (bridged by earcut).
-fn ear_clipping(mesh: &ReceiverMesh, f: usize) -> Vec<Triangle> {
+/// Ear clipping of face `f`'s outer cycle with its holes (bridged by earcut):
+/// proper, not Delaunay, in earcut's orientation; the triangles the glTF
+/// export draws.
+pub fn ear_clipping(mesh: &ReceiverMesh, f: usize) -> Vec<Triangle> {
     let face = &mesh.faces[f];
     let mut ids: Vec<u32> = face.outer.iter().map(|h| h.origin(&mesh.edges)).collect();
     let mut holes: Vec<u32> = Vec::new();
@@ -209,15 +215,17 @@ fn ear_clipping(mesh: &ReceiverMesh, f: usize) -> Vec<Triangle> {
     let mut out: Vec<u32> = Vec::new();
     earcut::Earcut::new().earcut(pts.iter().copied(), &holes, &mut out);
     out.chunks_exact(3)
-        .map(|t| {
-            let mut nodes = [0, 1, 2].map(|k| ids[t[k] as usize]);
-            if signed_area(&nodes.map(|n| mesh.nodes[n as usize])) < 0.0 {
-                nodes.swap(1, 2);
-            }
-            Triangle {
-                nodes,
-                face: f as u32,
-            }
+        .map(|t| Triangle {
+            nodes: [0, 1, 2].map(|k| ids[t[k] as usize]),
+            face: f as u32,
         })
         .collect()
+}
+
+/// The triangle with its corners counter-clockwise.
+fn counter_clockwise(mesh: &ReceiverMesh, mut t: Triangle) -> Triangle {
+    if signed_area(&t.nodes.map(|n| mesh.nodes[n as usize])) < 0.0 {
+        t.nodes.swap(1, 2);
+    }
+    t
 }
