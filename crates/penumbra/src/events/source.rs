@@ -14,6 +14,7 @@ use super::{plane_line_in_box, receiver_box, receiver_plane_point, trace_pieces}
 use super::{Event, EventCounts, Receiver, Trace};
 use crate::backprojection::{EffectiveSource, SourceVertex};
 use crate::geometry::plane::polygon_plane_section;
+use crate::geometry::predicates::snap_to_plane;
 use crate::geometry::tolerance::STRICT_MARGIN;
 use crate::geometry::Plane;
 use crate::scene::Scene;
@@ -313,12 +314,7 @@ impl<'a> Shaft<'a> {
     /// the planarity tolerance) casts the events that bound the slivers it
     /// hides from there.
     fn h(&self, x: DVec3) -> f64 {
-        let height = self.d(x);
-        if height.abs() <= self.scene.tolerance().weld {
-            0.0
-        } else {
-            height
-        }
+        snap_to_plane(self.d(x), self.scene.tolerance().weld)
     }
 
     fn local(&self, x: DVec3) -> glam::DVec2 {
