@@ -49,7 +49,10 @@
 //!   exact gradient through dual numbers ([`geometry::real`], Sec. II-C).
 //! * Interpolants: [`interpolation`], every face triangulated (constrained
 //!   Delaunay, conforming across faces) with linear or quadratic elements
-//!   whose node values are exact (Secs. V-A, VI-B).
+//!   whose node values are exact (Secs. V-A, VI-B), on domains adaptively
+//!   subdivided (Sec. IV-A).
+//! * Evaluation: [`evaluation`], the interpolant against the exact
+//!   irradiance (Sec. VII, Eq. 7).
 //! * Consumers
 //!   * [`study`]: the monotonicity study of Sec. III (Tables I and II).
 //!   * [`export`]: SVG, glTF, JSON and statistics of a mesh.
@@ -78,6 +81,7 @@
 pub mod accel;
 pub mod arrangement;
 pub mod backprojection;
+pub mod evaluation;
 pub mod events;
 pub mod export;
 pub mod fuzz;

@@ -32,7 +32,7 @@ fn check_domain(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant, what: 
     let receiver_area = scene.geometry(m.receiver.polygon as usize).area;
     let mut total = 0.0;
     for el in &i.elements {
-        let a = triangulation::area(m, &el.triangle);
+        let a = triangulation::area(i.nodes(), &el.triangle);
         assert!(a > 0.0, "{what}: a triangle {:?} of area {a}", el.triangle);
         total += a;
     }
@@ -42,15 +42,21 @@ fn check_domain(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant, what: 
     );
     let sides = sides(i);
     let mut boundary = std::collections::HashSet::new();
-    for e in &m.edges {
-        let key = [e.nodes[0].min(e.nodes[1]), e.nodes[0].max(e.nodes[1])];
-        let Some(users) = sides.get(&key) else {
-            panic!("{what}: mesh edge {:?} is no triangle side", e.nodes);
-        };
-        let faces = e.faces.iter().flatten().count();
-        assert_eq!(users.len(), faces, "{what}: mesh edge {:?}", e.nodes);
-        if faces == 1 {
-            boundary.insert(key);
+    for (k, e) in m.edges.iter().enumerate() {
+        // Every side of the edge's chain (the edge itself unless subdivided).
+        for w in i.domain.edge_chain(m, k).windows(2) {
+            let key = [w[0].min(w[1]), w[0].max(w[1])];
+            let Some(users) = sides.get(&key) else {
+                panic!(
+                    "{what}: mesh edge {:?} side {key:?} is no triangle side",
+                    e.nodes
+                );
+            };
+            let faces = e.faces.iter().flatten().count();
+            assert_eq!(users.len(), faces, "{what}: mesh edge {:?}", e.nodes);
+            if faces == 1 {
+                boundary.insert(key);
+            }
         }
     }
     for (key, users) in &sides {
@@ -78,21 +84,25 @@ fn check_values(
     what: &str,
     tally: &mut Tally,
 ) {
-    let d0: std::collections::HashSet<[u32; 2]> = m
-        .edges
-        .iter()
-        .filter(|e| e.order == Some(0))
-        .map(|e| [e.nodes[0].min(e.nodes[1]), e.nodes[0].max(e.nodes[1])])
+    let chains = |keep: fn(&penumbra::mesh::MeshEdge) -> bool| {
+        (0..m.edges.len())
+            .filter(move |&k| keep(&m.edges[k]))
+            .map(|k| i.domain.edge_chain(m, k))
+    };
+    let d0: std::collections::HashSet<[u32; 2]> = chains(|e| e.order == Some(0))
+        .flat_map(|c| {
+            c.windows(2)
+                .map(|w| [w[0].min(w[1]), w[0].max(w[1])])
+                .collect::<Vec<_>>()
+        })
         .collect();
     // Nodes where the from-point value is not the face's: on a D0 edge
     // (irradiance jumps) or on the receiver's boundary (an object touching
     // it there may let light in at the very boundary).
-    let touches_d0: std::collections::HashSet<u32> = m
-        .edges
-        .iter()
-        .filter(|e| e.order == Some(0) || e.faces.contains(&None))
-        .flat_map(|e| e.nodes)
-        .collect();
+    let touches_d0: std::collections::HashSet<u32> =
+        chains(|e| e.order == Some(0) || e.faces.contains(&None))
+            .flatten()
+            .collect();
     let scale = i
         .elements
         .iter()
@@ -133,7 +143,7 @@ fn check_values(
         if users.len() != 2 || d0.contains(&key) {
             continue;
         }
-        let (a, b) = (i.nodes[key[0] as usize], i.nodes[key[1] as usize]);
+        let (a, b) = (i.nodes()[key[0] as usize], i.nodes()[key[1] as usize]);
         for t in [0.1, 0.3, 0.5, 0.7, 0.9] {
             // Exactly on the side (barycentric), and at the rounded point.
             let on_side = |e: usize| {
@@ -191,6 +201,46 @@ fn every_builtin_receiver_has_a_proper_continuous_interpolant() {
                 tally.nodes
             );
         }
+    }
+}
+
+/// Adaptive subdivision (Sec. IV-A) keeps every property of the domains
+/// and elements, and splits what its criteria ask for.
+#[test]
+fn subdivided_domains_stay_proper_and_continuous() {
+    for (name, light) in [("simple-desk", 0), ("simple-desk", 4), ("desk-drawers", 2)] {
+        let scene = builtin::load(name, light).unwrap();
+        let sm = mesh::mesh_scene(&scene);
+        let plain = interpolation::interpolate(&scene, &sm, Degree::Quadratic);
+        let options = interpolation::Options {
+            subdivision: Some(interpolation::Subdivision {
+                eps: 0.01,
+                max_passes: 3,
+            }),
+            ..Default::default()
+        };
+        let all = interpolation::interpolate_with(&scene, &sm, &options);
+        let mut tally = Tally::default();
+        let (mut before, mut after) = (0, 0);
+        for ((m, i), p) in sm
+            .receivers
+            .iter()
+            .zip(&all.receivers)
+            .zip(&plain.receivers)
+        {
+            let what = format!("{name} light {light} receiver {} (subdivided)", i.polygon);
+            check_domain(&scene, m, i, &what);
+            check_values(&scene, m, i, &what, &mut tally);
+            before += p.elements.len();
+            after += i.elements.len();
+        }
+        assert!(after > before, "{name} light {light}: nothing subdivided");
+        assert!(
+            tally.impure * 100 <= tally.nodes,
+            "{name} light {light}: {} of {} nodes off the from-point value",
+            tally.impure,
+            tally.nodes
+        );
     }
 }
 

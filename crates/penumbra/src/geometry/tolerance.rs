@@ -118,6 +118,10 @@ pub const RELATIVE_EQUAL: f64 = 1e-9;
 /// A directional derivative below this (relative to the irradiance scale) is
 /// zero in the monotonicity test (Sec. III-B).
 pub const ZERO_DERIVATIVE: f64 = 1e-12;
+/// Adaptive subdivision (Sec. IV-A) splits no side shorter than this
+/// (relative to the scene's diameter): below it the mesh's own features are
+/// merged, and a split could not change the interpolant.
+pub const SUBDIVISION_MIN_SIDE: f64 = 1e-6;
 /// Smallest sine of the angle between a camera's `up` and its view direction:
 /// closer to parallel, the image's roll is undefined.
 pub const VIEW_UP_SINE: f64 = 1e-6;

@@ -20,12 +20,14 @@
 //! let i = interpolation::ReceiverInterpolant::new(&scene, &m, Degree::Quadratic);
 //! // At an element's corner the interpolant is the exact irradiance of its face.
 //! let e = &i.elements[0];
-//! let corner = i.nodes[e.triangle.nodes[0] as usize];
+//! let corner = i.nodes()[e.triangle.nodes[0] as usize];
 //! let exact: f64 = m.face_irradiance(&scene, e.triangle.face as usize, corner);
 //! assert!((i.element_value(0, corner) - exact).abs() <= 1e-12);
 //! ```
 
 pub mod basis;
+pub mod domain;
+pub mod subdivision;
 pub mod triangulation;
 
 use glam::DVec2;
@@ -37,6 +39,8 @@ use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 use crate::topology::PolygonId;
+use domain::{Domain, Place};
+pub use subdivision::Subdivision;
 pub use triangulation::Triangle;
 
 /// Polynomial degree of an element (Sec. VI-B).
@@ -47,6 +51,31 @@ pub enum Degree {
     Linear,
     /// Six nodes, the vertices and the side midpoints.
     Quadratic,
+}
+
+/// How an interpolant is built.
+///
+/// ```
+/// use penumbra::interpolation::{Degree, Options, Subdivision};
+/// let o = Options { subdivision: Some(Subdivision { eps: 0.05, max_passes: 4 }), ..Options::default() };
+/// assert_eq!(o.degree, Degree::Quadratic);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Degree of every element (Sec. VI-B).
+    pub degree: Degree,
+    /// Adaptive subdivision of the domains (Sec. IV-A), none if `None`.
+    pub subdivision: Option<Subdivision>,
+}
+
+impl Default for Options {
+    /// Quadratic elements on the mesh as it is.
+    fn default() -> Options {
+        Options {
+            degree: Degree::Quadratic,
+            subdivision: None,
+        }
+    }
 }
 
 /// One element: a triangle of a face, its degree and its node values.
@@ -66,8 +95,9 @@ pub struct Element {
 pub struct ReceiverInterpolant {
     /// The receiver polygon.
     pub polygon: PolygonId,
-    /// Node positions (the receiver mesh's nodes, in its frame).
-    pub nodes: Vec<DVec2>,
+    /// The domain: the mesh's planar map with the nodes and constraints
+    /// the interpolant added; its nodes are the elements' corners.
+    pub domain: Domain,
     /// The elements, face by face.
     pub elements: Vec<Element>,
     index: BoxIndex,
@@ -77,21 +107,43 @@ impl ReceiverInterpolant {
     /// Triangulate every face of `mesh` and give each triangle an element of
     /// `degree` with exact node values.
     pub fn new(scene: &Scene, mesh: &ReceiverMesh, degree: Degree) -> ReceiverInterpolant {
-        let mut values = NodeValues::new(scene, mesh);
-        let elements: Vec<Element> = (0..mesh.faces.len())
-            .flat_map(|f| triangulation::triangulate_face(mesh, f).0)
-            .map(|triangle| values.element(triangle, degree))
+        let options = Options {
+            degree,
+            ..Options::default()
+        };
+        ReceiverInterpolant::with_options(scene, mesh, &options)
+    }
+
+    /// Build the domain of `mesh` as `options` ask (Sec. IV-A), triangulate
+    /// every face of it (Sec. V-A) and give each triangle an element with
+    /// exact node values (Sec. VI-B).
+    pub fn with_options(
+        scene: &Scene,
+        mesh: &ReceiverMesh,
+        options: &Options,
+    ) -> ReceiverInterpolant {
+        let (domain, triangles) = build_domain(scene, mesh, options);
+        let mut values = NodeValues::new(scene, mesh, &domain);
+        let elements: Vec<Element> = triangles
+            .into_iter()
+            .flatten()
+            .map(|triangle| values.element(triangle, options.degree))
             .collect();
         let boxes: Vec<(DVec2, DVec2)> = elements
             .iter()
-            .map(|e| bounding_box(e.triangle.nodes.map(|n| mesh.nodes[n as usize])))
+            .map(|e| bounding_box(e.triangle.nodes.map(|n| domain.nodes[n as usize])))
             .collect();
         ReceiverInterpolant {
             polygon: mesh.receiver.polygon,
-            nodes: mesh.nodes.clone(),
+            domain,
             elements,
             index: BoxIndex::new(&boxes),
         }
+    }
+
+    /// Node positions (receiver frame), the domain's.
+    pub fn nodes(&self) -> &[DVec2] {
+        &self.domain.nodes
     }
 
     /// The corners of element `e`.
@@ -99,7 +151,7 @@ impl ReceiverInterpolant {
         self.elements[e]
             .triangle
             .nodes
-            .map(|n| self.nodes[n as usize])
+            .map(|n| self.domain.nodes[n as usize])
     }
 
     /// The element containing local point `p` (on a shared side, either).
@@ -141,6 +193,32 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// The domain of `mesh` and every face's triangles: the map as it is, then
+/// (if asked) adaptively subdivided, the faces that got nodes triangulated
+/// again after each pass.
+fn build_domain(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    options: &Options,
+) -> (Domain, Vec<Vec<Triangle>>) {
+    let mut domain = Domain::of(mesh);
+    let mut triangles: Vec<Vec<Triangle>> = (0..mesh.faces.len())
+        .map(|f| triangulation::triangulate_face(mesh, &domain, f).0)
+        .collect();
+    if let Some(s) = options.subdivision {
+        for _ in 0..s.max_passes {
+            let dirty = subdivision::split_pass(scene, mesh, &mut domain, &triangles, s.eps);
+            if dirty.is_empty() {
+                break;
+            }
+            for f in dirty {
+                triangles[f] = triangulation::triangulate_face(mesh, &domain, f).0;
+            }
+        }
+    }
+    (domain, triangles)
+}
+
 /// The exact irradiance at the nodes of a receiver, computed once per node
 /// and side of a discontinuity: elements meeting at a node share its value
 /// (so the interpolant is continuous) unless a D0 edge, where irradiance
@@ -148,9 +226,10 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 struct NodeValues<'a> {
     scene: &'a Scene,
     mesh: &'a ReceiverMesh,
-    /// Mesh edges by their sorted end nodes.
+    domain: &'a Domain,
+    /// Map edges by the sorted end nodes of their sides in the domain.
     edge_of: FxHashMap<[u32; 2], u32>,
-    /// Mesh edges at each node.
+    /// Map edges at each node of the map.
     node_edges: Vec<Vec<u32>>,
     /// Values at (node, representative face of its side).
     at_node: FxHashMap<(u32, u32), f64>,
@@ -159,19 +238,18 @@ struct NodeValues<'a> {
 }
 
 impl<'a> NodeValues<'a> {
-    fn new(scene: &'a Scene, mesh: &'a ReceiverMesh) -> NodeValues<'a> {
+    fn new(scene: &'a Scene, mesh: &'a ReceiverMesh, domain: &'a Domain) -> NodeValues<'a> {
         let mut node_edges = vec![Vec::new(); mesh.nodes.len()];
-        let mut edge_of = FxHashMap::default();
         for (k, e) in mesh.edges.iter().enumerate() {
             let [a, b] = e.nodes;
             node_edges[a as usize].push(k as u32);
             node_edges[b as usize].push(k as u32);
-            edge_of.insert([a.min(b), a.max(b)], k as u32);
         }
         NodeValues {
             scene,
             mesh,
-            edge_of,
+            domain,
+            edge_of: domain.edge_sides(mesh),
             node_edges,
             at_node: FxHashMap::default(),
             at_midpoint: FxHashMap::default(),
@@ -182,10 +260,22 @@ impl<'a> NodeValues<'a> {
         self.mesh.edges[k as usize].order == Some(0)
     }
 
-    /// The face whose backprojection gives node `n`'s value for face `f`:
-    /// the least face reachable from `f` around `n` across edges at `n` that
-    /// are not D0.
+    /// The face whose backprojection gives node `n`'s value for face `f`.
+    /// A map node: the least face reachable from `f` around `n` across edges
+    /// at `n` that are not D0. A node added on an edge: the edge's least
+    /// face, or `f` if the edge is D0; inside a face: `f`.
     fn side_of(&self, n: u32, f: u32) -> u32 {
+        match self.domain.places[n as usize] {
+            Place::Map => self.side_of_map_node(n, f),
+            Place::Edge(k) if !self.is_d0(k) => {
+                let faces = self.mesh.edges[k as usize].faces;
+                faces.into_iter().flatten().min().unwrap_or(f)
+            }
+            Place::Edge(_) | Place::Face(_) => f,
+        }
+    }
+
+    fn side_of_map_node(&self, n: u32, f: u32) -> u32 {
         let mut reached = vec![f];
         let mut k = 0;
         while k < reached.len() {
@@ -221,7 +311,7 @@ impl<'a> NodeValues<'a> {
         if let Some(&v) = self.at_node.get(&(n, side)) {
             return v;
         }
-        let v = self.evaluate(side, self.mesh.nodes[n as usize]);
+        let v = self.evaluate(side, self.domain.nodes[n as usize]);
         self.at_node.insert((n, side), v);
         v
     }
@@ -233,7 +323,7 @@ impl<'a> NodeValues<'a> {
         if let Some(&v) = self.at_midpoint.get(&key) {
             return v;
         }
-        let p = 0.5 * (self.mesh.nodes[a as usize] + self.mesh.nodes[b as usize]);
+        let p = 0.5 * (self.domain.nodes[a as usize] + self.domain.nodes[b as usize]);
         let v = self.evaluate(f, p);
         self.at_midpoint.insert(key, v);
         v
@@ -273,11 +363,20 @@ pub struct Interpolant {
 
 /// Interpolate every receiver of `mesh` with elements of `degree`, receivers in parallel.
 pub fn interpolate(scene: &Scene, mesh: &SceneMesh, degree: Degree) -> Interpolant {
+    let options = Options {
+        degree,
+        ..Options::default()
+    };
+    interpolate_with(scene, mesh, &options)
+}
+
+/// Interpolate every receiver of `mesh` as `options` ask, receivers in parallel.
+pub fn interpolate_with(scene: &Scene, mesh: &SceneMesh, options: &Options) -> Interpolant {
     Interpolant {
         receivers: mesh
             .receivers
             .par_iter()
-            .map(|m| ReceiverInterpolant::new(scene, m, degree))
+            .map(|m| ReceiverInterpolant::with_options(scene, m, options))
             .collect(),
     }
 }

@@ -1,11 +1,13 @@
 //! Interpolant domains (paper Sec. V-A): a constrained Delaunay triangulation
 //! of every face of a receiver's planar map.
 //!
-//! Each face is triangulated on its own, with its boundary cycles (outer and
-//! holes) as constraints and no vertex but the map's nodes: two faces then
-//! share every node and every side along the mesh edge between them, so the
-//! triangulation of the receiver is conforming (no hanging node) by
-//! construction. Curved (EEE) edges are already polylines of the map.
+//! Each face is triangulated on its own, from its [`Domain`]: its boundary
+//! cycles (outer and holes, with the nodes added on their edges) as
+//! constraints, plus the nodes and segments added inside it. Two faces see
+//! the same nodes along the mesh edge between them, so they share every
+//! node and every side there and the triangulation of the receiver is
+//! conforming (no hanging node) by construction. Curved (EEE) edges are
+//! already polylines of the map.
 //!
 //! The constrained Delaunay triangulation is `spade`'s. Spade is known to fail
 //! on dense fans of near-concurrent constraints (many traces through one
@@ -15,17 +17,21 @@
 //! reports conflicting constraints, is ear-clipped instead (`earcut`: proper,
 //! not Delaunay), so triangulation never fails.
 
+use glam::DVec2;
+use rustc_hash::{FxHashMap, FxHashSet};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
+
+use super::domain::Domain;
 
 use crate::geometry::polygon2d::signed_area;
 use crate::geometry::tolerance::RELATIVE_EQUAL;
 use crate::mesh::ReceiverMesh;
 
-/// A triangle of an interpolant domain: three node ids of the receiver's
-/// planar map, counter-clockwise, and the face it lies in.
+/// A triangle of an interpolant domain: three node ids of the domain
+/// ([`Domain::nodes`]), counter-clockwise, and the face it lies in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Triangle {
-    /// Node ids (indices into [`ReceiverMesh::nodes`]), counter-clockwise.
+    /// Node ids (indices into [`Domain::nodes`]), counter-clockwise.
     pub nodes: [u32; 3],
     /// The mesh face.
     pub face: u32,
@@ -40,73 +46,127 @@ pub enum Method {
     EarClipping,
 }
 
-/// The triangles of face `f` of `mesh` and how they were made.
+/// The triangles of face `f` of `domain` (the map `mesh` with its added
+/// nodes and constraints) and how they were made.
 ///
 /// ```
-/// use penumbra::{interpolation::triangulation, mesh, scene::builtin};
+/// use penumbra::interpolation::{domain::Domain, triangulation};
+/// use penumbra::{mesh, scene::builtin};
 /// let scene = builtin::load("simple-desk", 0).unwrap();
 /// let m = mesh::mesh_receiver(&scene, 0);
-/// let (triangles, _) = triangulation::triangulate_face(&m, 0);
-/// let area: f64 = triangles.iter().map(|t| triangulation::area(&m, t)).sum();
+/// let d = Domain::of(&m);
+/// let (triangles, _) = triangulation::triangulate_face(&m, &d, 0);
+/// let area: f64 = triangles.iter().map(|t| triangulation::area(&d.nodes, t)).sum();
 /// assert!((area - m.faces[0].area).abs() <= 1e-9 * m.faces[0].area);
 /// ```
-pub fn triangulate_face(mesh: &ReceiverMesh, f: usize) -> (Vec<Triangle>, Method) {
-    if let Some(triangles) = delaunay(mesh, f).filter(|t| covers_face(mesh, f, t)) {
+pub fn triangulate_face(mesh: &ReceiverMesh, domain: &Domain, f: usize) -> (Vec<Triangle>, Method) {
+    let face = FaceDomain::new(mesh, domain, f);
+    if let Some(triangles) = delaunay(&face).filter(|t| face.is_covered_by(t)) {
         return (triangles, Method::Delaunay);
     }
-    let triangles = ear_clipping(mesh, f)
+    let triangles = clip_ears(&domain.nodes, &face.cycles, f)
         .into_iter()
-        .map(|t| counter_clockwise(mesh, t))
+        .map(|t| counter_clockwise(&domain.nodes, t))
         .collect();
     (triangles, Method::EarClipping)
 }
 
 /// Every face's triangles, face by face.
-pub fn triangulate(mesh: &ReceiverMesh) -> Vec<Triangle> {
+pub fn triangulate(mesh: &ReceiverMesh, domain: &Domain) -> Vec<Triangle> {
     (0..mesh.faces.len())
-        .flat_map(|f| triangulate_face(mesh, f).0)
+        .flat_map(|f| triangulate_face(mesh, domain, f).0)
         .collect()
 }
 
-/// Area of a triangle (positive: counter-clockwise).
-pub fn area(mesh: &ReceiverMesh, t: &Triangle) -> f64 {
-    let [a, b, c] = t.nodes.map(|n| mesh.nodes[n as usize]);
+/// Area of a triangle with corners among `nodes` (positive: counter-clockwise).
+pub fn area(nodes: &[DVec2], t: &Triangle) -> f64 {
+    let [a, b, c] = t.nodes.map(|n| nodes[n as usize]);
     0.5 * (b - a).perp_dot(c - a)
 }
 
-/// The distinct nodes of a face's cycles and its boundary sides, as indices
-/// into that node list.
-fn face_nodes_and_sides(mesh: &ReceiverMesh, f: usize) -> (Vec<u32>, Vec<[usize; 2]>) {
-    let face = &mesh.faces[f];
-    let mut nodes: Vec<u32> = Vec::new();
-    let mut local = rustc_hash::FxHashMap::default();
-    let mut id = |n: u32, nodes: &mut Vec<u32>| {
-        *local.entry(n).or_insert_with(|| {
-            nodes.push(n);
-            nodes.len() - 1
-        })
-    };
-    let mut sides = Vec::new();
-    for h in face.outer.iter().chain(face.holes.iter().flatten()) {
-        let a = id(h.origin(&mesh.edges), &mut nodes);
-        let b = id(h.destination(&mesh.edges), &mut nodes);
-        if a != b {
-            sides.push([a.min(b), a.max(b)]);
-        }
-    }
-    sides.sort_unstable();
-    sides.dedup();
-    (nodes, sides)
+/// What one face's triangulation starts from: its boundary cycles (domain
+/// node ids), the nodes and constraint segments added inside it.
+struct FaceDomain<'a> {
+    face: u32,
+    area: f64,
+    nodes: &'a [DVec2],
+    cycles: Vec<Vec<u32>>,
+    inner_nodes: &'a [u32],
+    inner_segments: &'a [[u32; 2]],
 }
 
-/// The constrained Delaunay triangles inside face `f`, `None` if spade
+impl<'a> FaceDomain<'a> {
+    fn new(mesh: &ReceiverMesh, domain: &'a Domain, f: usize) -> FaceDomain<'a> {
+        FaceDomain {
+            face: f as u32,
+            area: mesh.faces[f].area,
+            nodes: &domain.nodes,
+            cycles: domain.face_cycles(mesh, f),
+            inner_nodes: &domain.face_nodes[f],
+            inner_segments: &domain.face_segments[f],
+        }
+    }
+
+    /// The boundary sides, each as (origin, destination): the face is on
+    /// the left of each.
+    fn boundary_sides(&self) -> impl Iterator<Item = [u32; 2]> + '_ {
+        self.cycles
+            .iter()
+            .flat_map(|c| (0..c.len()).map(move |k| [c[k], c[(k + 1) % c.len()]]))
+    }
+
+    /// Every constraint: boundary sides, then inner segments.
+    fn constraints(&self) -> impl Iterator<Item = [u32; 2]> + '_ {
+        self.boundary_sides()
+            .chain(self.inner_segments.iter().copied())
+            .filter(|[a, b]| a != b)
+    }
+
+    /// The check of a triangulation: counter-clockwise triangles whose areas
+    /// sum to the face's, and every constraint a triangle side.
+    fn is_covered_by(&self, triangles: &[Triangle]) -> bool {
+        let total: f64 = triangles.iter().map(|t| area(self.nodes, t)).sum();
+        if triangles.iter().any(|t| !(area(self.nodes, t) > 0.0))
+            || !((total - self.area).abs() <= RELATIVE_EQUAL * self.area.max(f64::MIN_POSITIVE))
+        {
+            return false;
+        }
+        let mut sides: FxHashSet<[u32; 2]> = FxHashSet::default();
+        for t in triangles {
+            for k in 0..3 {
+                let (a, b) = (t.nodes[k], t.nodes[(k + 1) % 3]);
+                sides.insert([a.min(b), a.max(b)]);
+            }
+        }
+        self.constraints()
+            .all(|[a, b]| sides.contains(&[a.min(b), a.max(b)]))
+    }
+}
+
+/// The constrained Delaunay triangles inside a face, `None` if spade
 /// reports conflicting constraints or an error.
-fn delaunay(mesh: &ReceiverMesh, f: usize) -> Option<Vec<Triangle>> {
-    let (nodes, sides) = face_nodes_and_sides(mesh, f);
-    let points: Vec<Point2<f64>> = nodes
+fn delaunay(face: &FaceDomain) -> Option<Vec<Triangle>> {
+    let mut ids: Vec<u32> = Vec::new();
+    let mut local: FxHashMap<u32, usize> = FxHashMap::default();
+    for &n in face.cycles.iter().flatten().chain(face.inner_nodes) {
+        local.entry(n).or_insert_with(|| {
+            ids.push(n);
+            ids.len() - 1
+        });
+    }
+    let mut sides: Vec<[usize; 2]> = face
+        .constraints()
+        .map(|[a, b]| {
+            let (a, b) = (local[&a], local[&b]);
+            [a.min(b), a.max(b)]
+        })
+        .collect();
+    sides.sort_unstable();
+    sides.dedup();
+    let points: Vec<Point2<f64>> = ids
         .iter()
         .map(|&n| {
-            let p = mesh.nodes[n as usize];
+            let p = face.nodes[n as usize];
             Point2::new(p.x, p.y)
         })
         .collect();
@@ -114,31 +174,31 @@ fn delaunay(mesh: &ReceiverMesh, f: usize) -> Option<Vec<Triangle>> {
     let cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
         ConstrainedDelaunayTriangulation::try_bulk_load_cdt(points, sides, |_| conflicts += 1)
             .ok()?;
-    if conflicts > 0 || cdt.num_vertices() != nodes.len() {
+    if conflicts > 0 || cdt.num_vertices() != ids.len() {
         return None; // a constraint lost, or two nodes at one position
     }
-    Some(inside_triangles(mesh, f, &cdt, &nodes))
+    Some(inside_triangles(face, &cdt, &ids))
 }
 
-/// The triangles of `cdt` inside face `f`: those on the left of the face's
-/// boundary half-edges and every triangle reached from them without crossing
-/// a constraint (a flood fill, exact where a centroid test is not: next to a
-/// sliver the centroid of an outside triangle may test inside).
+/// The triangles of `cdt` inside the face: those on the left of its
+/// boundary sides and every triangle reached from them without crossing a
+/// boundary side (a flood fill, exact where a centroid test is not: next to
+/// a sliver the centroid of an outside triangle may test inside). Inner
+/// segments are constraints of the triangulation but not walls of the fill.
 fn inside_triangles(
-    mesh: &ReceiverMesh,
-    f: usize,
+    face: &FaceDomain,
     cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
-    nodes: &[u32],
+    ids: &[u32],
 ) -> Vec<Triangle> {
-    let handle: rustc_hash::FxHashMap<u32, spade::handles::FixedVertexHandle> = cdt
-        .fixed_vertices()
-        .map(|v| (nodes[v.index()], v))
+    let handle: FxHashMap<u32, spade::handles::FixedVertexHandle> =
+        cdt.fixed_vertices().map(|v| (ids[v.index()], v)).collect();
+    let walls: FxHashSet<[u32; 2]> = face
+        .boundary_sides()
+        .map(|[a, b]| [a.min(b), a.max(b)])
         .collect();
-    let face = &mesh.faces[f];
     let mut inside = vec![false; cdt.num_all_faces()];
     let mut stack = Vec::new();
-    for h in face.outer.iter().chain(face.holes.iter().flatten()) {
-        let (a, b) = (h.origin(&mesh.edges), h.destination(&mesh.edges));
+    for [a, b] in face.boundary_sides() {
         let (Some(&va), Some(&vb)) = (handle.get(&a), handle.get(&b)) else {
             continue;
         };
@@ -154,7 +214,8 @@ fn inside_triangles(
             continue;
         }
         for e in cdt.face(t).adjacent_edges() {
-            if !e.is_constraint_edge() {
+            let [a, b] = e.vertices().map(|v| ids[v.fix().index()]);
+            if !walls.contains(&[a.min(b), a.max(b)]) {
                 if let Some(next) = e.rev().face().as_inner() {
                     stack.push(next.fix());
                 }
@@ -164,54 +225,35 @@ fn inside_triangles(
     cdt.inner_faces()
         .filter(|t| inside[t.fix().index()])
         .map(|t| Triangle {
-            nodes: t.vertices().map(|v| nodes[v.fix().index()]),
-            face: f as u32,
+            nodes: t.vertices().map(|v| ids[v.fix().index()]),
+            face: face.face,
         })
         .collect()
 }
 
-/// The check of a face's triangulation: counter-clockwise triangles whose
-/// areas sum to the face's, and every boundary side a triangle side.
-fn covers_face(mesh: &ReceiverMesh, f: usize, triangles: &[Triangle]) -> bool {
-    let face_area = mesh.faces[f].area;
-    let total: f64 = triangles.iter().map(|t| area(mesh, t)).sum();
-    if triangles.iter().any(|t| !(area(mesh, t) > 0.0))
-        || !((total - face_area).abs() <= RELATIVE_EQUAL * face_area.max(f64::MIN_POSITIVE))
-    {
-        return false;
-    }
-    let mut sides: rustc_hash::FxHashSet<[u32; 2]> = rustc_hash::FxHashSet::default();
-    for t in triangles {
-        for k in 0..3 {
-            let (a, b) = (t.nodes[k], t.nodes[(k + 1) % 3]);
-            sides.insert([a.min(b), a.max(b)]);
-        }
-    }
-    let face = &mesh.faces[f];
-    face.outer
-        .iter()
-        .chain(face.holes.iter().flatten())
-        .all(|h| {
-            let (a, b) = (h.origin(&mesh.edges), h.destination(&mesh.edges));
-            sides.contains(&[a.min(b), a.max(b)])
-        })
-}
-
-/// Ear clipping of face `f`'s outer cycle with its holes (bridged by earcut):
-/// proper, not Delaunay, in earcut's orientation; the triangles the glTF
-/// export draws.
+/// Ear clipping of map face `f`'s outer cycle with its holes (bridged by
+/// earcut): proper, not Delaunay, in earcut's orientation; the triangles the
+/// glTF export draws.
 pub fn ear_clipping(mesh: &ReceiverMesh, f: usize) -> Vec<Triangle> {
     let face = &mesh.faces[f];
-    let mut ids: Vec<u32> = face.outer.iter().map(|h| h.origin(&mesh.edges)).collect();
-    let mut holes: Vec<u32> = Vec::new();
-    for h in &face.holes {
-        holes.push(ids.len() as u32);
-        ids.extend(h.iter().map(|h| h.origin(&mesh.edges)));
-    }
-    let pts: Vec<[f64; 2]> = ids
-        .iter()
-        .map(|&n| mesh.nodes[n as usize].to_array())
+    let cycles: Vec<Vec<u32>> = std::iter::once(&face.outer)
+        .chain(&face.holes)
+        .map(|c| c.iter().map(|h| h.origin(&mesh.edges)).collect())
         .collect();
+    clip_ears(&mesh.nodes, &cycles, f)
+}
+
+/// Ear clipping of boundary `cycles` (node ids into `nodes`, outer first) of face `f`.
+fn clip_ears(nodes: &[DVec2], cycles: &[Vec<u32>], f: usize) -> Vec<Triangle> {
+    let mut ids: Vec<u32> = Vec::new();
+    let mut holes: Vec<u32> = Vec::new();
+    for (k, c) in cycles.iter().enumerate() {
+        if k > 0 {
+            holes.push(ids.len() as u32);
+        }
+        ids.extend(c);
+    }
+    let pts: Vec<[f64; 2]> = ids.iter().map(|&n| nodes[n as usize].to_array()).collect();
     let mut out: Vec<u32> = Vec::new();
     earcut::Earcut::new().earcut(pts.iter().copied(), &holes, &mut out);
     out.chunks_exact(3)
@@ -223,8 +265,8 @@ pub fn ear_clipping(mesh: &ReceiverMesh, f: usize) -> Vec<Triangle> {
 }
 
 /// The triangle with its corners counter-clockwise.
-fn counter_clockwise(mesh: &ReceiverMesh, mut t: Triangle) -> Triangle {
-    if signed_area(&t.nodes.map(|n| mesh.nodes[n as usize])) < 0.0 {
+fn counter_clockwise(nodes: &[DVec2], mut t: Triangle) -> Triangle {
+    if signed_area(&t.nodes.map(|n| nodes[n as usize])) < 0.0 {
         t.nodes.swap(1, 2);
     }
     t

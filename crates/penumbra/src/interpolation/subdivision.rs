@@ -1,0 +1,105 @@
+//! Adaptive subdivision (paper Sec. IV-A): split the sides of the interpolant
+//! domains over which irradiance varies too much or is not monotonic.
+//!
+//! A side `p_t p_h` of a face's triangles is split at its midpoint when
+//! `|I(p_t) - I(p_h)| > eps` (the user's tolerance), or when the derivatives
+//! of `I` along it at its ends have opposite signs (irradiance along it is
+//! not monotonic, by the endpoint test of Sec. III-B). A side on a map edge
+//! is split on the edge, so that both faces of the edge get the node and
+//! stay conforming; a side inside a face gets a node inside the face. Faces
+//! that got nodes are triangulated again, and the test repeats on the new
+//! sides, up to a number of passes. Umbra faces are constant and never
+//! split; a side shared by two faces is split if either face asks for it.
+
+use glam::DVec2;
+use rustc_hash::FxHashSet;
+
+use super::domain::Domain;
+use super::triangulation::Triangle;
+use crate::backprojection::FaceClass;
+use crate::geometry::tolerance::{SUBDIVISION_MIN_SIDE, ZERO_DERIVATIVE};
+use crate::mesh::ReceiverMesh;
+use crate::scene::Scene;
+
+/// The parameters of adaptive subdivision.
+///
+/// ```
+/// use penumbra::interpolation::subdivision::Subdivision;
+/// let s = Subdivision { eps: 0.01, max_passes: 4 };
+/// assert!(s.eps > 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Subdivision {
+    /// Largest difference of irradiance between a side's ends (W/m^2).
+    pub eps: f64,
+    /// Passes of splitting and triangulating again, at most.
+    pub max_passes: u32,
+}
+
+/// One pass of Sec. IV-A over the faces' current triangles: split every side
+/// that fails a criterion, adding the nodes to `domain`. Returns the faces
+/// that got nodes (to be triangulated again), sorted; empty when no side
+/// fails.
+pub fn split_pass(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    domain: &mut Domain,
+    triangles: &[Vec<Triangle>],
+    eps: f64,
+) -> Vec<usize> {
+    let edge_sides = domain.edge_sides(mesh);
+    let min_side = SUBDIVISION_MIN_SIDE * scene.tolerance().diameter;
+    let mut decided: FxHashSet<[u32; 2]> = FxHashSet::default();
+    let mut dirty: Vec<usize> = Vec::new();
+    for (f, face_triangles) in triangles.iter().enumerate() {
+        if mesh.faces[f].class == FaceClass::Umbra {
+            continue;
+        }
+        for t in face_triangles {
+            for k in 0..3 {
+                let (a, b) = (t.nodes[k], t.nodes[(k + 1) % 3]);
+                let key = [a.min(b), a.max(b)];
+                let (pa, pb) = (domain.nodes[a as usize], domain.nodes[b as usize]);
+                if decided.contains(&key)
+                    || pa.distance(pb) <= min_side
+                    || !needs_split(scene, mesh, f, pa, pb, eps)
+                {
+                    continue;
+                }
+                decided.insert(key);
+                match edge_sides.get(&key) {
+                    Some(&e) => {
+                        domain.split_side(mesh, e as usize, a, b);
+                        let faces = mesh.edges[e as usize].faces;
+                        dirty.extend(faces.into_iter().flatten().map(|g| g as usize));
+                    }
+                    None => {
+                        domain.add_face_node(f, 0.5 * (pa + pb));
+                        dirty.push(f);
+                    }
+                }
+            }
+        }
+    }
+    dirty.sort_unstable();
+    dirty.dedup();
+    dirty
+}
+
+/// The two criteria of Sec. IV-A on the side `a`-`b`, irradiance from face
+/// `f`'s backprojection: end values more than `eps` apart, or end
+/// derivatives along the side of opposite signs (a derivative within
+/// rounding of zero has no sign).
+pub fn needs_split(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    f: usize,
+    a: DVec2,
+    b: DVec2,
+    eps: f64,
+) -> bool {
+    let (va, da) = crate::study::along(scene, mesh, f, a, b, 0.0);
+    let (vb, db) = crate::study::along(scene, mesh, f, a, b, 1.0);
+    let zero = ZERO_DERIVATIVE * da.abs().max(db.abs());
+    (va - vb).abs() > eps || (da.abs() > zero && db.abs() > zero && da * db < 0.0)
+}
