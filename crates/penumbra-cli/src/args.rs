@@ -27,6 +27,14 @@ pub enum Command {
     /// Build the discontinuity mesh and write it: an SVG per receiver, a glTF
     /// binary with irradiance as vertex colours, the mesh as JSON, statistics.
     Mesh(MeshArgs),
+    /// Build the interpolant of the mesh and write it: a glTF binary of its
+    /// elements, the nodes and elements as JSON, an SVG of the triangulation
+    /// per receiver, statistics.
+    Interpolate(InterpolateArgs),
+    /// The numerical evaluation of Sec. VII: the interpolant against the exact
+    /// irradiance, in object space (Eq. 7) and image space (Eq. 8, every view),
+    /// laid out like the paper's Table III, with difference images.
+    Evaluate(EvaluateArgs),
     /// The empirical study of penumbral irradiance: monotonicity along mesh
     /// edges and face diagonals (Tables I and II of the paper).
     Study(StudyArgs),
@@ -66,6 +74,32 @@ pub enum PointMethod {
     Montecarlo,
     /// Through the discontinuity mesh: the face's stored backprojection, no visibility query.
     Mesh,
+    /// Through the interpolant of the mesh (see --degree, --eps).
+    Interpolant,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DegreeArg {
+    /// Linear elements (3 nodes).
+    Linear,
+    /// Quadratic elements (6 nodes).
+    Quadratic,
+}
+
+/// How an interpolant is built.
+#[derive(Args, Debug, Clone)]
+pub struct InterpolantArgs {
+    /// Degree of every element (interpolants).
+    #[arg(long, value_enum, default_value = "quadratic")]
+    pub degree: DegreeArg,
+    /// Adaptive subdivision (interpolants): split every side whose end values
+    /// differ by more than this, in W/m^2, or along which irradiance is not
+    /// monotonic. Off when not given.
+    #[arg(long, allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Passes of adaptive subdivision, at most.
+    #[arg(long, default_value_t = 4)]
+    pub max_passes: u32,
 }
 
 #[derive(Args, Debug)]
@@ -89,6 +123,8 @@ pub struct IrradianceArgs {
     /// How irradiance is computed.
     #[arg(long, value_enum, default_value = "exact")]
     pub method: PointMethod,
+    #[command(flatten)]
+    pub interpolant: InterpolantArgs,
     /// Shadow rays per point for --method montecarlo.
     #[arg(long, default_value_t = 65536)]
     pub spp: usize,
@@ -122,6 +158,8 @@ pub struct RenderArgs {
     /// How irradiance is computed.
     #[arg(long, value_enum, default_value = "exact")]
     pub method: PointMethod,
+    #[command(flatten)]
+    pub interpolant: InterpolantArgs,
     /// Shadow rays per shading point for --method montecarlo.
     #[arg(long, default_value_t = 64)]
     pub spp: usize,
@@ -139,6 +177,9 @@ pub enum BenchCommand {
     Irradiance(BenchIrradianceArgs),
     /// Discontinuity mesh construction time and mesh-based irradiance throughput.
     Mesh(BenchMeshArgs),
+    /// The interpolant's full pipeline (mesh, backprojections, domains,
+    /// elements) and its evaluation throughput.
+    Interpolate(BenchInterpolateArgs),
     /// How meshing time and peak memory grow with the size of a generated
     /// scene family: each size meshed by `bench mesh` in its own process, the
     /// growth exponent fitted on log-log axes.
@@ -174,6 +215,23 @@ pub struct BenchMeshArgs {
     pub runs: usize,
     /// Number of penumbra points for the mesh-based irradiance throughput.
     #[arg(long, default_value_t = 20000)]
+    pub points: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchInterpolateArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub interpolant: InterpolantArgs,
+    /// Number of timed runs (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
+    /// Number of receiver points for the evaluation throughput.
+    #[arg(long, default_value_t = 2_000_000)]
     pub points: usize,
     /// Print JSON.
     #[arg(long)]
@@ -219,6 +277,51 @@ pub struct MeshArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Output directory (created if missing).
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct InterpolateArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub interpolant: InterpolantArgs,
+    /// Output directory (created if missing).
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct EvaluateArgs {
+    /// Run the paper's protocol on the built-in scenes (Table III).
+    #[arg(long, value_parser = ["paper"], conflicts_with = "scene")]
+    pub suite: Option<String>,
+    /// A scene to evaluate instead (built-in name or file).
+    #[arg(long)]
+    pub scene: Option<String>,
+    /// Light position index (built-in) or vertices (files).
+    #[arg(long, allow_hyphen_values = true)]
+    pub light: Option<String>,
+    /// Radiance of a light given with --light on a file scene.
+    #[arg(long)]
+    pub radiance: Option<f64>,
+    #[command(flatten)]
+    pub interpolant: InterpolantArgs,
+    /// Width of the images in pixels.
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    /// Height of the images in pixels.
+    #[arg(long, default_value_t = 480)]
+    pub height: u32,
+    /// Sample points per face for eps_os (Eq. 7).
+    #[arg(long, default_value_t = 16)]
+    pub points: usize,
+    /// With --suite: also write every render and difference image (a single
+    /// scene always writes them).
+    #[arg(long)]
+    pub images: bool,
+    /// Directory for table3.md, table3.csv, evaluation.json and images/.
     #[arg(short, long)]
     pub output: PathBuf,
 }

@@ -2,6 +2,7 @@
 
 mod args;
 mod commands;
+mod interpolating;
 mod meshing;
 mod output;
 mod progress;

@@ -4,6 +4,7 @@ use crate::output;
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
 use penumbra::backprojection::{Instance, Loop, Query};
+use penumbra::interpolation::Interpolant;
 use penumbra::mesh::SceneMesh;
 use penumbra::scene::Scene;
 use penumbra::{irradiance, montecarlo};
@@ -11,8 +12,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::args::{IrradianceArgs, PointMethod};
-use crate::meshing;
 use crate::scene_arg::{self, parse_vec3};
+use crate::{interpolating, meshing};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -53,17 +54,59 @@ fn query_for(scene: &Scene, point: DVec3, normal: Option<DVec3>) -> Result<Query
     })
 }
 
-fn evaluate(
-    scene: &Scene,
-    q: &Query,
-    args: &IrradianceArgs,
-    mesh: Option<&SceneMesh>,
-) -> Evaluation {
+/// What the method evaluates through: the mesh (`--method mesh`), the mesh
+/// and its interpolant (`--method interpolant`), or nothing.
+#[derive(Default)]
+struct Through {
+    mesh: Option<SceneMesh>,
+    interpolant: Option<Interpolant>,
+}
+
+impl Through {
+    fn build(scene: &Scene, args: &IrradianceArgs) -> Result<Through> {
+        let options = interpolating::options(&args.interpolant)?;
+        Ok(match args.method {
+            PointMethod::Exact | PointMethod::Montecarlo => Through::default(),
+            PointMethod::Mesh => Through {
+                mesh: Some(meshing::build(scene)),
+                interpolant: None,
+            },
+            PointMethod::Interpolant => {
+                let mesh = meshing::build(scene);
+                let interpolant = Some(interpolating::build(scene, &mesh, &options).0);
+                Through {
+                    mesh: Some(mesh),
+                    interpolant,
+                }
+            }
+        })
+    }
+
+    /// Fail (after the output is written) if the mesh failed somewhere.
+    fn check(&self, scene: &Scene) -> Result<()> {
+        match &self.mesh {
+            Some(m) => meshing::check(scene, m),
+            None => Ok(()),
+        }
+    }
+}
+
+fn evaluate(scene: &Scene, q: &Query, args: &IrradianceArgs, through: &Through) -> Evaluation {
+    if let (Some(m), Some(i)) = (&through.mesh, &through.interpolant) {
+        // The interpolant's value: no gradient or backprojection of its own.
+        return Evaluation {
+            irradiance: i.irradiance_value(scene, m, q),
+            gradient: None,
+            stderr: None,
+            instance: None,
+            query: Some(*q),
+        };
+    }
     match args.method {
-        PointMethod::Exact | PointMethod::Mesh => {
-            let e = match (args.method, mesh) {
-                (PointMethod::Mesh, Some(m)) => m.at_point(scene, q),
-                _ => irradiance::at_point(scene, q),
+        PointMethod::Exact | PointMethod::Mesh | PointMethod::Interpolant => {
+            let e = match &through.mesh {
+                Some(m) => m.at_point(scene, q),
+                None => irradiance::at_point(scene, q),
             };
             Evaluation {
                 irradiance: e.irradiance,
@@ -105,17 +148,14 @@ pub fn run(args: &IrradianceArgs) -> Result<()> {
         .map(|n| parse_vec3("--normal", n))
         .transpose()?;
     let q = query_for(&scene, point, normal)?;
-    let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(&scene));
-    let eval = evaluate(&scene, &q, args, mesh.as_ref());
+    let through = Through::build(&scene, args)?;
+    let eval = evaluate(&scene, &q, args, &through);
     if args.json {
         output::print(&serde_json::to_string_pretty(&single_json(&scene, &eval))?)?;
     } else {
         output::print(&text_report(&scene, &eval))?;
     }
-    if let Some(m) = &mesh {
-        meshing::check(&scene, m)?;
-    }
-    Ok(())
+    through.check(&scene)
 }
 
 fn run_batch(scene: &Scene, path: &std::path::Path, args: &IrradianceArgs) -> Result<()> {
@@ -132,15 +172,15 @@ fn run_batch(scene: &Scene, path: &std::path::Path, args: &IrradianceArgs) -> Re
                 .with_context(|| format!("{file}: query {k}"))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(scene));
+    let through = Through::build(scene, args)?;
     let results: Vec<Evaluation> = queries
         .par_iter()
-        .map(|q| evaluate(scene, q, args, mesh.as_ref()))
+        .map(|q| evaluate(scene, q, args, &through))
         .collect();
     output::print(&serde_json::to_string_pretty(
         &serde_json::json!({ "results": results }),
     )?)?;
-    Ok(())
+    through.check(scene)
 }
 
 fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {

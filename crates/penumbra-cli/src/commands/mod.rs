@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
 mod bench;
+mod evaluate;
 mod fuzz;
+mod interpolate;
 mod irradiance;
 mod mesh;
 mod plot_line;
@@ -21,11 +23,14 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Irradiance(args) => irradiance::run(&args),
         Command::Render(args) => render::run(&args),
         Command::Mesh(args) => mesh::run(&args),
+        Command::Interpolate(args) => interpolate::run(&args),
+        Command::Evaluate(args) => evaluate::run(&args),
         Command::Study(args) => study::run(&args),
         Command::PlotLine(args) => plot_line::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),
         Command::Bench(BenchCommand::Mesh(args)) => bench::mesh(&args),
+        Command::Bench(BenchCommand::Interpolate(args)) => bench::interpolate(&args),
         Command::Bench(BenchCommand::Scale(args)) => bench::scale(&args),
         Command::Fuzz(args) => fuzz::run(&args),
     }

@@ -9,7 +9,7 @@ use penumbra::scene::View;
 use serde::Deserialize;
 
 use crate::args::{PointMethod, RenderArgs};
-use crate::{meshing, output, progress, scene_arg};
+use crate::{interpolating, meshing, output, progress, scene_arg};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -57,6 +57,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if args.method == PointMethod::Montecarlo && args.spp < 2 {
         bail!("--spp must be at least 2");
     }
+    let interpolation = interpolating::options(&args.interpolant)?;
     // Fail before rendering if the output cannot be written.
     output::check_writable(&args.output)?;
     let scene = scene_arg::load(&args.scene)?;
@@ -77,7 +78,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             None => anyhow!("{}: {e}", args.scene.scene),
         })?;
     let mesh_start = Instant::now();
-    let mesh = (args.method == PointMethod::Mesh).then(|| meshing::build(&scene));
+    let needs_mesh = matches!(args.method, PointMethod::Mesh | PointMethod::Interpolant);
+    let mesh = needs_mesh.then(|| meshing::build(&scene));
     if mesh.is_some() {
         eprintln!(
             "meshed {} in {:.3} s",
@@ -85,9 +87,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             mesh_start.elapsed().as_secs_f64()
         );
     }
-    let method = match (args.method, &mesh) {
-        (PointMethod::Montecarlo, _) => Method::MonteCarlo { spp: args.spp },
-        (PointMethod::Mesh, Some(m)) => Method::Mesh(m),
+    let interpolant = match (&mesh, args.method) {
+        (Some(m), PointMethod::Interpolant) => {
+            Some(interpolating::build(&scene, m, &interpolation).0)
+        }
+        _ => None,
+    };
+    let method = match (args.method, &mesh, &interpolant) {
+        (PointMethod::Montecarlo, _, _) => Method::MonteCarlo { spp: args.spp },
+        (PointMethod::Mesh, Some(m), _) => Method::Mesh(m),
+        (PointMethod::Interpolant, Some(m), Some(i)) => Method::Interpolant(m, i),
         _ => Method::Exact,
     };
     let bar = progress::bar(args.height as u64, "render");
@@ -110,6 +119,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         match method {
             Method::Exact => "exact".to_string(),
             Method::Mesh(_) => "mesh".to_string(),
+            Method::Interpolant(..) => "interpolant".to_string(),
             Method::MonteCarlo { spp } => format!("montecarlo {spp} spp"),
         },
         view.name,

@@ -3,6 +3,9 @@
 //!
 //! * [`object_space`]: the area-weighted object-space error `eps_os` of
 //!   Eq. 7, from sample points in every face in light or penumbra;
+//! * [`image_space`]: the image-space error `eps_is` of Eq. 8 between a
+//!   reference and an approximate render, in 8-bit pixel values, and
+//!   [`difference_image`] (Fig. 18a).
 //!
 //! The exact value at a sample point comes from its face's backprojection
 //! ([`ReceiverMesh::face_irradiance`]), the approximation from the element
@@ -26,7 +29,9 @@ use serde::Serialize;
 use crate::backprojection::FaceClass;
 use crate::interpolation::{Interpolant, ReceiverInterpolant};
 use crate::mesh::{ReceiverMesh, SceneMesh};
+use crate::render::{self, Camera, CameraError, Method, RenderOptions, RenderedImage};
 use crate::scene::Scene;
+use crate::scene::View;
 
 /// The object-space error of Eq. 7 and what it was computed from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -164,4 +169,161 @@ fn sample_face(
         (s, t) = (1.0 - s, 1.0 - t);
     }
     (elements[k], a + (b - a) * s + (c - a) * t)
+}
+
+/// `eps_is` of Eq. 8: the root mean square difference of the 8-bit sRGB
+/// values (every channel of every pixel) of two renders of one view, both
+/// encoded with the same `exposure`. `None` if their sizes differ.
+///
+/// ```
+/// use penumbra::{evaluation, render::RenderedImage};
+/// let a = RenderedImage { width: 1, height: 1, radiance: vec![[0.5; 3]], auto_exposure: 1.0 };
+/// assert_eq!(evaluation::image_space(&a, &a, 1.0), Some(0.0));
+/// ```
+pub fn image_space(
+    reference: &RenderedImage,
+    approximate: &RenderedImage,
+    exposure: f64,
+) -> Option<f64> {
+    let (a, b) = (reference.to_srgb8(exposure), approximate.to_srgb8(exposure));
+    if a.dimensions() != b.dimensions() {
+        return None;
+    }
+    let (sum, n) = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .fold((0.0, 0usize), |(s, n), (&x, &y)| {
+            let d = x as f64 - y as f64;
+            (s + d * d, n + 1)
+        });
+    Some(if n == 0 { 0.0 } else { (sum / n as f64).sqrt() })
+}
+
+/// The absolute difference of two renders' 8-bit values, times `gain` (the
+/// paper's Fig. 18a uses 20), as an 8-bit RGB image. `None` if their sizes differ.
+pub fn difference_image(
+    reference: &RenderedImage,
+    approximate: &RenderedImage,
+    exposure: f64,
+    gain: f64,
+) -> Option<image::RgbImage> {
+    let (a, b) = (reference.to_srgb8(exposure), approximate.to_srgb8(exposure));
+    if a.dimensions() != b.dimensions() {
+        return None;
+    }
+    let mut out = image::RgbImage::new(a.width(), a.height());
+    for ((o, p), q) in out.pixels_mut().zip(a.pixels()).zip(b.pixels()) {
+        for c in 0..3 {
+            let d = (p[c] as f64 - q[c] as f64).abs() * gain;
+            o[c] = d.min(255.0) as u8;
+        }
+    }
+    Some(out)
+}
+
+/// The image-space evaluation of one view (Eq. 8).
+#[derive(Clone, Debug)]
+pub struct ViewEvaluation {
+    /// The view's name.
+    pub view: String,
+    /// `eps_is` of Eq. 8.
+    pub eps_is: f64,
+    /// The exposure both images are encoded with: the reference's automatic one.
+    pub exposure: f64,
+    /// The reference, exact through the mesh's backprojections (the same
+    /// values as from-point ones, `verify` checks that).
+    pub reference: RenderedImage,
+    /// Through the interpolant.
+    pub approximate: RenderedImage,
+}
+
+/// Render `view` exactly and through the interpolant, `width` by `height`
+/// pixels, one ray per pixel (the paper's ray-cast images), and compare
+/// them with Eq. 8.
+pub fn image_space_view(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    interpolant: &Interpolant,
+    view: &View,
+    (width, height): (u32, u32),
+) -> Result<ViewEvaluation, CameraError> {
+    let camera = Camera::from_view(view, width, height)?;
+    let draw = |method| render::render(scene, &camera, &RenderOptions::new(method), &|_| {});
+    let reference = draw(Method::Mesh(mesh));
+    let approximate = draw(Method::Interpolant(mesh, interpolant));
+    let exposure = reference.auto_exposure;
+    let eps_is = image_space(&reference, &approximate, exposure).expect("one camera, one size");
+    Ok(ViewEvaluation {
+        view: view.name.clone(),
+        eps_is,
+        exposure,
+        reference,
+        approximate,
+    })
+}
+
+/// One row of Table III: a scene (or the paper's group of runs) and its
+/// errors, averaged over its runs (`eps_is` over every run's views).
+#[derive(Clone, Debug, Serialize)]
+pub struct ErrorRow {
+    /// The row's label.
+    pub label: String,
+    /// Runs averaged.
+    pub runs: usize,
+    /// Mean elements of a run's interpolant.
+    pub elements: f64,
+    /// Mean `eps_os` (Eq. 7).
+    pub eps_os: f64,
+    /// Mean `eps_is` (Eq. 8).
+    pub eps_is: f64,
+    /// The paper's `eps_os` and `eps_is`, where it has the row.
+    pub paper: Option<[f64; 2]>,
+}
+
+/// Table III of `rows` as `[table3.md, table3.csv]`, ours with the paper's
+/// values beside them.
+///
+/// ```
+/// use penumbra::evaluation::{table3, ErrorRow};
+/// let row = ErrorRow { label: "Simple Desk".into(), runs: 9, elements: 2000.0, eps_os: 0.01, eps_is: 0.4, paper: Some([0.019, 0.461]) };
+/// let [md, csv] = table3(&[row]);
+/// assert!(md.contains("| Simple Desk | 9 |") && csv.lines().count() == 2);
+/// ```
+pub fn table3(rows: &[ErrorRow]) -> [String; 2] {
+    let mut md = String::from(
+        "# Table III: error of the interpolant on the discontinuity mesh\n\n\
+         Ours, with the paper's value in parentheses. `eps_os`: area-weighted object-space \
+         error (Eq. 7, W/m^2); `eps_is`: image-space error (Eq. 8, 8-bit pixel values), \
+         averaged over the runs and their views.\n\n\
+         | Scene | runs | elements | eps_os | eps_is |\n|---|---|---|---|---|\n",
+    );
+    let mut csv = String::from("scene,runs,elements,eps_os,eps_is,paper_eps_os,paper_eps_is\n");
+    for r in rows {
+        let paper = |k: usize| r.paper.map(|p| p[k]);
+        let cell = |ours: f64, paper: Option<f64>| match paper {
+            Some(p) => format!("{ours:.4} ({p:.3})"),
+            None => format!("{ours:.4}"),
+        };
+        md.push_str(&format!(
+            "| {} | {} | {:.1} | {} | {} |\n",
+            r.label,
+            r.runs,
+            r.elements,
+            cell(r.eps_os, paper(0)),
+            cell(r.eps_is, paper(1))
+        ));
+        let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            r.label,
+            r.runs,
+            r.elements,
+            r.eps_os,
+            r.eps_is,
+            opt(paper(0)),
+            opt(paper(1))
+        ));
+    }
+    [md, csv]
 }

@@ -123,11 +123,22 @@ impl ReceiverInterpolant {
         options: &Options,
     ) -> ReceiverInterpolant {
         let (domain, triangles) = build_domain(scene, mesh, options);
+        ReceiverInterpolant::from_domain(scene, mesh, domain, triangles, options.degree)
+    }
+
+    /// The elements of `degree` on a domain's triangles, face by face.
+    fn from_domain(
+        scene: &Scene,
+        mesh: &ReceiverMesh,
+        domain: Domain,
+        triangles: Vec<Vec<Triangle>>,
+        degree: Degree,
+    ) -> ReceiverInterpolant {
         let mut values = NodeValues::new(scene, mesh, &domain);
         let elements: Vec<Element> = triangles
             .into_iter()
             .flatten()
-            .map(|triangle| values.element(triangle, options.degree))
+            .map(|triangle| values.element(triangle, degree))
             .collect();
         let boxes: Vec<(DVec2, DVec2)> = elements
             .iter()
@@ -361,6 +372,42 @@ pub struct Interpolant {
     pub receivers: Vec<ReceiverInterpolant>,
 }
 
+impl Interpolant {
+    /// The interpolated irradiance at a query: through its receiver's
+    /// interpolant where the query looks at the meshed side of its receiver
+    /// and lies on it, else (as [`SceneMesh::irradiance_value`] does) the
+    /// exact from-point value.
+    ///
+    /// ```
+    /// use penumbra::{backprojection::Query, interpolation::{self, Degree}, irradiance, mesh, scene::builtin};
+    /// let scene = builtin::load("simple-desk", 0).unwrap();
+    /// let m = mesh::mesh_scene(&scene);
+    /// let i = interpolation::interpolate(&scene, &m, Degree::Quadratic);
+    /// let q = Query::on_polygon(&scene, 0, scene.geometry(0).frame.origin);
+    /// let exact = irradiance::value_at_point(&scene, &q);
+    /// assert!((i.irradiance_value(&scene, &m, &q) - exact).abs() <= 1e-3 * exact.max(1e-9));
+    /// ```
+    pub fn irradiance_value(
+        &self,
+        scene: &Scene,
+        mesh: &SceneMesh,
+        q: &crate::backprojection::Query,
+    ) -> f64 {
+        mesh.lit_receiver(q)
+            .and_then(|(rm, p)| self.receivers[rm.receiver.polygon as usize].value(p))
+            .unwrap_or_else(|| crate::irradiance::value_at_point(scene, q))
+    }
+}
+
+/// Wall-clock seconds of the stages of [`build`] (Table VIII's columns).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timings {
+    /// Domains: adaptive subdivision and constrained Delaunay triangulation (`t_tri`).
+    pub triangulation: f64,
+    /// Elements: exact node values and the point-location index (`t_int`).
+    pub interpolants: f64,
+}
+
 /// Interpolate every receiver of `mesh` with elements of `degree`, receivers in parallel.
 pub fn interpolate(scene: &Scene, mesh: &SceneMesh, degree: Degree) -> Interpolant {
     let options = Options {
@@ -372,11 +419,32 @@ pub fn interpolate(scene: &Scene, mesh: &SceneMesh, degree: Degree) -> Interpola
 
 /// Interpolate every receiver of `mesh` as `options` ask, receivers in parallel.
 pub fn interpolate_with(scene: &Scene, mesh: &SceneMesh, options: &Options) -> Interpolant {
-    Interpolant {
-        receivers: mesh
-            .receivers
-            .par_iter()
-            .map(|m| ReceiverInterpolant::with_options(scene, m, options))
-            .collect(),
-    }
+    build(scene, mesh, options).0
+}
+
+/// Interpolate every receiver of `mesh` as `options` ask, and time the two
+/// stages: every receiver's domain (in parallel), then every receiver's
+/// elements (in parallel).
+pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant, Timings) {
+    let start = std::time::Instant::now();
+    let domains: Vec<(Domain, Vec<Vec<Triangle>>)> = mesh
+        .receivers
+        .par_iter()
+        .map(|m| build_domain(scene, m, options))
+        .collect();
+    let triangulation = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
+    let receivers = mesh
+        .receivers
+        .par_iter()
+        .zip(domains)
+        .map(|(m, (domain, triangles))| {
+            ReceiverInterpolant::from_domain(scene, m, domain, triangles, options.degree)
+        })
+        .collect();
+    let timings = Timings {
+        triangulation,
+        interpolants: start.elapsed().as_secs_f64(),
+    };
+    (Interpolant { receivers }, timings)
 }

@@ -208,8 +208,8 @@ impl SceneMesh {
     }
 
     /// The query's receiver mesh and its local point, if the query looks at
-    /// the receiver's lit side.
-    fn lit_receiver(&self, q: &crate::backprojection::Query) -> Option<(&ReceiverMesh, DVec2)> {
+    /// the receiver's lit side (the side the mesh is of).
+    pub fn lit_receiver(&self, q: &crate::backprojection::Query) -> Option<(&ReceiverMesh, DVec2)> {
         let rm = &self.receivers[q.receiver? as usize];
         (rm.receiver.plane.normal.dot(q.normal) > 0.0)
             .then(|| (rm, rm.receiver.frame.to_local(q.point)))

@@ -39,6 +39,12 @@ pub enum Method<'a> {
     Exact,
     /// Exact, from the backprojections stored in a discontinuity mesh (no visibility query).
     Mesh(&'a crate::mesh::SceneMesh),
+    /// Through an interpolant of the mesh (Secs. V-VI): what a lightmap or
+    /// a baked renderer would show.
+    Interpolant(
+        &'a crate::mesh::SceneMesh,
+        &'a crate::interpolation::Interpolant,
+    ),
     /// The Monte Carlo oracle with this many shadow rays per shading point.
     MonteCarlo {
         /// Shadow rays per shading point.
@@ -184,6 +190,7 @@ fn shade(scene: &Scene, o: DVec3, d: DVec3, method: Method, seed: u64) -> Shade 
     let e = match method {
         Method::Exact => irradiance::value_at_point(scene, &q),
         Method::Mesh(mesh) => mesh.irradiance_value(scene, &q),
+        Method::Interpolant(mesh, i) => i.irradiance_value(scene, mesh, &q),
         Method::MonteCarlo { spp } => montecarlo::irradiance(scene, &q, spp, seed).mean,
     };
     let rho = scene.polygons()[id as usize].reflectance;

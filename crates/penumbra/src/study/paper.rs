@@ -21,6 +21,8 @@ pub struct Group {
     pub paper_edges: [f64; 6],
     /// Table II: d_p, d_nm, %NM, f_d, f_conc.
     pub paper_diagonals: [f64; 5],
+    /// Table III (Sec. VII): eps_os, eps_is.
+    pub paper_errors: [f64; 2],
 }
 
 /// The rows of the paper's tables, with its values.
@@ -32,30 +34,35 @@ pub fn suite() -> Vec<Group> {
             runs: nine("simple-desk"),
             paper_edges: [721.9, 25.1, 3.5, 23.1, 0.9, 1.1],
             paper_diagonals: [665.3, 189.6, 28.5, 74.4, 115.1],
+            paper_errors: [0.019, 0.461],
         },
         Group {
             label: "Desk Drawers",
             runs: nine("desk-drawers"),
             paper_edges: [2386.1, 157.6, 6.6, 33.7, 42.2, 81.7],
             paper_diagonals: [2181.1, 150.0, 6.9, 43.8, 106.2],
+            paper_errors: [0.025, 0.664],
         },
         Group {
             label: "Small Source",
             runs: vec![("simple-desk-small", 4), ("desk-drawers-small", 4)],
             paper_edges: [906.0, 73.5, 8.1, 28.5, 12.5, 32.5],
             paper_diagonals: [704.5, 61.0, 8.7, 13.0, 48.0],
+            paper_errors: [0.015, 0.716],
         },
         Group {
             label: "Long Source",
             runs: vec![("simple-desk-long", 4), ("desk-drawers-long", 4)],
             paper_edges: [1449.0, 114.5, 7.9, 27.5, 30.5, 56.5],
             paper_diagonals: [1366.5, 219.0, 16.0, 65.0, 154.0],
+            paper_errors: [0.024, 1.623],
         },
         Group {
             label: "Big Scene",
             runs: vec![("big-scene", 0)],
             paper_edges: [8661.0, 746.0, 8.6, 78.0, 374.0, 294.0],
             paper_diagonals: [8116.0, 776.0, 9.6, 438.0, 338.0],
+            paper_errors: [0.004, 0.851],
         },
     ]
 }

@@ -1,9 +1,11 @@
 //! `penumbra bench`: throughput measurements (medians of several runs), and
 //! how meshing scales with the size of generated scenes ([`scale`]).
 
+mod interpolate;
 mod process;
 mod scale;
 
+pub use interpolate::interpolate;
 pub use scale::scale;
 
 use std::time::Instant;

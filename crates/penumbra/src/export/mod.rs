@@ -3,8 +3,12 @@
 //! vertex colours, the mesh as JSON, and statistics (counts and timings split
 //! like the paper's Table VIII).
 //!
+//! The files of an interpolant are in [`interpolant`].
+//!
 //! Every function returns the file's bytes; writing them (atomically) is the
 //! caller's business.
+
+pub mod interpolant;
 
 use std::collections::BTreeMap;
 
@@ -56,6 +60,12 @@ fn edge_colour(events: &[Event]) -> &'static str {
 /// assert!(svg.starts_with("<svg"));
 /// ```
 pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
+    receiver_drawing(scene, m, &[])
+}
+
+/// [`receiver_svg`] with thin grey `overlay` segments (receiver frame)
+/// drawn over the faces and under the edges.
+fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &[[DVec2; 2]]) -> String {
     use svg::node::element::{Line, Path, Rectangle, Title};
     use svg::Document;
     let lo = m
@@ -108,6 +118,18 @@ pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
                 .set("fill-rule", "evenodd"),
         );
     }
+    for [a, b] in overlay {
+        let ((x1, y1), (x2, y2)) = (map(*a), map(*b));
+        doc = doc.add(
+            Line::new()
+                .set("x1", format!("{x1:.3}"))
+                .set("y1", format!("{y1:.3}"))
+                .set("x2", format!("{x2:.3}"))
+                .set("y2", format!("{y2:.3}"))
+                .set("stroke", "#8a8a8a")
+                .set("stroke-width", 0.4),
+        );
+    }
     for e in &m.edges {
         let ((x1, y1), (x2, y2)) = (
             map(m.nodes[e.nodes[0] as usize]),
@@ -149,6 +171,12 @@ fn triangulate(m: &ReceiverMesh, f: usize) -> Vec<[DVec2; 3]> {
 /// chunk) with `serde_json`: no writer crate adds anything for one mesh.
 pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
     let (positions, radiance) = shaded_triangles(scene, mesh);
+    shaded_glb(scene, "discontinuity mesh", &positions, &radiance)
+}
+
+/// A glTF binary of unlit triangles (three vertices each, local frame)
+/// coloured by the radiance at each vertex, auto-exposed as [`scene_glb`] says.
+fn shaded_glb(scene: &Scene, name: &str, positions: &[[f32; 3]], radiance: &[[f64; 3]]) -> Vec<u8> {
     let peaks: Vec<f64> = radiance
         .iter()
         .map(|c| c.iter().copied().fold(0.0, f64::max))
@@ -164,7 +192,7 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
     }
     let colour_offset = positions.len() * 12;
     let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-    for p in &positions {
+    for p in positions {
         for k in 0..3 {
             lo[k] = lo[k].min(p[k]);
             hi[k] = hi[k].max(p[k]);
@@ -180,7 +208,7 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
             &[],
         );
     }
-    let mut node = json!({"mesh": 0, "name": "discontinuity mesh"});
+    let mut node = json!({"mesh": 0, "name": name});
     if scene.origin() != glam::DVec3::ZERO {
         node["translation"] = json!(scene.origin().to_array());
     }

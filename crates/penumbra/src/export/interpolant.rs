@@ -1,0 +1,255 @@
+//! Files describing an interpolant (paper Secs. IV-VI): a glTF binary of
+//! its elements coloured by the interpolated irradiance, its nodes and
+//! elements as JSON, an SVG of the triangulation per receiver (Fig. 10c)
+//! and statistics (Table VIII's timings).
+//!
+//! ```
+//! use penumbra::{export::interpolant, interpolation::{self, Degree}, mesh, scene::builtin};
+//! let scene = builtin::load("simple-desk", 0).unwrap();
+//! let m = mesh::mesh_scene(&scene);
+//! let i = interpolation::interpolate(&scene, &m, Degree::Quadratic);
+//! let json = interpolant::interpolant_json(&scene, &m, &i);
+//! assert_eq!(json["receivers"].as_array().unwrap().len(), m.receivers.len());
+//! ```
+
+use std::collections::BTreeMap;
+
+use glam::DVec2;
+use rustc_hash::FxHashMap;
+use serde::Serialize;
+use serde_json::json;
+
+use super::{receiver_drawing, shaded_glb, world};
+use crate::geometry::tolerance::EXPORT_LIFT;
+use crate::interpolation::{Degree, Interpolant, ReceiverInterpolant};
+use crate::mesh::{ReceiverMesh, SceneMesh};
+use crate::scene::Scene;
+
+/// An SVG of one receiver's interpolant domains (Fig. 10c): the mesh's
+/// faces and edges as [`super::receiver_svg`] draws them, the sides of the
+/// triangles in thin grey between.
+pub fn triangulation_svg(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> String {
+    let mut sides: Vec<[u32; 2]> = i
+        .elements
+        .iter()
+        .flat_map(|e| {
+            let [a, b, c] = e.triangle.nodes;
+            [[a, b], [b, c], [c, a]].map(|[x, y]| [x.min(y), x.max(y)])
+        })
+        .collect();
+    sides.sort_unstable();
+    sides.dedup();
+    let segments: Vec<[DVec2; 2]> = sides
+        .iter()
+        .map(|s| s.map(|n| i.nodes()[n as usize]))
+        .collect();
+    receiver_drawing(scene, m, &segments)
+}
+
+/// The barycentric coordinates of a triangle split into four by its side
+/// midpoints: every node of a quadratic element is a vertex of the pieces.
+const QUARTERS: [[[f64; 3]; 3]; 4] = [
+    [[1.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5]],
+    [[0.5, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.5, 0.5]],
+    [[0.5, 0.0, 0.5], [0.0, 0.5, 0.5], [0.0, 0.0, 1.0]],
+    [[0.5, 0.5, 0.0], [0.0, 0.5, 0.5], [0.5, 0.0, 0.5]],
+];
+
+/// A glTF 2.0 binary of every element, coloured by the interpolated
+/// irradiance at its vertices (`reflectance * E / pi`, exposed as
+/// [`super::scene_glb`] does): a linear element as its triangle, a
+/// quadratic one as the four triangles its side midpoints cut it into, so
+/// that every node's value is shown. Elements share no vertices, so D0
+/// jumps stay sharp.
+pub fn interpolant_glb(scene: &Scene, mesh: &SceneMesh, interpolant: &Interpolant) -> Vec<u8> {
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut radiance: Vec<[f64; 3]> = Vec::new();
+    for (m, i) in mesh.receivers.iter().zip(&interpolant.receivers) {
+        let rho = scene.polygons()[m.receiver.polygon as usize].reflectance;
+        let lift = m.receiver.plane.normal * (EXPORT_LIFT * scene.tolerance().diameter);
+        for (e, el) in i.elements.iter().enumerate() {
+            let corners = i.corners(e);
+            let pieces: &[[[f64; 3]; 3]] = match el.degree {
+                Degree::Linear => &[[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]],
+                Degree::Quadratic => &QUARTERS,
+            };
+            for l in pieces.iter().flatten() {
+                let p = corners[0] * l[0] + corners[1] * l[1] + corners[2] * l[2];
+                let w = m.receiver.frame.to_world(p) + lift;
+                positions.push([w.x as f32, w.y as f32, w.z as f32]);
+                let k = std::f64::consts::FRAC_1_PI * i.element_value_at(e, *l).max(0.0);
+                radiance.push([rho[0] * k, rho[1] * k, rho[2] * k]);
+            }
+        }
+    }
+    shaded_glb(scene, "interpolant", &positions, &radiance)
+}
+
+/// The interpolant as JSON, per receiver: its nodes (world positions; the
+/// value where every element at the node agrees, `null` where a D0 edge
+/// makes it two-valued) and its elements (face, degree, the degree of each
+/// side 01, 12, 20, node ids: corners then, for quadratic elements, side
+/// midpoints; the element's own node values).
+pub fn interpolant_json(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    interpolant: &Interpolant,
+) -> serde_json::Value {
+    let receivers: Vec<serde_json::Value> = mesh
+        .receivers
+        .iter()
+        .zip(&interpolant.receivers)
+        .map(|(m, i)| receiver_json(scene, m, i))
+        .collect();
+    json!({"scene": scene.name(), "receivers": receivers})
+}
+
+fn receiver_json(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> serde_json::Value {
+    let mut nodes = NodeTable::new(i.nodes());
+    let elements: Vec<serde_json::Value> = i
+        .elements
+        .iter()
+        .map(|el| {
+            let [a, b, c] = el.triangle.nodes;
+            let mut ids = vec![a, b, c];
+            if el.degree == Degree::Quadratic {
+                ids.extend([[a, b], [b, c], [c, a]].map(|[x, y]| nodes.midpoint(x, y)));
+            }
+            let count = ids.len();
+            for (k, &id) in ids.iter().enumerate() {
+                nodes.value(id, el.values[k]);
+            }
+            json!({
+                "face": el.triangle.face,
+                "degree": el.degree,
+                "side_degrees": [el.degree, el.degree, el.degree],
+                "nodes": ids,
+                "values": &el.values[..count],
+            })
+        })
+        .collect();
+    let nodes: Vec<serde_json::Value> = nodes
+        .positions
+        .iter()
+        .zip(&nodes.values)
+        .map(|(&p, v)| json!({"position": world(scene, m, p), "value": v.single()}))
+        .collect();
+    json!({
+        "polygon": i.polygon,
+        "name": scene.polygons()[i.polygon as usize].name,
+        "nodes": nodes,
+        "elements": elements,
+    })
+}
+
+/// The values one node got from the elements at it.
+#[derive(Clone, Copy, Debug)]
+enum NodeValue {
+    None,
+    One(f64),
+    Several,
+}
+
+impl NodeValue {
+    fn add(self, v: f64) -> NodeValue {
+        match self {
+            NodeValue::None => NodeValue::One(v),
+            NodeValue::One(u) if u == v => self,
+            _ => NodeValue::Several,
+        }
+    }
+
+    fn single(self) -> Option<f64> {
+        match self {
+            NodeValue::One(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
+/// The nodes of the JSON: the domain's, then side midpoints, each once.
+struct NodeTable {
+    positions: Vec<DVec2>,
+    values: Vec<NodeValue>,
+    midpoints: FxHashMap<[u32; 2], u32>,
+}
+
+impl NodeTable {
+    fn new(domain_nodes: &[DVec2]) -> NodeTable {
+        NodeTable {
+            positions: domain_nodes.to_vec(),
+            values: vec![NodeValue::None; domain_nodes.len()],
+            midpoints: FxHashMap::default(),
+        }
+    }
+
+    fn midpoint(&mut self, a: u32, b: u32) -> u32 {
+        let key = [a.min(b), a.max(b)];
+        if let Some(&id) = self.midpoints.get(&key) {
+            return id;
+        }
+        let [p, q] = key.map(|n| self.positions[n as usize]);
+        self.positions.push(0.5 * (p + q));
+        self.values.push(NodeValue::None);
+        let id = (self.positions.len() - 1) as u32;
+        self.midpoints.insert(key, id);
+        id
+    }
+
+    fn value(&mut self, id: u32, v: f64) {
+        self.values[id as usize] = self.values[id as usize].add(v);
+    }
+}
+
+/// Counts and timings of an interpolant (Table VIII's `t_tri`, `t_int`).
+#[derive(Clone, Debug, Serialize)]
+pub struct InterpolantStats {
+    /// Scene name.
+    pub scene: String,
+    /// Elements in all receivers.
+    pub elements: usize,
+    /// Elements by degree.
+    pub elements_by_degree: BTreeMap<String, usize>,
+    /// Nodes (corners and, for quadratic elements, side midpoints), each once.
+    pub nodes: usize,
+    /// Nodes the domains added to the mesh's (adaptive subdivision).
+    pub added_nodes: usize,
+    /// Per receiver: polygon, elements, nodes.
+    pub receivers: Vec<[usize; 3]>,
+}
+
+/// The statistics of an interpolant.
+pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> InterpolantStats {
+    let mut stats = InterpolantStats {
+        scene: scene.name().to_string(),
+        elements: 0,
+        elements_by_degree: BTreeMap::new(),
+        nodes: 0,
+        added_nodes: 0,
+        receivers: Vec::new(),
+    };
+    for (m, r) in mesh.receivers.iter().zip(&i.receivers) {
+        let mut midpoints: Vec<[u32; 2]> = Vec::new();
+        for el in &r.elements {
+            let name = serde_json::to_value(el.degree).unwrap_or_default();
+            *stats
+                .elements_by_degree
+                .entry(name.as_str().unwrap_or("").to_string())
+                .or_default() += 1;
+            if el.degree == Degree::Quadratic {
+                let [a, b, c] = el.triangle.nodes;
+                midpoints.extend([[a, b], [b, c], [c, a]].map(|[x, y]| [x.min(y), x.max(y)]));
+            }
+        }
+        midpoints.sort_unstable();
+        midpoints.dedup();
+        let nodes = r.nodes().len() + midpoints.len();
+        stats.elements += r.elements.len();
+        stats.nodes += nodes;
+        stats.added_nodes += r.nodes().len() - m.nodes.len();
+        stats
+            .receivers
+            .push([r.polygon as usize, r.elements.len(), nodes]);
+    }
+    stats
+}
