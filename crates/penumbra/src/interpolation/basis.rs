@@ -33,12 +33,13 @@
 
 use glam::DVec2;
 
-use crate::geometry::polygon2d::orient;
-
-/// Barycentric coordinates of `p` in triangle `t` (they sum to 1; all in
-/// `[0, 1]` inside). The sub-triangle areas come from the adaptive exact
-/// orientation predicate, so that slivers (a side far shorter than the
-/// others, common next to mesh vertices) keep accurate coordinates.
+/// Barycentric coordinates of `p` in triangle `t` (they sum to 1 to
+/// rounding; all in `[0, 1]` inside). Each comes from a sub-triangle's area
+/// accurate to a few ulps of that area, so that slivers (a side
+/// far shorter than the others, or a vertex all but on the opposite side,
+/// common next to mesh vertices) keep accurate coordinates. (The adaptive
+/// orientation predicate guarantees the sign only: its value can be off by
+/// 1e-11 relative on a 1e-5 sliver.)
 ///
 /// ```
 /// use glam::DVec2;
@@ -46,12 +47,41 @@ use crate::geometry::polygon2d::orient;
 /// assert_eq!(penumbra::interpolation::basis::barycentric(t, DVec2::new(1.0, 0.5)), [0.25, 0.5, 0.25]);
 /// ```
 pub fn barycentric(t: [DVec2; 3], p: DVec2) -> [f64; 3] {
-    let whole = orient(t[0], t[1], t[2]);
+    let whole = area2(t[0], t[1], t[2]);
     [
-        orient(p, t[1], t[2]) / whole,
-        orient(t[0], p, t[2]) / whole,
-        orient(t[0], t[1], p) / whole,
+        area2(p, t[1], t[2]) / whole,
+        area2(t[0], p, t[2]) / whole,
+        area2(t[0], t[1], p) / whole,
     ]
+}
+
+/// Twice the signed area of `(a, b, c)`, `(b - a) x (c - a)`, to a few ulps
+/// of the result (plus 1e-32 of `|b - a| |c - a|`): the differences are
+/// taken exactly and the leading products error-free, so only the final
+/// additions round.
+fn area2(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    cross(exact_difference(b, a), exact_difference(c, a))
+}
+
+/// `b - a` as an unevaluated sum `hi + lo` (Knuth's two-sum, per
+/// coordinate).
+fn exact_difference(b: DVec2, a: DVec2) -> (DVec2, DVec2) {
+    let two_sum = |x: f64, y: f64| {
+        let s = x + y;
+        let z = s - x;
+        (s, (x - (s - z)) + (y - z))
+    };
+    let ((hx, lx), (hy, ly)) = (two_sum(b.x, -a.x), two_sum(b.y, -a.y));
+    (DVec2::new(hx, hy), DVec2::new(lx, ly))
+}
+
+/// The cross product of two vectors given as `hi + lo`: the `hi x hi`
+/// products split exactly by a fused multiply-add, the `lo` terms (a
+/// rounding's size) to first order.
+fn cross((u, du): (DVec2, DVec2), (v, dv): (DVec2, DVec2)) -> f64 {
+    let (p, q) = (u.x * v.y, u.y * v.x);
+    let (ep, eq) = (u.x.mul_add(v.y, -p), u.y.mul_add(v.x, -q));
+    (p - q) + ((ep - eq) + (u.x * dv.y + du.x * v.y) - (u.y * dv.x + du.y * v.x))
 }
 
 /// The linear basis at barycentric coordinates `l`.
@@ -210,9 +240,9 @@ const CELL_INDEX: [[usize; 2]; 9] = [
 /// The 9-node bi-quadratic tensor-product Lagrange basis (Sec. IV: cells of
 /// the structured sampling entirely in light) at parameters `uv` in
 /// `[0, 1]^2`, in the order of [`CELL_NODES`]: the product of the 1D
-/// quadratics on 0, 1/2, 1 in `u` and in `v`. On a side (`u` or `v` at 0 or
-/// 1) only that side's three nodes are non-zero, and the element is the
-/// quadratic through them.
+/// quadratics on 0, 1/2, 1 in `u` and in `v`. On a side (`u` or `v` at 0
+/// or at 1) only that side's three nodes are non-zero, and the element is
+/// the quadratic through them.
 ///
 /// ```
 /// use penumbra::interpolation::basis;
@@ -266,9 +296,12 @@ impl Cell {
     /// assert_eq!(cell.params(DVec2::new(1.5, 2.0)), [0.5, 1.0]);
     /// ```
     pub fn params(&self, p: DVec2) -> [f64; 2] {
-        let d = p - self.corner;
-        let det = self.side_u.perp_dot(self.side_v);
-        [d.perp_dot(self.side_v) / det, self.side_u.perp_dot(d) / det]
+        // Accurate cross products, so that flat cells keep accurate
+        // parameters (as for `barycentric`).
+        let d = exact_difference(p, self.corner);
+        let (u, v) = ((self.side_u, DVec2::ZERO), (self.side_v, DVec2::ZERO));
+        let det = cross(u, v);
+        [cross(d, v) / det, cross(u, d) / det]
     }
 
     /// The nine nodes, in the order of [`CELL_NODES`].
@@ -526,7 +559,10 @@ pub fn midpoint_estimate(values: &[f64; 6], quadratic_sides: [bool; 3]) -> f64 {
         .filter(|&k| quadratic_sides[k])
         .flat_map(|k| {
             let (i, j) = side(k);
-            [(values[3 + k] - values[i]).abs(), (values[3 + k] - values[j]).abs()]
+            [
+                (values[3 + k] - values[i]).abs(),
+                (values[3 + k] - values[j]).abs(),
+            ]
         })
         .fold(vertex_bound(vertices), f64::max)
 }
