@@ -125,6 +125,7 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> se
                 "side_degrees": [el.degree, el.degree, el.degree],
                 "nodes": ids,
                 "values": &el.values[..count],
+                "error_bound": el.error_bound(),
             })
         })
         .collect();
@@ -214,6 +215,10 @@ pub struct InterpolantStats {
     pub nodes: usize,
     /// Nodes the domains added to the mesh's (adaptive subdivision).
     pub added_nodes: usize,
+    /// The largest error estimate of an element (Sec. VI-D, Eq. 6).
+    pub error_bound_max: f64,
+    /// The area-weighted mean of the elements' error estimates.
+    pub error_bound_mean: f64,
     /// Per receiver: polygon, elements, nodes.
     pub receivers: Vec<[usize; 3]>,
 }
@@ -226,11 +231,19 @@ pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> In
         elements_by_degree: BTreeMap::new(),
         nodes: 0,
         added_nodes: 0,
+        error_bound_max: 0.0,
+        error_bound_mean: 0.0,
         receivers: Vec::new(),
     };
+    let (mut weighted, mut area) = (0.0, 0.0);
     for (m, r) in mesh.receivers.iter().zip(&i.receivers) {
         let mut midpoints: Vec<[u32; 2]> = Vec::new();
-        for el in &r.elements {
+        for (e, el) in r.elements.iter().enumerate() {
+            let [a, b, c] = r.corners(e);
+            let (bound, size) = (el.error_bound(), 0.5 * (b - a).perp_dot(c - a).abs());
+            stats.error_bound_max = stats.error_bound_max.max(bound);
+            weighted += bound * size;
+            area += size;
             let name = serde_json::to_value(el.degree).unwrap_or_default();
             *stats
                 .elements_by_degree
@@ -250,6 +263,9 @@ pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> In
         stats
             .receivers
             .push([r.polygon as usize, r.elements.len(), nodes]);
+    }
+    if area > 0.0 {
+        stats.error_bound_mean = weighted / area;
     }
     stats
 }

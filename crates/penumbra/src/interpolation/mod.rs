@@ -90,6 +90,31 @@ pub struct Element {
     pub values: [f64; 6],
 }
 
+impl Element {
+    /// The element's error estimate (Sec. VI-D): for a linear element the
+    /// bound `B` of Eq. 6, the spread of its vertex values (a bound where
+    /// irradiance is monotone along its sides and extreme at its vertices);
+    /// for a quadratic one the larger of `B` and the differences between each
+    /// side's midpoint value and its end values.
+    ///
+    /// ```
+    /// use penumbra::interpolation::{Degree, Element, Triangle};
+    /// let e = Element {
+    ///     triangle: Triangle { nodes: [0, 1, 2], face: 0 },
+    ///     degree: Degree::Linear,
+    ///     values: [1.0, 0.5, 0.75, 0.0, 0.0, 0.0],
+    /// };
+    /// assert_eq!(e.error_bound(), 0.5);
+    /// ```
+    pub fn error_bound(&self) -> f64 {
+        let v = self.values;
+        match self.degree {
+            Degree::Linear => basis::vertex_bound([v[0], v[1], v[2]]),
+            Degree::Quadratic => basis::midpoint_estimate(&v, [true; 3]),
+        }
+    }
+}
+
 /// The interpolant of one receiver: its elements over the receiver's plane.
 #[derive(Clone, Debug)]
 pub struct ReceiverInterpolant {
