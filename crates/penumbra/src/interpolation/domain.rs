@@ -117,21 +117,32 @@ impl Domain {
 
     /// Insert the midpoint of the side `a`-`b` of map edge `k` (two
     /// consecutive nodes of its chain, in either order) and return its id.
-    ///
-    /// # Panics
-    /// If `a` and `b` are not consecutive on edge `k`'s chain.
     pub fn split_side(&mut self, mesh: &ReceiverMesh, k: usize, a: u32, b: u32) -> u32 {
+        let p = 0.5 * (self.nodes[a as usize] + self.nodes[b as usize]);
+        self.insert_on_edge(mesh, k, p, 0.0)
+    }
+
+    /// The node at point `p` of map edge `k`: an existing node of its chain
+    /// within `snap` of `p` (along the edge), else a new node inserted in
+    /// order along the edge. `p` is taken on the edge by its parameter.
+    pub fn insert_on_edge(&mut self, mesh: &ReceiverMesh, k: usize, p: DVec2, snap: f64) -> u32 {
         let chain = self.edge_chain(mesh, k);
-        let at = chain
-            .windows(2)
-            .position(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a))
-            .expect("split_side: not a side of the edge");
-        let id = self.push(
-            0.5 * (self.nodes[a as usize] + self.nodes[b as usize]),
-            Place::Edge(k as u32),
+        let (a, b) = (
+            self.nodes[chain[0] as usize],
+            self.nodes[*chain.last().expect("two ends") as usize],
         );
-        // Chain position `at + 1` is `edge_nodes` position `at`.
-        self.edge_nodes[k].insert(at, id);
+        let d = b - a;
+        let length = d.length();
+        let along = |q: DVec2| (q - a).dot(d) / (length * length);
+        let t = along(p);
+        let params: Vec<f64> = chain.iter().map(|&n| along(self.nodes[n as usize])).collect();
+        if let Some(k) = (0..chain.len()).find(|&j| ((params[j] - t) * length).abs() <= snap) {
+            return chain[k];
+        }
+        // Chain position `at` (between `at - 1` and `at`) is `edge_nodes` position `at - 1`.
+        let at = params.partition_point(|&x| x < t).clamp(1, chain.len() - 1);
+        let id = self.push(p, Place::Edge(k as u32));
+        self.edge_nodes[k].insert(at - 1, id);
         id
     }
 
