@@ -11,7 +11,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// A real number type the irradiance kernels can be evaluated with.
 pub trait Real:
@@ -297,5 +297,201 @@ pub fn point_variable(p: DVec3) -> V3<Dual3> {
         x: Dual3::variable(p.x, 0),
         y: Dual3::variable(p.y, 1),
         z: Dual3::variable(p.z, 2),
+    }
+}
+
+/// A value with its gradient and Hessian with respect to a 3D point:
+/// second-order forward-mode differentiation, for the curvature of
+/// irradiance (the inflection points of paper Sec. IV's structured sampling)
+/// and Newton steps on its gradient.
+///
+/// Every operation applies the second-order chain rule, so the Hessian is
+/// the exact one of the evaluated formula, not a finite difference.
+///
+/// ```
+/// use penumbra::irradiance::real::{Hyper3, Real};
+/// use glam::{DMat3, DVec3};
+/// let x = Hyper3::variable(3.0, 0);
+/// let y = Hyper3::variable(2.0, 1);
+/// let f = x * x * y; // f = x^2 y
+/// assert_eq!(f.v, 18.0);
+/// assert_eq!(f.d, DVec3::new(12.0, 9.0, 0.0));
+/// // d2f/dx2 = 2y, d2f/dxdy = 2x.
+/// assert_eq!(f.h, DMat3::from_cols(
+///     DVec3::new(4.0, 6.0, 0.0), DVec3::new(6.0, 0.0, 0.0), DVec3::ZERO));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hyper3 {
+    /// Value.
+    pub v: f64,
+    /// Gradient.
+    pub d: DVec3,
+    /// Hessian (symmetric).
+    pub h: DMat3,
+}
+
+/// `a b^T + b a^T`: the symmetric outer product of the second-order
+/// product and chain rules.
+#[inline]
+fn sym_outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x + b * a.x, a * b.y + b * a.y, a * b.z + b * a.z)
+}
+
+/// `a a^T`.
+#[inline]
+fn outer(a: DVec3) -> DMat3 {
+    DMat3::from_cols(a * a.x, a * a.y, a * a.z)
+}
+
+impl Hyper3 {
+    /// Coordinate `axis` of the differentiation point, with value `v`.
+    pub fn variable(v: f64, axis: usize) -> Self {
+        let mut d = DVec3::ZERO;
+        d[axis] = 1.0;
+        Hyper3 {
+            v,
+            d,
+            h: DMat3::ZERO,
+        }
+    }
+
+    /// `f(self)` for a scalar function with value `f0`, first derivative
+    /// `f1` and second derivative `f2` at `self.v`.
+    #[inline]
+    fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
+        Hyper3 {
+            v: f0,
+            d: self.d * f1,
+            h: self.h * f1 + outer(self.d) * f2,
+        }
+    }
+}
+
+impl Add for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Hyper3 {
+            v: self.v + o.v,
+            d: self.d + o.d,
+            h: self.h + o.h,
+        }
+    }
+}
+impl Sub for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Hyper3 {
+            v: self.v - o.v,
+            d: self.d - o.d,
+            h: self.h - o.h,
+        }
+    }
+}
+impl Mul for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Hyper3 {
+            v: self.v * o.v,
+            d: self.d * o.v + o.d * self.v,
+            h: self.h * o.v + o.h * self.v + sym_outer(self.d, o.d),
+        }
+    }
+}
+impl Div for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        // a / b = a * (1 / b), with (1/x)' = -1/x^2 and (1/x)'' = 2/x^3.
+        let inv = 1.0 / o.v;
+        self * o.chain(inv, -inv * inv, 2.0 * inv * inv * inv)
+    }
+}
+impl Neg for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Hyper3 {
+            v: -self.v,
+            d: -self.d,
+            h: -self.h,
+        }
+    }
+}
+impl Add<f64> for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: f64) -> Self {
+        Hyper3 {
+            v: self.v + o,
+            ..self
+        }
+    }
+}
+impl Mul<f64> for Hyper3 {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: f64) -> Self {
+        Hyper3 {
+            v: self.v * o,
+            d: self.d * o,
+            h: self.h * o,
+        }
+    }
+}
+
+impl Real for Hyper3 {
+    #[inline]
+    fn constant(x: f64) -> Self {
+        Hyper3 {
+            v: x,
+            d: DVec3::ZERO,
+            h: DMat3::ZERO,
+        }
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        // As for Dual3, the derivatives of sqrt at 0 are taken as 0.
+        let s = self.v.sqrt();
+        if s > 0.0 {
+            self.chain(s, 0.5 / s, -0.25 / (s * s * s))
+        } else {
+            Hyper3::constant(s)
+        }
+    }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        // With r2 = x^2 + y^2: d/dy = x / r2, d/dx = -y / r2,
+        // d2/dy2 = -2xy / r2^2 = -d2/dx2, d2/dxdy = (y^2 - x^2) / r2^2.
+        let (yv, xv) = (self.v, x.v);
+        let r2 = yv * yv + xv * xv;
+        if !(r2 > 0.0) {
+            return Hyper3::constant(yv.atan2(xv));
+        }
+        let (k, k2) = (1.0 / r2, 1.0 / (r2 * r2));
+        let (fy, fx) = (xv * k, -yv * k);
+        let (fyy, fxy) = (-2.0 * xv * yv * k2, (yv * yv - xv * xv) * k2);
+        Hyper3 {
+            v: yv.atan2(xv),
+            d: self.d * fy + x.d * fx,
+            h: self.h * fy
+                + x.h * fx
+                + (outer(self.d) - outer(x.d)) * fyy
+                + sym_outer(self.d, x.d) * fxy,
+        }
+    }
+    #[inline]
+    fn point(p: DVec3) -> V3<Self> {
+        V3 {
+            x: Hyper3::variable(p.x, 0),
+            y: Hyper3::variable(p.y, 1),
+            z: Hyper3::variable(p.z, 2),
+        }
     }
 }

@@ -26,6 +26,7 @@
 //! ```
 
 pub mod basis;
+pub mod structured;
 pub mod triangulation;
 
 use glam::DVec2;
