@@ -209,7 +209,7 @@ impl<'a> Oracle<'a> {
             let x = a + e * t;
             let s = self.slope(x, e, h);
             let c = self.second(x, e, h);
-            if !(c < 0.0) {
+            if c.is_nan() || c >= 0.0 {
                 break;
             }
             t = (t - s / c).clamp(0.0, len);
@@ -379,9 +379,9 @@ fn scan_sign_changes(o: &Oracle, m: DVec2, dir: DVec2) -> Vec<(f64, f64)> {
     let scan_noise = noise(o, m, h);
     let mut changes = Vec::new();
     let mut last: Option<(usize, f64)> = None;
-    for i in 2 * w..=n - 2 * w {
+    for (i, &is_inside) in inside.iter().enumerate().take(n - 2 * w + 1).skip(2 * w) {
         let stencil = [i - 2 * w, i - w, i, i + w, i + 2 * w].map(|k| values[k]);
-        let (true, [Some(a2), Some(a1), Some(c), Some(b1), Some(b2)]) = (inside[i], stencil) else {
+        let (true, [Some(a2), Some(a1), Some(c), Some(b1), Some(b2)]) = (is_inside, stencil) else {
             last = None;
             continue;
         };

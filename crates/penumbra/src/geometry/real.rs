@@ -345,6 +345,12 @@ fn outer(a: DVec3) -> DMat3 {
 
 impl Hyper3 {
     /// Coordinate `axis` of the differentiation point, with value `v`.
+    ///
+    /// ```
+    /// use penumbra::irradiance::real::Hyper3;
+    /// let z = Hyper3::variable(5.0, 2);
+    /// assert_eq!((z.v, z.d.z, z.h.z_axis.z), (5.0, 1.0, 0.0));
+    /// ```
     pub fn variable(v: f64, axis: usize) -> Self {
         let mut d = DVec3::ZERO;
         d[axis] = 1.0;

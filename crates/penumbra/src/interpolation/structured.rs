@@ -170,6 +170,18 @@ pub struct UnoccludedField<'a> {
 }
 
 /// Value, gradient and Hessian of a function of the receiver's 2D frame.
+///
+/// ```
+/// use glam::{DMat2, DVec2};
+/// use penumbra::interpolation::structured::Local2;
+/// // f(u, v) = u^2 + u v at (1, 2).
+/// let j = Local2 {
+///     value: 3.0,
+///     gradient: DVec2::new(4.0, 1.0),
+///     hessian: DMat2::from_cols(DVec2::new(2.0, 1.0), DVec2::new(1.0, 0.0)),
+/// };
+/// assert_eq!(j.hessian * DVec2::X, DVec2::new(2.0, 1.0));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Local2 {
     /// Value.
