@@ -625,8 +625,9 @@ fn small_scenes() -> Vec<(&'static str, Scene, bool)> {
 #[test]
 fn small_scenes_maximum_inflections_and_lines() {
     for (name, scene, boundary) in small_scenes() {
-        let (on_boundary, _) = check_receiver(&scene, 0, name).expect("a lit receiver");
+        let (on_boundary, inflections) = check_receiver(&scene, 0, name).expect("a lit receiver");
         assert_eq!(on_boundary, boundary, "{name}: maximum on the boundary");
+        println!("{name}: maximum on the boundary {on_boundary}, {inflections} inflection points");
     }
 }
 
@@ -698,31 +699,35 @@ fn receiver_behind_the_light_has_none() {
 
 #[test]
 fn builtin_scene_receivers() {
+    // Every receiver of every built-in scene, with the light at its first
+    // and its last position.
     let mut report = Vec::new();
     for info in builtin::list() {
-        let scene = builtin::load(info.name, 0).unwrap();
-        let results: Vec<Option<(bool, usize)>> = (0..scene.polygons().len() as u32)
-            .into_par_iter()
-            .map(|id| check_receiver(&scene, id, info.name))
-            .collect();
-        let lit: Vec<(bool, usize)> = results.into_iter().flatten().collect();
-        let boundary = lit.iter().filter(|r| r.0).count();
-        let none = lit.iter().filter(|r| r.1 == 0).count();
-        report.push(format!(
-            "{}: {} lit receivers, {boundary} with the maximum on the boundary, {none} without inflection points",
-            info.name,
-            lit.len()
-        ));
-        assert!(
-            lit.iter().any(|r| !r.0),
-            "{}: no interior maximum at all",
-            info.name
-        );
-        assert!(
-            lit.iter().any(|r| r.1 > 0),
-            "{}: no inflection point at all",
-            info.name
-        );
+        for light in [0, info.light_positions - 1] {
+            let scene = builtin::load(info.name, light).unwrap();
+            let name = format!("{} light {light}", info.name);
+            let lit: Vec<(bool, usize)> = (0..scene.polygons().len() as u32)
+                .into_par_iter()
+                .filter_map(|id| check_receiver(&scene, id, &name))
+                .collect();
+            let boundary = lit.iter().filter(|r| r.0).count();
+            let none = lit.iter().filter(|r| r.1 == 0).count();
+            report.push(format!(
+                "{name}: {} lit receivers, {boundary} with the maximum on the boundary, {none} without inflection points",
+                lit.len()
+            ));
+            assert!(
+                lit.iter().any(|r| !r.0),
+                "{name}: no interior maximum at all"
+            );
+            assert!(
+                lit.iter().any(|r| r.1 > 0),
+                "{name}: no inflection point at all"
+            );
+            if info.light_positions == 1 {
+                break;
+            }
+        }
     }
     println!("{}", report.join("\n"));
 }

@@ -1,5 +1,5 @@
 //! Structured sampling of the unoccluded irradiance of a receiver (paper
-//! Sec. IV, after Drettakis & Fiume [11]; see also Sec. II-A and Fig. 10(a);
+//! Sec. IV, after Drettakis & Fiume \[11\]; see also Sec. II-A and Fig. 10(a);
 //! `docs/ARCHITECTURE.md`, *Interpolants*).
 //!
 //! Before the discontinuity mesh is taken into account, the receiver is
@@ -19,8 +19,8 @@
 //!
 //! Gradient and Hessian are exact: the same Lambert evaluation as
 //! [`crate::irradiance`], in second-order dual numbers
-//! ([`Hyper3`](crate::geometry::real::Hyper3)), the analytic derivatives the
-//! paper takes from the irradiance Jacobian (Sec. II-C) instead of [11]'s
+//! ([`Hyper3`], `geometry::real`), the analytic derivatives the
+//! paper takes from the irradiance Jacobian (Sec. II-C) instead of \[11\]'s
 //! numerical ones.
 //!
 //! Lengths are relative to the **receiver size**, the larger side of the
