@@ -429,8 +429,10 @@ pub fn structured_sampling(scene: &Scene, receiver: &Receiver) -> Option<Structu
 /// point. Returns the point, the value and whether it is interior.
 fn maximum(field: &UnoccludedField, poly: &[DVec2], size: f64) -> (DVec2, f64, bool) {
     let (bp, bv) = boundary_maximum(field, poly);
-    let interior = start_point(field, poly)
-        .and_then(|s| critical_point(field, s, poly, size))
+    // A receiver too thin for the grid to have a point inside starts from
+    // its boundary maximum (the search runs over the whole plane).
+    let start = start_point(field, poly).unwrap_or(bp);
+    let interior = critical_point(field, start, poly, size)
         .filter(|&p| winding_number(poly, p) != 0 && field.lit(p));
     match interior {
         Some(p) if field.value(p) >= bv => (p, field.value(p), true),
