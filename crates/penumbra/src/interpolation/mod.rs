@@ -26,11 +26,9 @@
 //! ```
 
 pub mod basis;
-pub mod basis;
 pub mod domain;
 pub mod structured;
 pub mod subdivision;
-pub mod triangulation;
 pub mod triangulation;
 
 use glam::DVec2;
