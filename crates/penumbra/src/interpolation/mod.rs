@@ -26,6 +26,7 @@
 //! ```
 
 pub mod basis;
+pub mod locate;
 pub mod triangulation;
 
 use glam::DVec2;
