@@ -27,6 +27,7 @@
 
 pub mod basis;
 pub mod domain;
+pub mod locate;
 pub mod structured;
 pub mod subdivision;
 pub mod triangulation;
@@ -36,11 +37,11 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 use serde::Serialize;
 
-use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 use crate::topology::PolygonId;
 use domain::{Domain, Place};
+use locate::TriangleLocator;
 pub use subdivision::Subdivision;
 pub use triangulation::Triangle;
 
@@ -126,7 +127,7 @@ pub struct ReceiverInterpolant {
     pub domain: Domain,
     /// The elements, face by face.
     pub elements: Vec<Element>,
-    index: BoxIndex,
+    locator: TriangleLocator,
 }
 
 impl ReceiverInterpolant {
@@ -166,15 +167,12 @@ impl ReceiverInterpolant {
             .flatten()
             .map(|triangle| values.element(triangle, degree))
             .collect();
-        let boxes: Vec<(DVec2, DVec2)> = elements
-            .iter()
-            .map(|e| bounding_box(e.triangle.nodes.map(|n| domain.nodes[n as usize])))
-            .collect();
+        let corners: Vec<[u32; 3]> = elements.iter().map(|e| e.triangle.nodes).collect();
         ReceiverInterpolant {
             polygon: mesh.receiver.polygon,
+            locator: TriangleLocator::new(&domain.nodes, &corners),
             domain,
             elements,
-            index: BoxIndex::new(&boxes),
         }
     }
 
@@ -193,14 +191,7 @@ impl ReceiverInterpolant {
 
     /// The element containing local point `p` (on a shared side, either).
     pub fn element_at(&self, p: DVec2) -> Option<usize> {
-        self.index
-            .candidates(p)
-            .iter()
-            .map(|&e| e as usize)
-            .find(|&e| {
-                let l = basis::barycentric(self.corners(e), p);
-                l.iter().all(|&x| x >= -ON_SIDE)
-            })
+        self.locator.locate(p).map(|e| e as usize)
     }
 
     /// Element `e`'s value at local point `p` (extended beyond it if outside).
@@ -219,12 +210,11 @@ impl ReceiverInterpolant {
 
     /// The interpolated irradiance at local point `p`, `None` off the receiver.
     pub fn value(&self, p: DVec2) -> Option<f64> {
-        self.element_at(p).map(|e| self.element_value(e, p))
+        self.locator
+            .locate_barycentric(p)
+            .map(|(e, l)| self.element_value_at(e as usize, l))
     }
 }
-
-/// Barycentric slack within which a point on a side belongs to both elements.
-const ON_SIDE: f64 = 1e-12;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
