@@ -100,6 +100,10 @@ pub struct InterpolantArgs {
     /// Passes of adaptive subdivision, at most.
     #[arg(long, default_value_t = 4)]
     pub max_passes: u32,
+    /// Leave out the structured sampling of light faces (the lines through the
+    /// unoccluded maximum and inflection points, bi-quadratic cells).
+    #[arg(long)]
+    pub no_structured: bool,
 }
 
 #[derive(Args, Debug)]

@@ -33,6 +33,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
             DegreeArg::Quadratic => Degree::Quadratic,
         },
         subdivision,
+        structured: !args.no_structured,
     })
 }
 
@@ -43,7 +44,7 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
     eprintln!(
         "interpolated {}: {elements} elements in {:.3} s",
         scene.name(),
-        t.triangulation + t.interpolants
+        t.structured_sampling + t.triangulation + t.interpolants
     );
     (i, t)
 }

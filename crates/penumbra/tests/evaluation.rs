@@ -34,6 +34,8 @@ fn subdivided(scene: &Scene, m: &ReceiverMesh, degree: Degree, eps: f64) -> Rece
             eps,
             max_passes: 12,
         }),
+        // Subdivision alone: the convergence measured is its own.
+        structured: false,
     };
     ReceiverInterpolant::with_options(scene, m, &options)
 }
@@ -137,13 +139,25 @@ fn no_side_is_left_above_eps() {
     }
 }
 
-/// With no subdivision asked for, the options build the plain interpolant.
+/// `new` builds the default options' interpolant; with neither structured
+/// sampling nor subdivision the domain is the map itself.
 #[test]
-fn no_subdivision_is_the_plain_interpolant() {
+fn without_sampling_or_subdivision_the_domain_is_the_map() {
     let scene = builtin::load("simple-desk", 3).unwrap();
     let m = mesh::mesh_receiver(&scene, 0);
-    let plain = ReceiverInterpolant::new(&scene, &m, Degree::Quadratic);
-    let same = ReceiverInterpolant::with_options(&scene, &m, &interpolation::Options::default());
-    assert_eq!(plain.elements.len(), same.elements.len());
-    assert!(plain.domain.is_map());
+    let by_new = ReceiverInterpolant::new(&scene, &m, Degree::Quadratic);
+    let by_default =
+        ReceiverInterpolant::with_options(&scene, &m, &interpolation::Options::default());
+    assert_eq!(by_new.elements.len(), by_default.elements.len());
+    assert!(
+        !by_default.domain.is_map(),
+        "no line of structured sampling"
+    );
+    let plain = interpolation::Options {
+        structured: false,
+        ..Default::default()
+    };
+    assert!(ReceiverInterpolant::with_options(&scene, &m, &plain)
+        .domain
+        .is_map());
 }

@@ -139,6 +139,22 @@ fn check_values(
             }
         }
     }
+    // A bi-quadratic cell's nine nodes, against the from-point value.
+    for c in &i.cells {
+        for (k, uv) in interpolation::basis::CELL_NODES.iter().enumerate() {
+            let p = c.cell.point(*uv);
+            let exact = irradiance::value_at_point(scene, &m.receiver.query(p));
+            tally.nodes += 1;
+            let off = (exact - c.values[k]).abs() / scale;
+            if off > 1e-6 {
+                tally.impure += 1;
+                if off > tally.worst {
+                    tally.worst = off;
+                    tally.where_worst = format!("{what}, cell {:?} node {k} at {p}", c.grid_cell);
+                }
+            }
+        }
+    }
     for (key, users) in sides(i) {
         if users.len() != 2 || d0.contains(&key) {
             continue;
@@ -240,6 +256,36 @@ fn subdivided_domains_stay_proper_and_continuous() {
             "{name} light {light}: {} of {} nodes off the from-point value",
             tally.impure,
             tally.nodes
+        );
+    }
+}
+
+/// The lines of structured sampling (Sec. IV) make the interpolant of the
+/// light faces closer to exact, and some cells are entirely in light.
+#[test]
+fn structured_sampling_lowers_the_object_space_error() {
+    for name in ["simple-desk", "desk-drawers", "big-scene"] {
+        let scene = builtin::load(name, 0).unwrap();
+        let sm = mesh::mesh_scene(&scene);
+        let with = interpolation::interpolate_with(&scene, &sm, &interpolation::Options::default());
+        let without = interpolation::interpolate_with(
+            &scene,
+            &sm,
+            &interpolation::Options {
+                structured: false,
+                ..Default::default()
+            },
+        );
+        let cells: usize = with.receivers.iter().map(|r| r.cells.len()).sum();
+        assert!(cells > 0, "{name}: no cell entirely in light");
+        assert!(without.receivers.iter().all(|r| r.cells.is_empty()));
+        let (a, b) = (
+            penumbra::evaluation::object_space(&scene, &sm, &with, 16).eps_os,
+            penumbra::evaluation::object_space(&scene, &sm, &without, 16).eps_os,
+        );
+        assert!(
+            a < 0.5 * b,
+            "{name}: eps_os {a:.3e} with structured sampling, {b:.3e} without"
         );
     }
 }

@@ -181,7 +181,7 @@ fn receiver_meshes(name: &str) -> Vec<Mesh> {
                     .iter()
                     .map(|e| e.triangle.nodes)
                     .collect(),
-                nodes: interpolant.nodes,
+                nodes: interpolant.nodes().to_vec(),
             }
         })
         .collect()

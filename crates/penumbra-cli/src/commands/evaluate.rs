@@ -79,7 +79,7 @@ fn evaluate(
         "eps_os": os,
         "eps_is": views.iter().map(|v| serde_json::json!({"view": v.view, "eps_is": v.eps_is, "exposure": v.exposure})).collect::<Vec<_>>(),
         "t_m_s": m.t_mesh, "t_bp_s": m.t_backprojection,
-        "t_tri_s": timings.triangulation, "t_int_s": timings.interpolants,
+        "t_ss_s": timings.structured_sampling, "t_tri_s": timings.triangulation, "t_int_s": timings.interpolants,
     });
     Ok(Run {
         elements,

@@ -54,10 +54,12 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
         "degree": options.degree,
         "eps": options.subdivision.map(|s| s.eps),
         "max_passes": options.subdivision.map(|s| s.max_passes),
+        "structured": options.structured,
     });
     value["eps_os"] = serde_json::to_value(error)?;
     value["t_m_s"] = serde_json::json!(m.t_mesh);
     value["t_bp_s"] = serde_json::json!(m.t_backprojection);
+    value["t_ss_s"] = serde_json::json!(timings.structured_sampling);
     value["t_tri_s"] = serde_json::json!(timings.triangulation);
     value["t_int_s"] = serde_json::json!(timings.interpolants);
     value["t_tot_s"] = serde_json::json!(t_total);

@@ -89,7 +89,10 @@ pub fn interpolant_glb(scene: &Scene, mesh: &SceneMesh, interpolant: &Interpolan
 /// value where every element at the node agrees, `null` where a D0 edge
 /// makes it two-valued) and its elements (face, degree, the degree of each
 /// side 01, 12, 20, node ids: corners then, for quadratic elements, side
-/// midpoints; the element's own node values).
+/// midpoints; the element's own node values; the bi-quadratic cell it is
+/// half of, whose value it takes) and its cells (face, corner node ids, the
+/// nine nodes' world positions in [`crate::interpolation::basis::CELL_NODES`]
+/// order and their values).
 pub fn interpolant_json(
     scene: &Scene,
     mesh: &SceneMesh,
@@ -126,6 +129,7 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> se
                 "nodes": ids,
                 "values": &el.values[..count],
                 "error_bound": el.error_bound(),
+                "cell": el.cell,
             })
         })
         .collect();
@@ -135,11 +139,24 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> se
         .zip(&nodes.values)
         .map(|(&p, v)| json!({"position": world(scene, m, p), "value": v.single()}))
         .collect();
+    let cells: Vec<serde_json::Value> = i
+        .cells
+        .iter()
+        .map(|c| {
+            json!({
+                "face": c.grid_cell.face,
+                "corners": c.grid_cell.corners,
+                "nodes": crate::interpolation::basis::CELL_NODES.map(|uv| world(scene, m, c.cell.point(uv))),
+                "values": c.values,
+            })
+        })
+        .collect();
     json!({
         "polygon": i.polygon,
         "name": scene.polygons()[i.polygon as usize].name,
         "nodes": nodes,
         "elements": elements,
+        "cells": cells,
     })
 }
 
@@ -211,6 +228,8 @@ pub struct InterpolantStats {
     pub elements: usize,
     /// Elements by degree.
     pub elements_by_degree: BTreeMap<String, usize>,
+    /// Bi-quadratic cells of the structured sampling (two elements each).
+    pub cells: usize,
     /// Nodes (corners and, for quadratic elements, side midpoints), each once.
     pub nodes: usize,
     /// Nodes the domains added to the mesh's (adaptive subdivision).
@@ -229,6 +248,7 @@ pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> In
         scene: scene.name().to_string(),
         elements: 0,
         elements_by_degree: BTreeMap::new(),
+        cells: 0,
         nodes: 0,
         added_nodes: 0,
         error_bound_max: 0.0,
@@ -258,6 +278,7 @@ pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> In
         midpoints.dedup();
         let nodes = r.nodes().len() + midpoints.len();
         stats.elements += r.elements.len();
+        stats.cells += r.cells.len();
         stats.nodes += nodes;
         stats.added_nodes += r.nodes().len() - m.nodes.len();
         stats

@@ -135,7 +135,10 @@ impl Domain {
         let length = d.length();
         let along = |q: DVec2| (q - a).dot(d) / (length * length);
         let t = along(p);
-        let params: Vec<f64> = chain.iter().map(|&n| along(self.nodes[n as usize])).collect();
+        let params: Vec<f64> = chain
+            .iter()
+            .map(|&n| along(self.nodes[n as usize]))
+            .collect();
         if let Some(k) = (0..chain.len()).find(|&j| ((params[j] - t) * length).abs() <= snap) {
             return chain[k];
         }
@@ -144,6 +147,19 @@ impl Domain {
         let id = self.push(p, Place::Edge(k as u32));
         self.edge_nodes[k].insert(at - 1, id);
         id
+    }
+
+    /// Insert the midpoint of the side `a`-`b` inside face `f` and return
+    /// its id; a constraint segment `a`-`b` of the face becomes two.
+    pub fn split_inner_side(&mut self, f: usize, a: u32, b: u32) -> u32 {
+        let p = 0.5 * (self.nodes[a as usize] + self.nodes[b as usize]);
+        let m = self.add_face_node(f, p);
+        let segments = &mut self.face_segments[f];
+        if let Some(k) = segments.iter().position(|&s| s == [a, b] || s == [b, a]) {
+            segments[k] = [a, m];
+            segments.push([m, b]);
+        }
+        m
     }
 
     /// Add a node at `p` inside face `f` and return its id.

@@ -27,6 +27,7 @@
 
 pub mod basis;
 pub mod domain;
+pub mod grid;
 pub mod locate;
 pub mod structured;
 pub mod subdivision;
@@ -37,6 +38,7 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 use serde::Serialize;
 
+use crate::geometry::tolerance::SUBDIVISION_MIN_SIDE;
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 use crate::topology::PolygonId;
@@ -68,14 +70,20 @@ pub struct Options {
     pub degree: Degree,
     /// Adaptive subdivision of the domains (Sec. IV-A), none if `None`.
     pub subdivision: Option<Subdivision>,
+    /// Structured sampling of the light faces (Sec. IV): the lines through
+    /// the unoccluded maximum and inflection points inserted in them, the
+    /// cells entirely in light bi-quadratic.
+    pub structured: bool,
 }
 
 impl Default for Options {
-    /// Quadratic elements on the mesh as it is.
+    /// Quadratic elements on the mesh with its structured sampling, the
+    /// paper's combined algorithm of Table III.
     fn default() -> Options {
         Options {
             degree: Degree::Quadratic,
             subdivision: None,
+            structured: true,
         }
     }
 }
@@ -90,6 +98,21 @@ pub struct Element {
     /// Exact irradiance at the nodes: vertices 0, 1, 2, then (quadratic) the
     /// midpoints of sides 01, 12, 20.
     pub values: [f64; 6],
+    /// The bi-quadratic cell the triangle is half of, if any (an index into
+    /// [`ReceiverInterpolant::cells`]): its value is then the cell's.
+    pub cell: Option<u32>,
+}
+
+/// A bi-quadratic tensor-product element on a cell of the structured
+/// sampling entirely in light (Sec. IV), covering two triangles.
+#[derive(Clone, Copy, Debug)]
+pub struct CellElement {
+    /// The cell's corners and triangles.
+    pub grid_cell: grid::GridCell,
+    /// Its geometry.
+    pub cell: basis::Cell,
+    /// Exact irradiance at its nine nodes, in [`basis::CELL_NODES`] order.
+    pub values: [f64; 9],
 }
 
 impl Element {
@@ -105,6 +128,7 @@ impl Element {
     ///     triangle: Triangle { nodes: [0, 1, 2], face: 0 },
     ///     degree: Degree::Linear,
     ///     values: [1.0, 0.5, 0.75, 0.0, 0.0, 0.0],
+    ///     cell: None,
     /// };
     /// assert_eq!(e.error_bound(), 0.5);
     /// ```
@@ -127,6 +151,8 @@ pub struct ReceiverInterpolant {
     pub domain: Domain,
     /// The elements, face by face.
     pub elements: Vec<Element>,
+    /// The bi-quadratic cells, each over two of the elements.
+    pub cells: Vec<CellElement>,
     locator: TriangleLocator,
 }
 
@@ -149,8 +175,9 @@ impl ReceiverInterpolant {
         mesh: &ReceiverMesh,
         options: &Options,
     ) -> ReceiverInterpolant {
-        let (domain, triangles) = build_domain(scene, mesh, options);
-        ReceiverInterpolant::from_domain(scene, mesh, domain, triangles, options.degree)
+        let sampling = structured_sampling(scene, mesh, options);
+        let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
+        ReceiverInterpolant::from_domain(scene, mesh, domain, (triangles, cells), options.degree)
     }
 
     /// The elements of `degree` on a domain's triangles, face by face.
@@ -158,14 +185,29 @@ impl ReceiverInterpolant {
         scene: &Scene,
         mesh: &ReceiverMesh,
         domain: Domain,
-        triangles: Vec<Vec<Triangle>>,
+        (triangles, grid_cells): (Vec<Vec<Triangle>>, Vec<grid::GridCell>),
         degree: Degree,
     ) -> ReceiverInterpolant {
         let mut values = NodeValues::new(scene, mesh, &domain);
+        let mut cell_of: FxHashMap<(u32, usize), u32> = FxHashMap::default();
+        let cells: Vec<CellElement> = grid_cells
+            .into_iter()
+            .enumerate()
+            .map(|(c, g)| {
+                for t in g.triangles {
+                    cell_of.insert((g.face, t), c as u32);
+                }
+                values.cell(g)
+            })
+            .collect();
         let elements: Vec<Element> = triangles
             .into_iter()
-            .flatten()
-            .map(|triangle| values.element(triangle, degree))
+            .enumerate()
+            .flat_map(|(f, ts)| ts.into_iter().enumerate().map(move |(k, t)| (f, k, t)))
+            .map(|(f, k, triangle)| Element {
+                cell: cell_of.get(&(f as u32, k)).copied(),
+                ..values.element(triangle, degree)
+            })
             .collect();
         let corners: Vec<[u32; 3]> = elements.iter().map(|e| e.triangle.nodes).collect();
         ReceiverInterpolant {
@@ -173,6 +215,7 @@ impl ReceiverInterpolant {
             locator: TriangleLocator::new(&domain.nodes, &corners),
             domain,
             elements,
+            cells,
         }
     }
 
@@ -202,6 +245,13 @@ impl ReceiverInterpolant {
     /// Element `e`'s value at barycentric coordinates `l` of its corners.
     pub fn element_value_at(&self, e: usize, l: [f64; 3]) -> f64 {
         let el = &self.elements[e];
+        if let Some(c) = el.cell {
+            let [a, b, c3] = self.corners(e);
+            let cell = &self.cells[c as usize];
+            return cell
+                .cell
+                .value(&cell.values, a * l[0] + b * l[1] + c3 * l[2]);
+        }
         match el.degree {
             Degree::Linear => dot(&basis::linear(l), &el.values[..3]),
             Degree::Quadratic => dot(&basis::quadratic(l), &el.values),
@@ -220,15 +270,32 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The domain of `mesh` and every face's triangles: the map as it is, then
-/// (if asked) adaptively subdivided, the faces that got nodes triangulated
-/// again after each pass.
-fn build_domain(
+/// The structured sampling of `mesh`'s receiver if `options` ask for it
+/// and light reaches the receiver.
+fn structured_sampling(
     scene: &Scene,
     mesh: &ReceiverMesh,
     options: &Options,
-) -> (Domain, Vec<Vec<Triangle>>) {
+) -> Option<structured::StructuredSampling> {
+    if !options.structured {
+        return None;
+    }
+    structured::structured_sampling(scene, &mesh.receiver)
+}
+
+/// The domain of `mesh`, every face's triangles and the grid's cells
+/// entirely in light: the map with the lines of `sampling` in its light
+/// faces (Sec. IV), then (if asked) adaptively subdivided, the faces that got
+/// nodes triangulated again after each pass (Sec. IV-A).
+fn build_domain(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    sampling: Option<&structured::StructuredSampling>,
+    options: &Options,
+) -> (Domain, Vec<Vec<Triangle>>, Vec<grid::GridCell>) {
     let mut domain = Domain::of(mesh);
+    let snap = SUBDIVISION_MIN_SIDE * scene.tolerance().diameter;
+    let grid = sampling.map(|s| grid::insert(mesh, &mut domain, s, snap));
     let mut triangles: Vec<Vec<Triangle>> = (0..mesh.faces.len())
         .map(|f| triangulation::triangulate_face(mesh, &domain, f).0)
         .collect();
@@ -243,7 +310,8 @@ fn build_domain(
             }
         }
     }
-    (domain, triangles)
+    let cells = grid.map_or_else(Vec::new, |g| grid::cells(&g, &triangles));
+    (domain, triangles, cells)
 }
 
 /// The exact irradiance at the nodes of a receiver, computed once per node
@@ -356,6 +424,37 @@ impl<'a> NodeValues<'a> {
         v
     }
 
+    /// The bi-quadratic element of a cell: corner and side-midpoint values
+    /// shared with the neighbours (as a quadratic triangle's), the centre's
+    /// its own.
+    fn cell(&mut self, g: grid::GridCell) -> CellElement {
+        let f = g.face;
+        let [c0, c1, c2, c3] = g.corners;
+        let p = |n: u32| self.domain.nodes[n as usize];
+        let cell = basis::Cell {
+            corner: p(c0),
+            side_u: p(c1) - p(c0),
+            side_v: p(c3) - p(c0),
+        };
+        let centre = self.evaluate(f, cell.point([0.5, 0.5]));
+        let values = [
+            self.node(c0, f),
+            self.node(c1, f),
+            self.node(c2, f),
+            self.node(c3, f),
+            self.midpoint(c0, c1, f),
+            self.midpoint(c1, c2, f),
+            self.midpoint(c2, c3, f),
+            self.midpoint(c3, c0, f),
+            centre,
+        ];
+        CellElement {
+            grid_cell: g,
+            cell,
+            values,
+        }
+    }
+
     /// The element of `triangle` with its node values.
     fn element(&mut self, triangle: Triangle, degree: Degree) -> Element {
         let [a, b, c] = triangle.nodes;
@@ -377,6 +476,7 @@ impl<'a> NodeValues<'a> {
             triangle,
             degree,
             values,
+            cell: None,
         }
     }
 }
@@ -418,7 +518,10 @@ impl Interpolant {
 /// Wall-clock seconds of the stages of [`build`] (Table VIII's columns).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Timings {
-    /// Domains: adaptive subdivision and constrained Delaunay triangulation (`t_tri`).
+    /// Structured sampling of every receiver (`t_ss`).
+    pub structured_sampling: f64,
+    /// Domains: the lines of structured sampling, adaptive subdivision and
+    /// constrained Delaunay triangulation (`t_tri`).
     pub triangulation: f64,
     /// Elements: exact node values and the point-location index (`t_int`).
     pub interpolants: f64,
@@ -443,10 +546,18 @@ pub fn interpolate_with(scene: &Scene, mesh: &SceneMesh, options: &Options) -> I
 /// elements (in parallel).
 pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant, Timings) {
     let start = std::time::Instant::now();
-    let domains: Vec<(Domain, Vec<Vec<Triangle>>)> = mesh
+    let samplings: Vec<Option<structured::StructuredSampling>> = mesh
         .receivers
         .par_iter()
-        .map(|m| build_domain(scene, m, options))
+        .map(|m| structured_sampling(scene, m, options))
+        .collect();
+    let structured_sampling = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
+    let domains: Vec<_> = mesh
+        .receivers
+        .par_iter()
+        .zip(&samplings)
+        .map(|(m, s)| build_domain(scene, m, s.as_ref(), options))
         .collect();
     let triangulation = start.elapsed().as_secs_f64();
     let start = std::time::Instant::now();
@@ -454,11 +565,12 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
         .receivers
         .par_iter()
         .zip(domains)
-        .map(|(m, (domain, triangles))| {
-            ReceiverInterpolant::from_domain(scene, m, domain, triangles, options.degree)
+        .map(|(m, (domain, triangles, cells))| {
+            ReceiverInterpolant::from_domain(scene, m, domain, (triangles, cells), options.degree)
         })
         .collect();
     let timings = Timings {
+        structured_sampling,
         triangulation,
         interpolants: start.elapsed().as_secs_f64(),
     };

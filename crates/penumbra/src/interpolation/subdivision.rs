@@ -74,7 +74,7 @@ pub fn split_pass(
                         dirty.extend(faces.into_iter().flatten().map(|g| g as usize));
                     }
                     None => {
-                        domain.add_face_node(f, 0.5 * (pa + pb));
+                        domain.split_inner_side(f, a, b);
                         dirty.push(f);
                     }
                 }

@@ -1,5 +1,5 @@
 //! `penumbra bench interpolate`: the interpolant's whole pipeline, stage by
-//! stage (Table VIII's `t_m`, `t_bp`, `t_tri`, `t_int`), and how fast the
+//! stage (Table VIII's `t_m`, `t_bp`, `t_ss`, `t_tri`, `t_int`), and how fast the
 //! interpolant is evaluated at receiver points.
 
 use std::time::Instant;
@@ -21,7 +21,7 @@ pub fn interpolate(args: &BenchInterpolateArgs) -> Result<()> {
     }
     let options = interpolating::options(&args.interpolant)?;
     let scene = scene_arg::load(&args.scene)?;
-    let mut runs: Vec<[f64; 5]> = Vec::new();
+    let mut runs: Vec<[f64; 6]> = Vec::new();
     let mut last = None;
     for _ in 0..args.runs {
         drop(last.take());
@@ -35,6 +35,7 @@ pub fn interpolate(args: &BenchInterpolateArgs) -> Result<()> {
         runs.push([
             m.t_mesh / busy * t_mesh,
             m.t_backprojection / busy * t_mesh,
+            t.structured_sampling,
             t.triangulation,
             t.interpolants,
             t_tot,
@@ -57,17 +58,17 @@ pub fn interpolate(args: &BenchInterpolateArgs) -> Result<()> {
     let rate = median(rates);
     let elements: usize = i.receivers.iter().map(|r| r.elements.len()).sum();
     let nodes: usize = penumbra::export::interpolant::interpolant_stats(&scene, &m, &i).nodes;
-    let [t_m, t_bp, t_tri, t_int, t_tot] = [0, 1, 2, 3, 4].map(stage);
+    let [t_m, t_bp, t_ss, t_tri, t_int, t_tot] = [0, 1, 2, 3, 4, 5].map(stage);
     if args.json {
         let v = serde_json::json!({
             "scene": scene.name(), "runs": args.runs, "threads": rayon::current_num_threads(),
-            "t_m_s": t_m, "t_bp_s": t_bp, "t_tri_s": t_tri, "t_int_s": t_int, "t_tot_s": t_tot,
+            "t_m_s": t_m, "t_bp_s": t_bp, "t_ss_s": t_ss, "t_tri_s": t_tri, "t_int_s": t_int, "t_tot_s": t_tot,
             "elements": elements, "nodes": nodes, "interp_points_per_s": rate, "points": points.len(),
         });
         output::print(&serde_json::to_string_pretty(&v)?)?;
     } else {
         output::print(&format!(
-            "{}: {elements} elements, {nodes} nodes; median over {} runs: total {t_tot:.3} s (t_m {t_m:.3}, t_bp {t_bp:.3}, t_tri {t_tri:.3}, t_int {t_int:.3}); evaluation {rate:.0} points/s",
+            "{}: {elements} elements, {nodes} nodes; median over {} runs: total {t_tot:.3} s (t_m {t_m:.3}, t_bp {t_bp:.3}, t_ss {t_ss:.3}, t_tri {t_tri:.3}, t_int {t_int:.3}); evaluation {rate:.0} points/s",
             scene.name(),
             args.runs
         ))?;
