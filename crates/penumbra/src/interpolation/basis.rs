@@ -59,7 +59,7 @@ pub fn barycentric(t: [DVec2; 3], p: DVec2) -> [f64; 3] {
 /// of the result (plus 1e-32 of `|b - a| |c - a|`): the differences are
 /// taken exactly and the leading products error-free, so only the final
 /// additions round.
-fn area2(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+pub(crate) fn area2(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     cross(exact_difference(b, a), exact_difference(c, a))
 }
 

@@ -23,9 +23,8 @@
 //! order (on the Big Scene's receivers, 1.3 tests a query on average). The test is the one of
 //! [`basis::barycentric`](super::basis::barycentric) with a slack of
 //! [`SIDE_SLACK`], computed bit for bit the same way: each sub-triangle area
-//! is the floating-point determinant of Shewchuk's `orient2d` filter, and only
-//! when that is within rounding of zero (the point within rounding of a side)
-//! the `robust` crate's adaptive exact predicate. A triangle is listed in
+//! from exact differences and error-free products (a few ulps of the
+//! area, so slivers keep accurate coordinates). A triangle is listed in
 //! every cell that a point it accepts can fall into (cells are grown by a
 //! margin that covers the rounding of a point's cell index and the slack), so
 //! the locator finds a triangle exactly when a test of every triangle would.
@@ -43,6 +42,8 @@
 //! ```
 
 use glam::DVec2;
+
+use super::basis::area2;
 
 /// Barycentric slack within which a point on a side (or just off it by
 /// rounding) belongs to a triangle: a point belongs to a triangle when each
@@ -177,7 +178,7 @@ impl TriangleLocator {
                     a,
                     b,
                     c,
-                    whole: orient_exact(a, b, c),
+                    whole: area2(a, b, c),
                 }
             })
             .collect();
@@ -255,37 +256,19 @@ impl TriangleLocator {
 /// the first coordinate too far below zero.
 #[inline(always)]
 fn barycentric_within(k: &Corners, p: DVec2) -> Option<[f64; 3]> {
-    let l0 = orient(p, k.b, k.c) / k.whole;
+    let l0 = area2(p, k.b, k.c) / k.whole;
     if !(l0 >= -SIDE_SLACK) {
         return None;
     }
-    let l1 = orient(k.a, p, k.c) / k.whole;
+    let l1 = area2(k.a, p, k.c) / k.whole;
     if !(l1 >= -SIDE_SLACK) {
         return None;
     }
-    let l2 = orient(k.a, k.b, p) / k.whole;
+    let l2 = area2(k.a, k.b, p) / k.whole;
     if !(l2 >= -SIDE_SLACK) {
         return None;
     }
     Some([l0, l1, l2])
-}
-
-/// `robust::orient2d`, its floating-point filter inlined: the same operations
-/// in the same order, so the same value when the filter decides (nearly
-/// always), and the adaptive exact predicate itself when it does not (the
-/// point within rounding of the line).
-#[inline(always)]
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    let detleft = (a.x - c.x) * (b.y - c.y);
-    let detright = (a.y - c.y) * (b.x - c.x);
-    let det = detleft - detright;
-    // robust 1.2's bound (Ozaki et al.): `3.3306690621773722e-16 * |detleft + detright|`.
-    let errbound = 3.330_669_062_177_372_2e-16 * (detleft + detright).abs();
-    if det >= errbound || -det >= errbound {
-        det
-    } else {
-        orient_exact(a, b, c)
-    }
 }
 
 #[inline(never)]
