@@ -75,10 +75,22 @@ fn subdivision_adds_nodes_and_linear_degree_is_honoured() {
         assert_eq!(code, 0, "{err}");
         json(&std::fs::read_to_string(dir.join("stats.json")).unwrap())
     };
-    let plain = run(&["--degree", "linear"]);
+    let plain = run(&["--degree", "linear", "--no-structured"]);
     assert_eq!(plain["added_nodes"], 0);
     assert_eq!(plain["elements_by_degree"]["linear"], plain["elements"]);
-    let fine = run(&["--degree", "linear", "--eps", "0.01", "--max-passes", "3"]);
+    let fine = run(&[
+        "--degree",
+        "linear",
+        "--no-structured",
+        "--eps",
+        "0.01",
+        "--max-passes",
+        "3",
+    ]);
+    // Structured sampling adds nodes of its own (in light faces).
+    let structured = run(&["--degree", "linear"]);
+    assert!(structured["added_nodes"].as_u64().unwrap() > 0);
+    assert!(structured["cells"].as_u64().unwrap() > 0);
     assert!(fine["added_nodes"].as_u64().unwrap() > 0);
     assert!(fine["elements"].as_u64() > plain["elements"].as_u64());
     assert!(

@@ -19,15 +19,17 @@ use rustc_hash::FxHashMap;
 use serde::Serialize;
 use serde_json::json;
 
-use super::{receiver_drawing, shaded_glb, world};
+use super::{receiver_drawing, shaded_glb, world, Overlay};
 use crate::geometry::tolerance::EXPORT_LIFT;
 use crate::interpolation::{Degree, Interpolant, ReceiverInterpolant};
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 
-/// An SVG of one receiver's interpolant domains (Fig. 10c): the mesh's
-/// faces and edges as [`super::receiver_svg`] draws them, the sides of the
-/// triangles in thin grey between.
+/// An SVG of one receiver's interpolant domains (Fig. 10): the mesh's faces
+/// and edges as [`super::receiver_svg`] draws them; the lines of structured
+/// sampling across the whole receiver, dashed (Fig. 10a); their segments
+/// inserted in light faces, solid green (Fig. 10b); the sides of the
+/// triangles in thin grey (Fig. 10c).
 pub fn triangulation_svg(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> String {
     let mut sides: Vec<[u32; 2]> = i
         .elements
@@ -39,11 +41,18 @@ pub fn triangulation_svg(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolan
         .collect();
     sides.sort_unstable();
     sides.dedup();
-    let segments: Vec<[DVec2; 2]> = sides
-        .iter()
-        .map(|s| s.map(|n| i.nodes()[n as usize]))
-        .collect();
-    receiver_drawing(scene, m, &segments)
+    let at = |s: &[u32; 2]| s.map(|n| i.nodes()[n as usize]);
+    let overlay = Overlay {
+        triangle_sides: sides.iter().map(at).collect(),
+        sampling_lines: i.sampling.as_ref().map_or_else(Vec::new, |s| {
+            s.segments(&m.receiver)
+                .into_iter()
+                .map(|(a, b)| [a, b])
+                .collect()
+        }),
+        inserted_lines: i.domain.face_segments.iter().flatten().map(at).collect(),
+    };
+    receiver_drawing(scene, m, &overlay)
 }
 
 /// The barycentric coordinates of a triangle split into four by its side

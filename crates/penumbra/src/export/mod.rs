@@ -60,12 +60,22 @@ fn edge_colour(events: &[Event]) -> &'static str {
 /// assert!(svg.starts_with("<svg"));
 /// ```
 pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
-    receiver_drawing(scene, m, &[])
+    receiver_drawing(scene, m, &Overlay::default())
 }
 
-/// [`receiver_svg`] with thin grey `overlay` segments (receiver frame)
-/// drawn over the faces and under the edges.
-fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &[[DVec2; 2]]) -> String {
+/// Segments (receiver frame) drawn over a receiver's faces, under its edges.
+#[derive(Default)]
+struct Overlay {
+    /// Thin grey: the sides of the interpolant's triangles.
+    triangle_sides: Vec<[DVec2; 2]>,
+    /// Dashed green: the lines of structured sampling over the receiver.
+    sampling_lines: Vec<[DVec2; 2]>,
+    /// Solid green: those lines where they were inserted (light faces).
+    inserted_lines: Vec<[DVec2; 2]>,
+}
+
+/// [`receiver_svg`] with the segments of `overlay`.
+fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay) -> String {
     use svg::node::element::{Line, Path, Rectangle, Title};
     use svg::Document;
     let lo = m
@@ -118,17 +128,25 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &[[DVec2; 2]]) -> 
                 .set("fill-rule", "evenodd"),
         );
     }
-    for [a, b] in overlay {
-        let ((x1, y1), (x2, y2)) = (map(*a), map(*b));
-        doc = doc.add(
-            Line::new()
-                .set("x1", format!("{x1:.3}"))
-                .set("y1", format!("{y1:.3}"))
-                .set("x2", format!("{x2:.3}"))
-                .set("y2", format!("{y2:.3}"))
-                .set("stroke", "#8a8a8a")
-                .set("stroke-width", 0.4),
-        );
+    let styles: [(&[[DVec2; 2]], &str, f64, &str); 3] = [
+        (&overlay.triangle_sides, "#8a8a8a", 0.4, "none"),
+        (&overlay.sampling_lines, "#2ca02c", 0.8, "6 4"),
+        (&overlay.inserted_lines, "#2ca02c", 1.6, "none"),
+    ];
+    for (segments, colour, width, dashes) in styles {
+        for [a, b] in segments {
+            let ((x1, y1), (x2, y2)) = (map(*a), map(*b));
+            doc = doc.add(
+                Line::new()
+                    .set("x1", format!("{x1:.3}"))
+                    .set("y1", format!("{y1:.3}"))
+                    .set("x2", format!("{x2:.3}"))
+                    .set("y2", format!("{y2:.3}"))
+                    .set("stroke", colour)
+                    .set("stroke-width", width)
+                    .set("stroke-dasharray", dashes),
+            );
+        }
     }
     for e in &m.edges {
         let ((x1, y1), (x2, y2)) = (

@@ -153,6 +153,9 @@ pub struct ReceiverInterpolant {
     pub elements: Vec<Element>,
     /// The bi-quadratic cells, each over two of the elements.
     pub cells: Vec<CellElement>,
+    /// The receiver's structured sampling, if it was asked for and light
+    /// reaches the receiver (Sec. IV).
+    pub sampling: Option<structured::StructuredSampling>,
     locator: TriangleLocator,
 }
 
@@ -177,15 +180,21 @@ impl ReceiverInterpolant {
     ) -> ReceiverInterpolant {
         let sampling = structured_sampling(scene, mesh, options);
         let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
-        ReceiverInterpolant::from_domain(scene, mesh, domain, (triangles, cells), options.degree)
+        ReceiverInterpolant::from_domain(
+            scene,
+            mesh,
+            (domain, triangles, cells),
+            sampling,
+            options.degree,
+        )
     }
 
     /// The elements of `degree` on a domain's triangles, face by face.
     fn from_domain(
         scene: &Scene,
         mesh: &ReceiverMesh,
-        domain: Domain,
-        (triangles, grid_cells): (Vec<Vec<Triangle>>, Vec<grid::GridCell>),
+        (domain, triangles, grid_cells): (Domain, Vec<Vec<Triangle>>, Vec<grid::GridCell>),
+        sampling: Option<structured::StructuredSampling>,
         degree: Degree,
     ) -> ReceiverInterpolant {
         let mut values = NodeValues::new(scene, mesh, &domain);
@@ -216,6 +225,7 @@ impl ReceiverInterpolant {
             domain,
             elements,
             cells,
+            sampling,
         }
     }
 
@@ -565,8 +575,9 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
         .receivers
         .par_iter()
         .zip(domains)
-        .map(|(m, (domain, triangles, cells))| {
-            ReceiverInterpolant::from_domain(scene, m, domain, (triangles, cells), options.degree)
+        .zip(samplings)
+        .map(|((m, domain), sampling)| {
+            ReceiverInterpolant::from_domain(scene, m, domain, sampling, options.degree)
         })
         .collect();
     let timings = Timings {
