@@ -143,6 +143,14 @@ fn check_values(
     for c in &i.cells {
         for (k, uv) in interpolation::basis::CELL_NODES.iter().enumerate() {
             let p = c.cell.point(*uv);
+            // The interpolant takes the cell's value at its nodes.
+            let v = i.value(p).expect("a cell's node lies on the receiver");
+            assert!(
+                (v - c.values[k]).abs() <= 1e-12 * scale,
+                "{what}: cell {:?} node {k}: {v} vs {}",
+                c.grid_cell,
+                c.values[k]
+            );
             let exact = irradiance::value_at_point(scene, &m.receiver.query(p));
             tally.nodes += 1;
             let off = (exact - c.values[k]).abs() / scale;

@@ -301,17 +301,18 @@ pub fn table3(rows: &[ErrorRow]) -> [String; 2] {
     let mut csv = String::from("scene,runs,elements,eps_os,eps_is,paper_eps_os,paper_eps_is\n");
     for r in rows {
         let paper = |k: usize| r.paper.map(|p| p[k]);
-        let cell = |ours: f64, paper: Option<f64>| match paper {
-            Some(p) => format!("{ours:.4} ({p:.3})"),
-            None => format!("{ours:.4}"),
+        // eps_os spans decades between scenes: scientific notation.
+        let cell = |ours: String, paper: Option<f64>| match paper {
+            Some(p) => format!("{ours} ({p:.3})"),
+            None => ours,
         };
         md.push_str(&format!(
             "| {} | {} | {:.1} | {} | {} |\n",
             r.label,
             r.runs,
             r.elements,
-            cell(r.eps_os, paper(0)),
-            cell(r.eps_is, paper(1))
+            cell(format!("{:.2e}", r.eps_os), paper(0)),
+            cell(format!("{:.3}", r.eps_is), paper(1))
         ));
         let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
         csv.push_str(&format!(

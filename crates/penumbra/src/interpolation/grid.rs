@@ -21,7 +21,8 @@ use crate::backprojection::FaceClass;
 use crate::mesh::ReceiverMesh;
 
 /// The grid's crossings inside light faces: the node of the crossing of
-/// lines `u_lines[i]` and `v_lines[j]` in face `f`, by `(f, i, j)`.
+/// lines `u_lines[i]` and `v_lines[j]` in face `f`, by `(f, i, j)`; and the
+/// snap distance the lines were inserted with.
 #[derive(Clone, Debug, Default)]
 pub struct Grid {
     /// The `u = c` lines, sorted.
@@ -29,6 +30,7 @@ pub struct Grid {
     /// The `v = d` lines, sorted.
     pub v_lines: Vec<f64>,
     crossings: FxHashMap<(u32, u32, u32), u32>,
+    snap: f64,
 }
 
 /// One line of the grid: `u = value` (`along_v`) or `v = value`.
@@ -71,6 +73,7 @@ pub fn insert(
         u_lines: sampling.u_lines.clone(),
         v_lines: sampling.v_lines.clone(),
         crossings: FxHashMap::default(),
+        snap,
     };
     for f in 0..mesh.faces.len() {
         if mesh.faces[f].class != FaceClass::Light {
@@ -186,13 +189,48 @@ pub struct GridCell {
     pub triangles: [usize; 2],
 }
 
-/// The cells of `grid` entirely in light: rectangles whose four corners are
-/// crossings in one face and whose only triangles in that face's
-/// triangulation are two with corners among theirs.
-pub fn cells(grid: &Grid, triangles: &[Vec<Triangle>]) -> Vec<GridCell> {
+/// The cells of `grid` entirely in light: rectangles between consecutive
+/// grid lines or receiver-vertex coordinates (a cell may end at the
+/// receiver's boundary, Fig. 10b), whose four corners are nodes of one light
+/// face and whose only triangles in that face's triangulation are two with
+/// corners among theirs.
+pub fn cells(
+    mesh: &ReceiverMesh,
+    domain: &Domain,
+    grid: &Grid,
+    triangles: &[Vec<Triangle>],
+) -> Vec<GridCell> {
+    let coordinates = |lines: &[f64], of: fn(DVec2) -> f64| {
+        let mut c: Vec<f64> = lines.to_vec();
+        c.extend(mesh.receiver.local.iter().map(|&p| of(p)));
+        c.sort_by(f64::total_cmp);
+        c.dedup_by(|a, b| (*a - *b).abs() <= grid.snap);
+        c
+    };
+    let (us, vs) = (
+        coordinates(&grid.u_lines, |p| p.x),
+        coordinates(&grid.v_lines, |p| p.y),
+    );
+    let index = |c: &[f64], x: f64| {
+        let k = c.partition_point(|&y| y < x - grid.snap);
+        (k < c.len() && (c[k] - x).abs() <= grid.snap).then_some(k as u32)
+    };
+    let mut at: FxHashMap<(u32, u32, u32), u32> = FxHashMap::default();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        if face.class != FaceClass::Light {
+            continue;
+        }
+        let cycles = domain.face_cycles(mesh, f);
+        for &n in cycles.iter().flatten().chain(&domain.face_nodes[f]) {
+            let p = domain.nodes[n as usize];
+            if let (Some(i), Some(j)) = (index(&us, p.x), index(&vs, p.y)) {
+                at.insert((f as u32, i, j), n);
+            }
+        }
+    }
     let mut out = Vec::new();
-    for (&(f, i, j), &c00) in &grid.crossings {
-        let corner = |di: u32, dj: u32| grid.crossings.get(&(f, i + di, j + dj)).copied();
+    for (&(f, i, j), &c00) in &at {
+        let corner = |di: u32, dj: u32| at.get(&(f, i + di, j + dj)).copied();
         let (Some(c10), Some(c11), Some(c01)) = (corner(1, 0), corner(1, 1), corner(0, 1)) else {
             continue;
         };

@@ -320,7 +320,7 @@ fn build_domain(
             }
         }
     }
-    let cells = grid.map_or_else(Vec::new, |g| grid::cells(&g, &triangles));
+    let cells = grid.map_or_else(Vec::new, |g| grid::cells(mesh, &domain, &g, &triangles));
     (domain, triangles, cells)
 }
 
