@@ -66,8 +66,10 @@ const MAX_WANDER: f64 = 4.0;
 /// boundary maximum).
 const EDGE_SAMPLES: usize = 64;
 /// Samples of the second derivative per receiver size along an axis
-/// (brackets of the inflection points; two closer than this may be missed).
-const AXIS_SAMPLES_PER_SIZE: f64 = 1024.0;
+/// (brackets of the inflection points; two closer than this may be missed:
+/// on every built-in receiver they are far further apart, the tests' scan at
+/// 4000 per size finds no other).
+const AXIS_SAMPLES_PER_SIZE: f64 = 256.0;
 /// Bisection steps on a bracket: enough to reach rounding from any bracket.
 const BISECTIONS: usize = 80;
 /// Distance, in receiver sizes, within which a point counts as on the
