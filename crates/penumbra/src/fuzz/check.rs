@@ -2,8 +2,9 @@
 //!
 //! A text that does not load must be refused with a *clean error*: a
 //! non-empty, one-line message. A scene that loads must mesh without
-//! failures, pass [`crate::mesh::verify`], and give through its mesh the
-//! irradiance that the from-point computation gives at random points.
+//! failures, pass [`crate::mesh::verify`], give through its mesh the
+//! irradiance that the from-point computation gives at random points, and
+//! have a proper interpolant (its elements tile every receiver).
 //! Anything else, a panic included, is a finding ([`Outcome::Finding`]).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -12,7 +13,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::Serialize;
 
-use crate::geometry::tolerance::{VERIFY, VERIFY_PURITY};
+use crate::geometry::tolerance::{COVERAGE_CHECK, VERIFY, VERIFY_PURITY};
 use crate::irradiance;
 use crate::mesh::{self, SceneMesh};
 use crate::scene::{json, Scene, SurfaceSampler};
@@ -31,18 +32,21 @@ pub enum FindingKind {
     VerifyFailed,
     /// Irradiance through the mesh differs from the from-point irradiance.
     MeshVsExact,
+    /// The interpolant's elements do not tile a receiver.
+    Interpolant,
     /// The case took longer than the time limit.
     Slow,
 }
 
 impl FindingKind {
     /// Every kind, in report order.
-    pub const ALL: [FindingKind; 6] = [
+    pub const ALL: [FindingKind; 7] = [
         FindingKind::Panic,
         FindingKind::BadError,
         FindingKind::MeshFailure,
         FindingKind::VerifyFailed,
         FindingKind::MeshVsExact,
+        FindingKind::Interpolant,
         FindingKind::Slow,
     ];
 
@@ -54,6 +58,7 @@ impl FindingKind {
             FindingKind::MeshFailure => "mesh-failure",
             FindingKind::VerifyFailed => "verify-failed",
             FindingKind::MeshVsExact => "mesh-vs-exact",
+            FindingKind::Interpolant => "interpolant",
             FindingKind::Slow => "slow",
         }
     }
@@ -235,7 +240,39 @@ fn check_unguarded(text: &str, options: &CheckOptions) -> Outcome {
     if let Some(detail) = mesh_vs_exact(&scene, &mesh, options) {
         return Outcome::Finding(FindingKind::MeshVsExact, detail);
     }
+    if let Some(detail) = interpolant_tiles(&scene, &mesh) {
+        return Outcome::Finding(FindingKind::Interpolant, detail);
+    }
     Outcome::Passed
+}
+
+/// Whether the default interpolant (structured sampling, quadratic
+/// elements) tiles every receiver: elements of positive area whose areas
+/// sum to the receiver's faces' within the relative tolerance of
+/// `verify`'s coverage. Returns a description of the first receiver that
+/// fails.
+pub fn interpolant_tiles(scene: &Scene, mesh: &SceneMesh) -> Option<String> {
+    let options = crate::interpolation::Options::default();
+    let all = crate::interpolation::interpolate_with(scene, mesh, &options);
+    mesh.receivers.iter().zip(&all.receivers).find_map(|(m, i)| {
+        let faces: f64 = m.faces.iter().map(|f| f.area).sum();
+        let areas: Vec<f64> = (0..i.elements.len())
+            .map(|e| {
+                let [a, b, c] = i.corners(e);
+                0.5 * (b - a).perp_dot(c - a)
+            })
+            .collect();
+        let total: f64 = areas.iter().sum();
+        let flat = areas.iter().filter(|&&a| !(a > 0.0)).count();
+        let off = (total - faces).abs() / faces.max(f64::MIN_POSITIVE);
+        (flat > 0 || !(off <= COVERAGE_CHECK)).then(|| {
+            format!(
+                "the interpolant of polygon {} has {flat} flat elements of {} and covers {total:e} of its faces' {faces:e}",
+                i.polygon,
+                areas.len()
+            )
+        })
+    })
 }
 
 /// Compare irradiance through the mesh with from-point irradiance at random

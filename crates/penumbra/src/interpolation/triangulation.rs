@@ -13,9 +13,11 @@
 //! on dense fans of near-concurrent constraints (many traces through one
 //! point); a single face's boundary is a simple cycle set, far from that case,
 //! and its result is checked (every boundary side present, the triangles'
-//! areas summing to the face's). A face where the check fails, or where spade
-//! reports conflicting constraints, is ear-clipped instead (`earcut`: proper,
-//! not Delaunay), so triangulation never fails.
+//! areas summing to the area of its cycles within rounding). A face where the
+//! check fails, or where spade reports conflicting constraints, is
+//! ear-clipped instead (`earcut`: not Delaunay; triangles of no area, where
+//! boundary nodes are collinear to rounding, left out), so triangulation
+//! never fails.
 
 use glam::DVec2;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -64,9 +66,13 @@ pub fn triangulate_face(mesh: &ReceiverMesh, domain: &Domain, f: usize) -> (Vec<
     if let Some(triangles) = delaunay(&face).filter(|t| face.is_covered_by(t)) {
         return (triangles, Method::Delaunay);
     }
+    // Ear clipping keeps every node of the boundary, so where three of them
+    // are collinear to rounding it may cut a triangle of no area: it covers
+    // nothing and no point lies in it, so it is left out.
     let triangles = clip_ears(&domain.nodes, &face.cycles, f)
         .into_iter()
         .map(|t| counter_clockwise(&domain.nodes, t))
+        .filter(|t| area(&domain.nodes, t) > 0.0)
         .collect();
     (triangles, Method::EarClipping)
 }
@@ -97,14 +103,47 @@ struct FaceDomain<'a> {
 
 impl<'a> FaceDomain<'a> {
     fn new(mesh: &ReceiverMesh, domain: &'a Domain, f: usize) -> FaceDomain<'a> {
+        let cycles = domain.face_cycles(mesh, f);
+        // The area of the cycles themselves (holes clockwise, negative): on
+        // slivers the face's stored area, from the arrangement, can differ
+        // from it by far more than rounding.
+        let area = cycles
+            .iter()
+            .map(|c| {
+                signed_area(
+                    &c.iter()
+                        .map(|&n| domain.nodes[n as usize])
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .sum();
         FaceDomain {
             face: f as u32,
-            area: mesh.faces[f].area,
+            area,
             nodes: &domain.nodes,
-            cycles: domain.face_cycles(mesh, f),
+            cycles,
             inner_nodes: &domain.face_nodes[f],
             inner_segments: &domain.face_segments[f],
         }
+    }
+
+    /// How far two sums of signed areas over this face's nodes may differ
+    /// by rounding alone: relatively `RELATIVE_EQUAL`, and absolutely a few
+    /// ulps of each term, `|p| x diameter` per node (a sliver far from the
+    /// origin has terms far larger than its area).
+    fn area_rounding(&self) -> f64 {
+        let points = self
+            .cycles
+            .iter()
+            .flatten()
+            .map(|&n| self.nodes[n as usize]);
+        let (lo, hi) = points.clone().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
+        );
+        let reach = points.fold(0.0f64, |r, p| r.max(p.abs().max_element()));
+        let terms = self.cycles.iter().map(Vec::len).sum::<usize>() as f64;
+        RELATIVE_EQUAL * self.area.abs() + 16.0 * f64::EPSILON * terms * reach * (hi - lo).length()
     }
 
     /// The boundary sides, each as (origin, destination): the face is on
@@ -127,7 +166,7 @@ impl<'a> FaceDomain<'a> {
     fn is_covered_by(&self, triangles: &[Triangle]) -> bool {
         let total: f64 = triangles.iter().map(|t| area(self.nodes, t)).sum();
         if triangles.iter().any(|t| !(area(self.nodes, t) > 0.0))
-            || !((total - self.area).abs() <= RELATIVE_EQUAL * self.area.max(f64::MIN_POSITIVE))
+            || !((total - self.area).abs() <= self.area_rounding())
         {
             return false;
         }
