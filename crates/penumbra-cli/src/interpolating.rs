@@ -34,6 +34,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         },
         subdivision,
         structured: !args.no_structured,
+        ..Options::default()
     })
 }
 

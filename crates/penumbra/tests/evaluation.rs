@@ -36,6 +36,7 @@ fn subdivided(scene: &Scene, m: &ReceiverMesh, degree: Degree, eps: f64) -> Rece
         }),
         // Subdivision alone: the convergence measured is its own.
         structured: false,
+        ..Options::default()
     };
     ReceiverInterpolant::with_options(scene, m, &options)
 }

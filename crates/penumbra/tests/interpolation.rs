@@ -326,3 +326,197 @@ fn quadratic_elements_are_closer_to_exact_than_linear_ones() {
         "quadratic {err_quad} vs linear {err_lin}"
     );
 }
+
+/// Singular vertices (Secs. III and VI-C): every penumbra triangle at one
+/// is a degenerate tensor-product element of a fan, which interpolates its
+/// nine node values (the `r = 1/2` and `r = 1` ones exact, the `r = 0` ones
+/// Eq. 5's, in `[0, L_max]` and monotone along the fan), and is closer to
+/// the exact irradiance near the vertex than the plain quadratic element.
+#[test]
+fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
+    use penumbra::backprojection::FaceClass;
+    let plain_options = interpolation::Options {
+        singular: false,
+        ..Default::default()
+    };
+    let (mut vertices, mut fans, mut triangles) = (0, 0, 0);
+    let (mut displaced, mut bare) = (0, 0);
+    let (mut err_singular, mut err_plain, mut points) = (0.0, 0.0, 0usize);
+    let (mut nodes_checked, mut nodes_rounded, mut worst_node) = (0usize, 0usize, 0.0f64);
+    for info in builtin::list() {
+        for light in 0..info.light_positions {
+            let scene = builtin::load(info.name, light).unwrap();
+            let sm = mesh::mesh_scene(&scene);
+            let (mut v, mut f, mut t) = (0, 0, 0);
+            for m in &sm.receivers {
+                let singular = m.singular_vertices();
+                if singular.is_empty() {
+                    continue;
+                }
+                let what = format!(
+                    "{} light {light} receiver {}",
+                    info.name, m.receiver.polygon
+                );
+                let i = ReceiverInterpolant::with_options(&scene, m, &Default::default());
+                let plain = ReceiverInterpolant::with_options(&scene, m, &plain_options);
+                assert!(plain.singular.is_empty());
+                let touches_d0: std::collections::HashSet<u32> = (0..m.edges.len())
+                    .filter(|&k| m.edges[k].order == Some(0) || m.edges[k].faces.contains(&None))
+                    .flat_map(|k| i.domain.edge_chain(m, k))
+                    .collect();
+                assert_eq!(i.elements.len(), plain.elements.len());
+                let scale = i
+                    .elements
+                    .iter()
+                    .flat_map(|e| e.values)
+                    .fold(0.0f64, f64::max)
+                    .max(1e-12);
+                // Every penumbra triangle at a singular vertex is singular.
+                for (e, el) in i.elements.iter().enumerate() {
+                    let at = el.triangle.nodes.iter().any(|n| singular.contains(n));
+                    let pen = m.faces[el.triangle.face as usize].class == FaceClass::Penumbra;
+                    assert_eq!(el.singular.is_some(), at && pen, "{what}: element {e}");
+                }
+                v += singular.len();
+                displaced += i.singular.iter().filter(|s| s.displaced).count();
+                bare += singular
+                    .iter()
+                    .filter(|&&x| i.singular.iter().all(|s| s.vertex != x))
+                    .count();
+                t += i.singular.len();
+                f += i.singular.iter().map(|s| s.fan + 1).max().unwrap_or(0) as usize;
+                for (k, se) in i.singular.iter().enumerate() {
+                    let e = se.element as usize;
+                    assert_eq!(i.elements[e].singular, Some(k as u32));
+                    let face = i.elements[e].triangle.face as usize;
+                    let nodes = se.geometry.nodes();
+                    for (n, p) in nodes.iter().enumerate().skip(3) {
+                        let value = i.element_value(e, *p);
+                        assert!(
+                            (value - se.values[n]).abs() <= 1e-12 * scale,
+                            "{what}: singular element {k} node {n}: {value} vs {}",
+                            se.values[n]
+                        );
+                        // The exact value from the triangle's face: the shared
+                        // values (side midpoints, r = 1 nodes) may come from a
+                        // neighbouring face's backprojection, equal but for
+                        // rounding.
+                        // A corner on a D0 edge or the boundary keeps the value of
+                        // its side's representative face, which may differ
+                        // there (as `check_values` skips it).
+                        let corner = match n {
+                            6 => Some(se.corners[1]),
+                            8 => Some(se.corners[2]),
+                            _ => None,
+                        };
+                        let node = corner.map(|c| i.elements[e].triangle.nodes[c as usize]);
+                        if node.is_some_and(|x| touches_d0.contains(&x)) {
+                            continue;
+                        }
+                        let exact: f64 = m.face_irradiance(&scene, face, *p);
+                        let off = (value - exact).abs() / scale;
+                        assert!(
+                            off <= 1e-6,
+                            "{what}: singular element {k} node {n}: {value} vs exact {exact}"
+                        );
+                        nodes_checked += 1;
+                        if off > 1e-12 {
+                            nodes_rounded += 1;
+                            worst_node = worst_node.max(off);
+                        }
+                    }
+                    // The r = 0 row: the apex values, in [0, L_max].
+                    let [lo, hi] = se.apex;
+                    assert_eq!(se.values[..3], interpolation::basis::apex_values([lo, hi]));
+                    for x in [lo, hi] {
+                        assert!(
+                            (0.0..=se.l_max).contains(&x),
+                            "{what}: apex {x} of {}",
+                            se.l_max
+                        );
+                    }
+                    // Near s along s-a and s-b the element tends to them.
+                    // (exactly, from barycentric coordinates: a rounded point
+                    // this close to s would carry large errors in t).
+                    let near = |t: f64| {
+                        let r = 1e-9;
+                        let mut l = [0.0; 3];
+                        l[se.corners[0] as usize] = 1.0 - r;
+                        l[se.corners[1] as usize] = r * (1.0 - t);
+                        l[se.corners[2] as usize] = r * t;
+                        i.element_value_at(e, l)
+                    };
+                    assert!((near(0.0) - lo).abs() <= 1e-6 * scale, "{what}: {k} at s-a");
+                    assert!((near(1.0) - hi).abs() <= 1e-6 * scale, "{what}: {k} at s-b");
+                    // r = 0.25: against the exact value and the plain element.
+                    for t in [0.25, 0.5, 0.75] {
+                        let p = se.geometry.point([0.25, t]);
+                        let exact: f64 = m.face_irradiance(&scene, face, p);
+                        err_singular += (i.element_value(e, p) - exact).abs() / scale;
+                        err_plain += (plain.element_value(e, p) - exact).abs() / scale;
+                        points += 1;
+                    }
+                }
+                // Along each fan (counter-clockwise) the apex values are
+                // contiguous and monotone, from 0 at one end to L_max at
+                // the other.
+                let mut k = 0;
+                while k < i.singular.len() {
+                    let fan: Vec<_> = i.singular[k..]
+                        .iter()
+                        .take_while(|s| s.fan == i.singular[k].fan)
+                        .collect();
+                    k += fan.len();
+                    let up = fan[0].apex[0] <= fan[0].apex[1];
+                    for w in fan.windows(2) {
+                        assert_eq!(w[0].apex[1], w[1].apex[0], "{what}: fan {}", w[0].fan);
+                    }
+                    for s in &fan {
+                        assert_eq!(s.apex[0] <= s.apex[1], up, "{what}: fan {}", s.fan);
+                    }
+                    let (first, last) = (fan[0].apex[0], fan[fan.len() - 1].apex[1]);
+                    let (bottom, top) = if up { (first, last) } else { (last, first) };
+                    assert_eq!(
+                        (bottom, top),
+                        (0.0, fan[0].l_max),
+                        "{what}: fan {}",
+                        fan[0].fan
+                    );
+                }
+            }
+            if v > 0 {
+                eprintln!(
+                    "{} light {light}: {v} singular vertices, {f} fans, {t} fan triangles",
+                    info.name
+                );
+            }
+            vertices += v;
+            fans += f;
+            triangles += t;
+        }
+    }
+    let (mean_singular, mean_plain) = (
+        err_singular / points.max(1) as f64,
+        err_plain / points.max(1) as f64,
+    );
+    eprintln!(
+        "{vertices} singular vertices, {fans} fans, {triangles} fan triangles; mean abs error at r = 0.25 \
+         ({points} points, of the scale): singular {mean_singular:.3e}, plain quadratic {mean_plain:.3e}"
+    );
+    eprintln!(
+        "{bare} singular vertices without a penumbra triangle of their own; {displaced} fan \
+         triangles with L_max displaced off s"
+    );
+    eprintln!(
+        "{nodes_rounded} of {nodes_checked} r = 1/2 and r = 1 node values off their face's by more than \
+         1e-12 of the scale (worst {worst_node:.1e})"
+    );
+    assert!(
+        vertices > 0 && triangles > 0,
+        "no singular vertex in the built-in scenes"
+    );
+    assert!(
+        mean_singular < mean_plain,
+        "singular {mean_singular:.3e} vs plain {mean_plain:.3e}"
+    );
+}

@@ -29,6 +29,7 @@ pub mod basis;
 pub mod domain;
 pub mod grid;
 pub mod locate;
+pub mod singular;
 pub mod structured;
 pub mod subdivision;
 pub mod triangulation;
@@ -74,6 +75,9 @@ pub struct Options {
     /// the unoccluded maximum and inflection points inserted in them, the
     /// cells entirely in light bi-quadratic.
     pub structured: bool,
+    /// Degenerate tensor-product elements on the penumbra triangles at
+    /// singular vertices (Sec. VI-C, [`singular`]); quadratic elements only.
+    pub singular: bool,
 }
 
 impl Default for Options {
@@ -84,6 +88,7 @@ impl Default for Options {
             degree: Degree::Quadratic,
             subdivision: None,
             structured: true,
+            singular: true,
         }
     }
 }
@@ -101,6 +106,10 @@ pub struct Element {
     /// The bi-quadratic cell the triangle is half of, if any (an index into
     /// [`ReceiverInterpolant::cells`]): its value is then the cell's.
     pub cell: Option<u32>,
+    /// The singular element of the triangle, if it is at a singular vertex
+    /// in penumbra (an index into [`ReceiverInterpolant::singular`]): its
+    /// value is then that element's.
+    pub singular: Option<u32>,
 }
 
 /// A bi-quadratic tensor-product element on a cell of the structured
@@ -129,6 +138,7 @@ impl Element {
     ///     degree: Degree::Linear,
     ///     values: [1.0, 0.5, 0.75, 0.0, 0.0, 0.0],
     ///     cell: None,
+    ///     singular: None,
     /// };
     /// assert_eq!(e.error_bound(), 0.5);
     /// ```
@@ -153,6 +163,9 @@ pub struct ReceiverInterpolant {
     pub elements: Vec<Element>,
     /// The bi-quadratic cells, each over two of the elements.
     pub cells: Vec<CellElement>,
+    /// The degenerate tensor-product elements at singular vertices (Sec.
+    /// VI-C), each over one of the elements.
+    pub singular: Vec<singular::SingularElement>,
     /// The receiver's structured sampling, if it was asked for and light
     /// reaches the receiver (Sec. IV).
     pub sampling: Option<structured::StructuredSampling>,
@@ -180,13 +193,7 @@ impl ReceiverInterpolant {
     ) -> ReceiverInterpolant {
         let sampling = structured_sampling(scene, mesh, options);
         let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
-        ReceiverInterpolant::from_domain(
-            scene,
-            mesh,
-            (domain, triangles, cells),
-            sampling,
-            options.degree,
-        )
+        ReceiverInterpolant::from_domain(scene, mesh, (domain, triangles, cells), sampling, options)
     }
 
     /// The elements of `degree` on a domain's triangles, face by face.
@@ -195,11 +202,12 @@ impl ReceiverInterpolant {
         mesh: &ReceiverMesh,
         (domain, triangles, grid_cells): (Domain, Vec<Vec<Triangle>>, Vec<grid::GridCell>),
         sampling: Option<structured::StructuredSampling>,
-        degree: Degree,
+        options: &Options,
     ) -> ReceiverInterpolant {
+        let degree = options.degree;
         let mut values = NodeValues::new(scene, mesh, &domain);
         let mut cell_of: FxHashMap<(u32, usize), u32> = FxHashMap::default();
-        let cells: Vec<CellElement> = grid_cells
+        let mut cells: Vec<CellElement> = grid_cells
             .into_iter()
             .enumerate()
             .map(|(c, g)| {
@@ -209,7 +217,7 @@ impl ReceiverInterpolant {
                 values.cell(g)
             })
             .collect();
-        let elements: Vec<Element> = triangles
+        let mut elements: Vec<Element> = triangles
             .into_iter()
             .enumerate()
             .flat_map(|(f, ts)| ts.into_iter().enumerate().map(move |(k, t)| (f, k, t)))
@@ -218,6 +226,11 @@ impl ReceiverInterpolant {
                 ..values.element(triangle, degree)
             })
             .collect();
+        let singular = if options.singular && degree == Degree::Quadratic {
+            singular::build(&mut values, &mut elements, &mut cells)
+        } else {
+            Vec::new()
+        };
         let corners: Vec<[u32; 3]> = elements.iter().map(|e| e.triangle.nodes).collect();
         ReceiverInterpolant {
             polygon: mesh.receiver.polygon,
@@ -225,6 +238,7 @@ impl ReceiverInterpolant {
             domain,
             elements,
             cells,
+            singular,
             sampling,
         }
     }
@@ -261,6 +275,9 @@ impl ReceiverInterpolant {
             return cell
                 .cell
                 .value(&cell.values, a * l[0] + b * l[1] + c3 * l[2]);
+        }
+        if let Some(s) = el.singular {
+            return self.singular[s as usize].value_at(l);
         }
         match el.degree {
             Degree::Linear => dot(&basis::linear(l), &el.values[..3]),
@@ -487,6 +504,7 @@ impl<'a> NodeValues<'a> {
             degree,
             values,
             cell: None,
+            singular: None,
         }
     }
 }
@@ -577,7 +595,7 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
         .zip(domains)
         .zip(samplings)
         .map(|((m, domain), sampling)| {
-            ReceiverInterpolant::from_domain(scene, m, domain, sampling, options.degree)
+            ReceiverInterpolant::from_domain(scene, m, domain, sampling, options)
         })
         .collect();
     let timings = Timings {
