@@ -341,6 +341,7 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
     };
     let (mut vertices, mut fans, mut triangles) = (0, 0, 0);
     let (mut displaced, mut bare) = (0, 0);
+    let (mut meets, mut meets_bitwise) = ([0usize; 2], [0usize; 2]);
     let (mut err_singular, mut err_plain, mut points) = (0.0, 0.0, 0usize);
     let (mut nodes_checked, mut nodes_rounded, mut worst_node) = (0usize, 0usize, 0.0f64);
     for info in builtin::list() {
@@ -474,6 +475,43 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
                     for s in &fan {
                         assert_eq!(s.apex[0] <= s.apex[1], up, "{what}: fan {}", s.fan);
                     }
+                    // Where an end of the fan meets an umbra or light
+                    // triangle along its side s-x, that triangle's value at s
+                    // is the fan's there: 0, or L_max (its face's value).
+                    let ends = [
+                        (fan[0], 1, fan[0].apex[0]),
+                        (fan[fan.len() - 1], 2, fan[fan.len() - 1].apex[1]),
+                    ];
+                    for (se, c, end) in ends {
+                        let n = i.elements[se.element as usize].triangle.nodes;
+                        let x = n[se.corners[c] as usize];
+                        let other = i.elements.iter().enumerate().find(|(o, el)| {
+                            *o != se.element as usize
+                                && el.triangle.nodes.contains(&se.vertex)
+                                && el.triangle.nodes.contains(&x)
+                        });
+                        let Some((o, el)) = other else { continue };
+                        let class = m.faces[el.triangle.face as usize].class;
+                        if class == FaceClass::Penumbra {
+                            continue;
+                        }
+                        let at_s = el.values[el
+                            .triangle
+                            .nodes
+                            .iter()
+                            .position(|&y| y == se.vertex)
+                            .unwrap()];
+                        let slot = usize::from(class == FaceClass::Light);
+                        meets[slot] += 1;
+                        if at_s == end {
+                            meets_bitwise[slot] += 1;
+                        }
+                        assert!(
+                            (at_s - end).abs() <= 1e-12 * scale,
+                            "{what}: fan {} meets {class:?} element {o} at s: {at_s} vs {end}",
+                            se.fan
+                        );
+                    }
                     let (first, last) = (fan[0].apex[0], fan[fan.len() - 1].apex[1]);
                     let (bottom, top) = if up { (first, last) } else { (last, first) };
                     assert_eq!(
@@ -506,6 +544,10 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
     eprintln!(
         "{bare} singular vertices without a penumbra triangle of their own; {displaced} fan \
          triangles with L_max displaced off s"
+    );
+    eprintln!(
+        "fan ends meeting umbra / light triangles: {} / {} ({} / {} bitwise equal at s)",
+        meets[0], meets[1], meets_bitwise[0], meets_bitwise[1]
     );
     eprintln!(
         "{nodes_rounded} of {nodes_checked} r = 1/2 and r = 1 node values off their face's by more than \
