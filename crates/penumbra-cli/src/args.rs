@@ -104,6 +104,10 @@ pub struct InterpolantArgs {
     /// unoccluded maximum and inflection points, bi-quadratic cells).
     #[arg(long)]
     pub no_structured: bool,
+    /// Leave out the degenerate tensor-product elements at singular vertices
+    /// (quadratic elements only).
+    #[arg(long)]
+    pub no_singular: bool,
 }
 
 #[derive(Args, Debug)]

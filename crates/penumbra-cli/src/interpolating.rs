@@ -34,7 +34,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         },
         subdivision,
         structured: !args.no_structured,
-        ..Options::default()
+        singular: !args.no_singular,
     })
 }
 

@@ -55,6 +55,7 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
         "eps": options.subdivision.map(|s| s.eps),
         "max_passes": options.subdivision.map(|s| s.max_passes),
         "structured": options.structured,
+        "singular": options.singular,
     });
     value["eps_os"] = serde_json::to_value(error)?;
     value["t_m_s"] = serde_json::json!(m.t_mesh);

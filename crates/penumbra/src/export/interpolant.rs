@@ -139,6 +139,7 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> se
                 "values": &el.values[..count],
                 "error_bound": el.error_bound(),
                 "cell": el.cell,
+                "singular": el.singular,
             })
         })
         .collect();
@@ -239,6 +240,8 @@ pub struct InterpolantStats {
     pub elements_by_degree: BTreeMap<String, usize>,
     /// Bi-quadratic cells of the structured sampling (two elements each).
     pub cells: usize,
+    /// Elements at singular vertices (degenerate tensor products, Sec. VI-C).
+    pub singular_elements: usize,
     /// Nodes (corners and, for quadratic elements, side midpoints), each once.
     pub nodes: usize,
     /// Nodes the domains added to the mesh's (adaptive subdivision).
@@ -258,6 +261,7 @@ pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> In
         elements: 0,
         elements_by_degree: BTreeMap::new(),
         cells: 0,
+        singular_elements: 0,
         nodes: 0,
         added_nodes: 0,
         error_bound_max: 0.0,
@@ -288,6 +292,7 @@ pub fn interpolant_stats(scene: &Scene, mesh: &SceneMesh, i: &Interpolant) -> In
         let nodes = r.nodes().len() + midpoints.len();
         stats.elements += r.elements.len();
         stats.cells += r.cells.len();
+        stats.singular_elements += r.singular.len();
         stats.nodes += nodes;
         stats.added_nodes += r.nodes().len() - m.nodes.len();
         stats
