@@ -9,7 +9,7 @@
 //! constraint segment. The rectangles of the grid whose four corners are such
 //! crossings and that the face's triangulation covers with exactly two
 //! triangles lie entirely in light: they become bi-quadratic cells
-//! ([`Cells`]); everything else is triangulated.
+//! ([`cells`]); everything else is triangulated.
 
 use glam::DVec2;
 use rustc_hash::FxHashMap;
