@@ -143,16 +143,23 @@ fn render_and_irradiance_through_the_interpolant_are_close_to_exact() {
             "--scene",
             "simple-desk",
             "--at",
-            "0.3,0,0.3",
+            "0.9,0,0.7",
             "--json",
             "--method",
             method,
         ]);
         assert_eq!(code, 0, "{err}");
-        json(&out)["irradiance"].as_f64().unwrap()
+        json(&out)
     };
-    let (e, i) = (at("exact"), at("interpolant"));
-    assert!((e - i).abs() <= 1e-2 * e.max(1e-9), "{e} vs {i}");
+    // A point in the penumbra of the desk (exact 6.87e-3; the interpolant
+    // is off by 0.2% there).
+    let (exact, interpolated) = (at("exact"), at("interpolant"));
+    assert_eq!(exact["class"], "penumbra");
+    let (e, i) = (
+        exact["irradiance"].as_f64().unwrap(),
+        interpolated["irradiance"].as_f64().unwrap(),
+    );
+    assert!(e > 0.0 && (e - i).abs() <= 1e-2 * e, "{e} vs {i}");
 }
 
 #[test]
