@@ -562,3 +562,98 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
         "singular {mean_singular:.3e} vs plain {mean_plain:.3e}"
     );
 }
+
+/// Mixed elements (Sec. VI-B, Fig. 16) with the degree of each side an
+/// input: continuous across every shared side but D0 ones, linear along
+/// linear sides, through the midpoint values of quadratic ones.
+#[test]
+fn per_side_degrees_give_continuous_mixed_elements() {
+    // Which sides are linear: a hash of the side, about half of them.
+    let degree = |s: [u32; 2]| {
+        let h = (s[0] as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            ^ (s[1] as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f);
+        if h >> 63 == 0 {
+            Degree::Linear
+        } else {
+            Degree::Quadratic
+        }
+    };
+    for (name, light) in [("simple-desk", 0), ("desk-drawers", 4)] {
+        let scene = builtin::load(name, light).unwrap();
+        let sm = mesh::mesh_scene(&scene);
+        let mut mixed = 0;
+        for m in &sm.receivers {
+            let i = ReceiverInterpolant::with_side_degrees(
+                &scene,
+                m,
+                &interpolation::Options::default(),
+                &degree,
+            );
+            let what = format!("{name} light {light} receiver {}", i.polygon);
+            check_domain(&scene, m, &i, &what);
+            assert!(i.cells.is_empty() && i.singular.is_empty());
+            let scale = i
+                .elements
+                .iter()
+                .flat_map(|e| e.values)
+                .fold(1e-12, f64::max);
+            for (e, el) in i.elements.iter().enumerate() {
+                let n = el.triangle.nodes;
+                let sides = el.quadratic_sides;
+                if sides.contains(&true) && sides.contains(&false) {
+                    mixed += 1;
+                }
+                for k in 0..3 {
+                    let (a, b) = (n[k], n[(k + 1) % 3]);
+                    assert_eq!(sides[k], degree([a.min(b), a.max(b)]) == Degree::Quadratic);
+                    let mut l = [0.0; 3];
+                    l[k] = 0.5;
+                    l[(k + 1) % 3] = 0.5;
+                    let mid = i.element_value_at(e, l);
+                    // A quadratic side takes its (shared, exact) midpoint
+                    // value; a linear one the mean of its ends.
+                    let expected = if sides[k] {
+                        el.values[3 + k]
+                    } else {
+                        0.5 * (el.values[k] + el.values[(k + 1) % 3])
+                    };
+                    assert!(
+                        (mid - expected).abs() <= 1e-12 * scale,
+                        "{what}: element {e} side {k} ({}): {mid} vs {expected}",
+                        if sides[k] { "quadratic" } else { "linear" }
+                    );
+                }
+            }
+            let d0: std::collections::HashSet<[u32; 2]> = (0..m.edges.len())
+                .filter(|&k| m.edges[k].order == Some(0))
+                .flat_map(|k| {
+                    i.domain
+                        .edge_chain(m, k)
+                        .windows(2)
+                        .map(|w| [w[0].min(w[1]), w[0].max(w[1])])
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+            for (key, users) in sides(&i) {
+                if users.len() != 2 || d0.contains(&key) {
+                    continue;
+                }
+                for t in [0.1, 0.3, 0.5, 0.7, 0.9] {
+                    let on_side = |e: usize| {
+                        let n = i.elements[e].triangle.nodes;
+                        let mut l = [0.0; 3];
+                        l[n.iter().position(|&x| x == key[0]).unwrap()] = 1.0 - t;
+                        l[n.iter().position(|&x| x == key[1]).unwrap()] = t;
+                        i.element_value_at(e, l)
+                    };
+                    let (u, v) = (on_side(users[0]), on_side(users[1]));
+                    assert!(
+                        (u - v).abs() <= 1e-12 * scale,
+                        "{what}: side {key:?} at t = {t}: {u} vs {v}"
+                    );
+                }
+            }
+        }
+        assert!(mixed > 100, "{name}: only {mixed} mixed elements");
+    }
+}

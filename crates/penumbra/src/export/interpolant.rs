@@ -134,7 +134,7 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> se
             json!({
                 "face": el.triangle.face,
                 "degree": el.degree,
-                "side_degrees": [el.degree, el.degree, el.degree],
+                "side_degrees": el.quadratic_sides.map(|q| if q { Degree::Quadratic } else { Degree::Linear }),
                 "nodes": ids,
                 "values": &el.values[..count],
                 "error_bound": el.error_bound(),

@@ -103,6 +103,10 @@ pub struct Element {
     /// Exact irradiance at the nodes: vertices 0, 1, 2, then (quadratic) the
     /// midpoints of sides 01, 12, 20.
     pub values: [f64; 6],
+    /// Which sides (01, 12, 20) are quadratic (Sec. VI-B, Fig. 16): all for a
+    /// quadratic element, none for a linear one, some for a mixed one, whose
+    /// midpoint value on a linear side is the mean of its ends.
+    pub quadratic_sides: [bool; 3],
     /// The bi-quadratic cell the triangle is half of, if any (an index into
     /// [`ReceiverInterpolant::cells`]): its value is then the cell's.
     pub cell: Option<u32>,
@@ -137,6 +141,7 @@ impl Element {
     ///     triangle: Triangle { nodes: [0, 1, 2], face: 0 },
     ///     degree: Degree::Linear,
     ///     values: [1.0, 0.5, 0.75, 0.0, 0.0, 0.0],
+    ///     quadratic_sides: [false; 3],
     ///     cell: None,
     ///     singular: None,
     /// };
@@ -146,7 +151,7 @@ impl Element {
         let v = self.values;
         match self.degree {
             Degree::Linear => basis::vertex_bound([v[0], v[1], v[2]]),
-            Degree::Quadratic => basis::midpoint_estimate(&v, [true; 3]),
+            Degree::Quadratic => basis::midpoint_estimate(&v, self.quadratic_sides),
         }
     }
 }
@@ -193,18 +198,64 @@ impl ReceiverInterpolant {
     ) -> ReceiverInterpolant {
         let sampling = structured_sampling(scene, mesh, options);
         let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
-        ReceiverInterpolant::from_domain(scene, mesh, (domain, triangles, cells), sampling, options)
+        ReceiverInterpolant::from_domain(
+            scene,
+            mesh,
+            (domain, triangles, cells),
+            sampling,
+            options,
+            None,
+        )
     }
 
-    /// The elements of `degree` on a domain's triangles, face by face.
+    /// As [`ReceiverInterpolant::with_options`], with the degree of every
+    /// side given by `side_degree` (of the side's sorted domain node ids)
+    /// instead of `options.degree` (Sec. VI-A: the degree selection decides
+    /// it per edge): each triangle gets the linear, quadratic or mixed basis
+    /// its sides call for (Fig. 16), C0 because both triangles at a side see
+    /// its one degree. Bi-quadratic cells and singular-vertex elements,
+    /// whose sides are quadratic, are not made.
+    ///
+    /// ```
+    /// use penumbra::interpolation::{Degree, Options, ReceiverInterpolant};
+    /// use penumbra::{mesh, scene::builtin};
+    /// let scene = builtin::load("simple-desk", 0).unwrap();
+    /// let m = mesh::mesh_receiver(&scene, 0);
+    /// let odd = |s: [u32; 2]| if (s[0] + s[1]) % 2 == 1 { Degree::Linear } else { Degree::Quadratic };
+    /// let i = ReceiverInterpolant::with_side_degrees(&scene, &m, &Options::default(), &odd);
+    /// assert!(i.elements.iter().any(|e| e.quadratic_sides.contains(&false)));
+    /// ```
+    pub fn with_side_degrees(
+        scene: &Scene,
+        mesh: &ReceiverMesh,
+        options: &Options,
+        side_degree: &(dyn Fn([u32; 2]) -> Degree + Sync),
+    ) -> ReceiverInterpolant {
+        let sampling = structured_sampling(scene, mesh, options);
+        let (domain, triangles, _) = build_domain(scene, mesh, sampling.as_ref(), options);
+        let parts = (domain, triangles, Vec::new());
+        ReceiverInterpolant::from_domain(scene, mesh, parts, sampling, options, Some(side_degree))
+    }
+
+    /// The elements on a domain's triangles, face by face: of
+    /// `options.degree`, or with the degrees `side_degree` gives their sides.
     fn from_domain(
         scene: &Scene,
         mesh: &ReceiverMesh,
         (domain, triangles, grid_cells): (Domain, Vec<Vec<Triangle>>, Vec<grid::GridCell>),
         sampling: Option<structured::StructuredSampling>,
         options: &Options,
+        side_degree: Option<&(dyn Fn([u32; 2]) -> Degree + Sync)>,
     ) -> ReceiverInterpolant {
         let degree = options.degree;
+        let sides_of = |t: &Triangle| -> [bool; 3] {
+            let [a, b, c] = t.nodes;
+            match side_degree {
+                Some(d) => [[a, b], [b, c], [c, a]]
+                    .map(|[x, y]| d([x.min(y), x.max(y)]) == Degree::Quadratic),
+                None => [degree == Degree::Quadratic; 3],
+            }
+        };
         let mut values = NodeValues::new(scene, mesh, &domain);
         let mut cell_of: FxHashMap<(u32, usize), u32> = FxHashMap::default();
         let mut cells: Vec<CellElement> = grid_cells
@@ -223,10 +274,10 @@ impl ReceiverInterpolant {
             .flat_map(|(f, ts)| ts.into_iter().enumerate().map(move |(k, t)| (f, k, t)))
             .map(|(f, k, triangle)| Element {
                 cell: cell_of.get(&(f as u32, k)).copied(),
-                ..values.element(triangle, degree)
+                ..values.element(triangle, sides_of(&triangle))
             })
             .collect();
-        let singular = if options.singular && degree == Degree::Quadratic {
+        let singular = if options.singular && degree == Degree::Quadratic && side_degree.is_none() {
             singular::build(&mut values, &mut elements, &mut cells)
         } else {
             Vec::new()
@@ -279,9 +330,10 @@ impl ReceiverInterpolant {
         if let Some(s) = el.singular {
             return self.singular[s as usize].value_at(l);
         }
-        match el.degree {
-            Degree::Linear => dot(&basis::linear(l), &el.values[..3]),
-            Degree::Quadratic => dot(&basis::quadratic(l), &el.values),
+        match el.quadratic_sides {
+            [false, false, false] => dot(&basis::linear(l), &el.values[..3]),
+            [true, true, true] => dot(&basis::quadratic(l), &el.values),
+            sides => basis::mixed_value(l, sides, &el.values),
         }
     }
 
@@ -483,7 +535,9 @@ impl<'a> NodeValues<'a> {
     }
 
     /// The element of `triangle` with its node values.
-    fn element(&mut self, triangle: Triangle, degree: Degree) -> Element {
+    /// (For a linear side the midpoint slot holds the mean of its ends, the
+    /// value the mixed basis takes there; a linear element leaves them 0.)
+    fn element(&mut self, triangle: Triangle, quadratic_sides: [bool; 3]) -> Element {
         let [a, b, c] = triangle.nodes;
         let f = triangle.face;
         let mut values = [
@@ -494,15 +548,25 @@ impl<'a> NodeValues<'a> {
             0.0,
             0.0,
         ];
+        let degree = if quadratic_sides.contains(&true) {
+            Degree::Quadratic
+        } else {
+            Degree::Linear
+        };
         if degree == Degree::Quadratic {
-            values[3] = self.midpoint(a, b, f);
-            values[4] = self.midpoint(b, c, f);
-            values[5] = self.midpoint(c, a, f);
+            for (k, [x, y]) in [[a, b], [b, c], [c, a]].into_iter().enumerate() {
+                values[3 + k] = if quadratic_sides[k] {
+                    self.midpoint(x, y, f)
+                } else {
+                    0.5 * (values[k] + values[(k + 1) % 3])
+                };
+            }
         }
         Element {
             triangle,
             degree,
             values,
+            quadratic_sides,
             cell: None,
             singular: None,
         }
@@ -595,7 +659,7 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
         .zip(domains)
         .zip(samplings)
         .map(|((m, domain), sampling)| {
-            ReceiverInterpolant::from_domain(scene, m, domain, sampling, options)
+            ReceiverInterpolant::from_domain(scene, m, domain, sampling, options, None)
         })
         .collect();
     let timings = Timings {
