@@ -123,6 +123,20 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// Whether `rel` (relative to an output directory) is one of `files`,
+/// the directory `dir`, or a `receiver-NNNN.svg` inside it: what `mesh` and
+/// `interpolate` own in the directory they replace.
+pub fn is_receiver_output(rel: &Path, files: &[&str], dir: &str) -> bool {
+    let name = rel.to_string_lossy();
+    name == dir
+        || files.contains(&name.as_ref())
+        || (rel.parent() == Some(Path::new(dir))
+            && rel
+                .file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("receiver-") && n.ends_with(".svg")))
+}
+
 /// A directory of outputs written atomically: files go into a temporary
 /// directory `.<name>.tmp-<pid>` beside the target; [`AtomicDir::commit`]
 /// moves an existing target aside, renames the temporary directory into place

@@ -89,13 +89,7 @@ fn check_values(
             .filter(move |&k| keep(&m.edges[k]))
             .map(|k| i.domain.edge_chain(m, k))
     };
-    let d0: std::collections::HashSet<[u32; 2]> = chains(|e| e.order == Some(0))
-        .flat_map(|c| {
-            c.windows(2)
-                .map(|w| [w[0].min(w[1]), w[0].max(w[1])])
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let d0 = d0_sides(m, i);
     // Nodes where the from-point value is not the face's: on a D0 edge
     // (irradiance jumps) or on the receiver's boundary (an object touching
     // it there may let light in at the very boundary).
@@ -163,6 +157,31 @@ fn check_values(
             }
         }
     }
+    shared_sides_agree(i, &d0, scale, what);
+}
+
+/// The D0 sides of the domain: every side of a D0 edge's chain.
+fn d0_sides(m: &ReceiverMesh, i: &ReceiverInterpolant) -> std::collections::HashSet<[u32; 2]> {
+    (0..m.edges.len())
+        .filter(|&k| m.edges[k].order == Some(0))
+        .flat_map(|k| {
+            i.domain
+                .edge_chain(m, k)
+                .windows(2)
+                .map(|w| [w[0].min(w[1]), w[0].max(w[1])])
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// The two elements of every shared side but D0 ones agree at five points
+/// of it.
+fn shared_sides_agree(
+    i: &ReceiverInterpolant,
+    d0: &std::collections::HashSet<[u32; 2]>,
+    scale: f64,
+    what: &str,
+) {
     for (key, users) in sides(i) {
         if users.len() != 2 || d0.contains(&key) {
             continue;
@@ -624,35 +643,7 @@ fn per_side_degrees_give_continuous_mixed_elements() {
                     );
                 }
             }
-            let d0: std::collections::HashSet<[u32; 2]> = (0..m.edges.len())
-                .filter(|&k| m.edges[k].order == Some(0))
-                .flat_map(|k| {
-                    i.domain
-                        .edge_chain(m, k)
-                        .windows(2)
-                        .map(|w| [w[0].min(w[1]), w[0].max(w[1])])
-                        .collect::<Vec<_>>()
-                })
-                .collect();
-            for (key, users) in sides(&i) {
-                if users.len() != 2 || d0.contains(&key) {
-                    continue;
-                }
-                for t in [0.1, 0.3, 0.5, 0.7, 0.9] {
-                    let on_side = |e: usize| {
-                        let n = i.elements[e].triangle.nodes;
-                        let mut l = [0.0; 3];
-                        l[n.iter().position(|&x| x == key[0]).unwrap()] = 1.0 - t;
-                        l[n.iter().position(|&x| x == key[1]).unwrap()] = t;
-                        i.element_value_at(e, l)
-                    };
-                    let (u, v) = (on_side(users[0]), on_side(users[1]));
-                    assert!(
-                        (u - v).abs() <= 1e-12 * scale,
-                        "{what}: side {key:?} at t = {t}: {u} vs {v}"
-                    );
-                }
-            }
+            shared_sides_agree(&i, &d0_sides(m, &i), scale, &what);
         }
         assert!(mixed > 100, "{name}: only {mixed} mixed elements");
     }

@@ -14,15 +14,11 @@ const EPS_OS_POINTS: usize = 16;
 
 /// Whether `rel` (relative to the output directory) is a file `interpolate` writes.
 fn owned(rel: &Path) -> bool {
-    let name = rel.to_string_lossy();
-    matches!(
-        name.as_ref(),
-        "triangulation" | "interpolant.glb" | "interpolant.json" | "stats.json"
-    ) || (rel.parent() == Some(Path::new("triangulation"))
-        && rel
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n.starts_with("receiver-") && n.ends_with(".svg")))
+    output::is_receiver_output(
+        rel,
+        &["interpolant.glb", "interpolant.json", "stats.json"],
+        "triangulation",
+    )
 }
 
 pub fn run(args: &InterpolateArgs) -> Result<()> {

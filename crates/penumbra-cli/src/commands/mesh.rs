@@ -11,15 +11,7 @@ use crate::{meshing, output, scene_arg};
 
 /// Whether `rel` (relative to the output directory) is a file `mesh` writes.
 fn owned(rel: &Path) -> bool {
-    let name = rel.to_string_lossy();
-    matches!(
-        name.as_ref(),
-        "receivers" | "mesh.glb" | "mesh.json" | "stats.json"
-    ) || (rel.parent() == Some(Path::new("receivers"))
-        && rel
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n.starts_with("receiver-") && n.ends_with(".svg")))
+    output::is_receiver_output(rel, &["mesh.glb", "mesh.json", "stats.json"], "receivers")
 }
 
 pub fn run(args: &MeshArgs) -> Result<()> {

@@ -76,7 +76,7 @@ struct Overlay {
 
 /// [`receiver_svg`] with the segments of `overlay`.
 fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay) -> String {
-    use svg::node::element::{Line, Path, Rectangle, Title};
+    use svg::node::element::{Path, Rectangle, Title};
     use svg::Document;
     let lo = m
         .receiver
@@ -135,13 +135,8 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay) -> Strin
     ];
     for (segments, colour, width, dashes) in styles {
         for [a, b] in segments {
-            let ((x1, y1), (x2, y2)) = (map(*a), map(*b));
             doc = doc.add(
-                Line::new()
-                    .set("x1", format!("{x1:.3}"))
-                    .set("y1", format!("{y1:.3}"))
-                    .set("x2", format!("{x2:.3}"))
-                    .set("y2", format!("{y2:.3}"))
+                svg_line(map(*a), map(*b))
                     .set("stroke", colour)
                     .set("stroke-width", width)
                     .set("stroke-dasharray", dashes),
@@ -149,22 +144,24 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay) -> Strin
         }
     }
     for e in &m.edges {
-        let ((x1, y1), (x2, y2)) = (
-            map(m.nodes[e.nodes[0] as usize]),
-            map(m.nodes[e.nodes[1] as usize]),
-        );
+        let [a, b] = e.nodes.map(|n| map(m.nodes[n as usize]));
         doc = doc.add(
-            Line::new()
-                .set("x1", format!("{x1:.3}"))
-                .set("y1", format!("{y1:.3}"))
-                .set("x2", format!("{x2:.3}"))
-                .set("y2", format!("{y2:.3}"))
+            svg_line(a, b)
                 .set("stroke", edge_colour(&e.events))
                 .set("stroke-width", 1.2)
                 .set("stroke-linecap", "round"),
         );
     }
     doc.to_string()
+}
+
+/// An SVG line between two drawing points (coordinates to 0.001).
+fn svg_line((x1, y1): (f64, f64), (x2, y2): (f64, f64)) -> svg::node::element::Line {
+    svg::node::element::Line::new()
+        .set("x1", format!("{x1:.3}"))
+        .set("y1", format!("{y1:.3}"))
+        .set("x2", format!("{x2:.3}"))
+        .set("y2", format!("{y2:.3}"))
 }
 
 /// Triangles of a face (ear clipping over its outer ring and holes), as local points.
