@@ -104,6 +104,12 @@ pub struct InterpolantArgs {
     /// unoccluded maximum and inflection points, bi-quadratic cells).
     #[arg(long)]
     pub no_structured: bool,
+    /// Refine the structured sampling's lines until the bi-quadratic
+    /// interpolant of the unoccluded irradiance is within this share of the
+    /// receiver's unoccluded maximum on every cell (0: no refinement, the
+    /// lines of the maximum and inflection points only).
+    #[arg(long, default_value_t = penumbra::interpolation::STRUCTURED_TOL)]
+    pub ss_tol: f64,
     /// Leave out the degenerate tensor-product elements at singular vertices
     /// (quadratic elements only).
     #[arg(long)]

@@ -27,6 +27,11 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
             args.max_passes
         );
     }
+    let structured_tol = match args.ss_tol {
+        0.0 => None,
+        t if t > 0.0 && t < 1.0 => Some(t),
+        t => bail!("--ss-tol must be in [0, 1) (a share of the unoccluded maximum), got {t}"),
+    };
     Ok(Options {
         degree: match args.degree {
             DegreeArg::Linear => Degree::Linear,
@@ -34,6 +39,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         },
         subdivision,
         structured: !args.no_structured,
+        structured_tol,
         singular: !args.no_singular,
     })
 }

@@ -22,7 +22,7 @@ use glam::{DMat2, DVec2, DVec3};
 use penumbra::events::Receiver;
 use penumbra::geometry::polygon2d::{distance_to_boundary, project_on_segment, winding_number};
 use penumbra::interpolation::structured::{
-    structured_sampling, StructuredSampling, UnoccludedField,
+    refined_structured_sampling, structured_sampling, StructuredSampling, UnoccludedField,
 };
 use penumbra::irradiance::{self, lambert, real::point_variable, real::V3};
 use penumbra::scene::{builtin, Light, Polygon, Scene};
@@ -730,4 +730,114 @@ fn builtin_scene_receivers() {
         }
     }
     println!("{}", report.join("\n"));
+}
+
+/// 1D quadratic Lagrange weights on the nodes 0, 1/2, 1 (written here, not
+/// taken from the library's basis).
+fn lagrange3(t: f64) -> [f64; 3] {
+    [
+        2.0 * (t - 0.5) * (t - 1.0),
+        -4.0 * t * (t - 1.0),
+        2.0 * t * (t - 0.5),
+    ]
+}
+
+/// The largest error of the bi-quadratic through the cell's nine values of
+/// the unoccluded irradiance, over a 7 x 7 probe grid of the cell; `None`
+/// if a node or probe is outside the receiver or unlit.
+fn cell_error(o: &Oracle, [u0, u1, v0, v1]: [f64; 4]) -> Option<f64> {
+    let at = |s: f64, t: f64| {
+        let p = DVec2::new(u0 + (u1 - u0) * s, v0 + (v1 - v0) * t);
+        (o.inside(p) && o.lit(p)).then(|| o.value(p))
+    };
+    let mut nodes = [[0.0; 3]; 3];
+    for (i, row) in nodes.iter_mut().enumerate() {
+        for (j, n) in row.iter_mut().enumerate() {
+            *n = at(i as f64 * 0.5, j as f64 * 0.5)?;
+        }
+    }
+    let mut worst = 0.0f64;
+    for a in 0..7 {
+        for b in 0..7 {
+            let (s, t) = (a as f64 / 6.0, b as f64 / 6.0);
+            let (ws, wt) = (lagrange3(s), lagrange3(t));
+            let mut q = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    q += ws[i] * wt[j] * nodes[i][j];
+                }
+            }
+            worst = worst.max((at(s, t)? - q).abs());
+        }
+    }
+    Some(worst)
+}
+
+/// The cells of a sampling's grid: between consecutive lines or
+/// receiver-vertex coordinates, as the interpolant's cells are.
+fn grid_cells(r: &Receiver, s: &StructuredSampling) -> Vec<[f64; 4]> {
+    let coordinates = |lines: &[f64], of: fn(DVec2) -> f64| {
+        let mut c: Vec<f64> = lines.to_vec();
+        c.extend(r.local.iter().map(|&p| of(p)));
+        c.sort_by(f64::total_cmp);
+        c.dedup();
+        c
+    };
+    let (us, vs) = (
+        coordinates(&s.u_lines, |p| p.x),
+        coordinates(&s.v_lines, |p| p.y),
+    );
+    let mut out = Vec::new();
+    for u in us.windows(2) {
+        for v in vs.windows(2) {
+            out.push([u[0], u[1], v[0], v[1]]);
+        }
+    }
+    out
+}
+
+#[test]
+fn refined_lines_bound_the_cells_error() {
+    // Refinement (after [11]): on every cell of the refined grid the
+    // bi-quadratic of the unoccluded irradiance is within the tolerance
+    // (share of the maximum) at a 7 x 7 probe grid, unless the cell is at
+    // the finest spacing refinement allows; and the unrefined grid fails
+    // somewhere, so the test can tell the two apart.
+    const TOL: f64 = 2e-3;
+    let mut checked = 0;
+    let mut unrefined_fails = 0;
+    for (name, light) in [("simple-desk", 0), ("simple-desk", 8), ("big-scene", 0)] {
+        let scene = builtin::load(name, light).unwrap();
+        for id in 0..scene.polygons().len() as u32 {
+            let r = Receiver::new(&scene, id);
+            let Some(fine) = refined_structured_sampling(&scene, &r, Some(TOL)) else {
+                continue;
+            };
+            let coarse = refined_structured_sampling(&scene, &r, None).unwrap();
+            assert!(coarse.u_lines.iter().all(|u| fine.u_lines.contains(u)));
+            assert!(coarse.v_lines.iter().all(|v| fine.v_lines.contains(v)));
+            let o = Oracle::new(&scene, &r, format!("{name} light {light} receiver {id}"));
+            let bound = TOL * fine.max_value;
+            let finest = o.size / 256.0;
+            for c in grid_cells(&r, &fine) {
+                let Some(e) = cell_error(&o, c) else { continue };
+                checked += 1;
+                let at_limit = c[1] - c[0] <= finest || c[3] - c[2] <= finest;
+                assert!(
+                    e <= bound || at_limit,
+                    "{}: cell {c:?} off by {e:e} > {bound:e}",
+                    o.name
+                );
+            }
+            unrefined_fails += grid_cells(&r, &coarse)
+                .into_iter()
+                .filter(|&c| cell_error(&o, c).is_some_and(|e| e > bound))
+                .count();
+        }
+    }
+    assert!(checked > 100, "only {checked} cells checked");
+    assert!(
+        unrefined_fails > 0,
+        "the unrefined grids already meet the bound"
+    );
 }

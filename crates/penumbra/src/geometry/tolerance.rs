@@ -122,6 +122,11 @@ pub const ZERO_DERIVATIVE: f64 = 1e-12;
 /// (relative to the scene's diameter): below it the mesh's own features are
 /// merged, and a split could not change the interpolant.
 pub const SUBDIVISION_MIN_SIDE: f64 = 1e-6;
+/// A bi-quadratic cell's corner is a domain node within this (relative to
+/// the receiver's size) of the structured grid's crossing: the rounding of
+/// a line's crossing with an edge, far below the snap of nodes, so that a
+/// node merely snapped near a crossing makes no cell (Sec. IV).
+pub const CELL_CORNER: f64 = 1e-12;
 /// Smallest sine of the angle between a camera's `up` and its view direction:
 /// closer to parallel, the image's roll is undefined.
 pub const VIEW_UP_SINE: f64 = 1e-6;

@@ -15,9 +15,10 @@ use glam::DVec2;
 use rustc_hash::FxHashMap;
 
 use super::domain::Domain;
-use super::structured::StructuredSampling;
+use super::structured::{self, StructuredSampling};
 use super::triangulation::Triangle;
 use crate::backprojection::FaceClass;
+use crate::geometry::tolerance::CELL_CORNER;
 use crate::mesh::ReceiverMesh;
 
 /// The grid's crossings inside light faces: the node of the crossing of
@@ -211,9 +212,14 @@ pub fn cells(
         coordinates(&grid.u_lines, |p| p.x),
         coordinates(&grid.v_lines, |p| p.y),
     );
+    // A corner is a node at the crossing itself (to rounding), not one
+    // merely within `snap` of it: where a line's crossing with a boundary
+    // edge falls that close to another line, the rectangle would reach past
+    // the receiver by up to `snap`.
+    let exact = CELL_CORNER * structured::receiver_size(&mesh.receiver.local);
     let index = |c: &[f64], x: f64| {
         let k = c.partition_point(|&y| y < x - grid.snap);
-        (k < c.len() && (c[k] - x).abs() <= grid.snap).then_some(k as u32)
+        (k < c.len() && (c[k] - x).abs() <= exact).then_some(k as u32)
     };
     let mut at: FxHashMap<(u32, u32, u32), u32> = FxHashMap::default();
     for (f, face) in mesh.faces.iter().enumerate() {

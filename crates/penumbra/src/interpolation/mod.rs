@@ -75,10 +75,20 @@ pub struct Options {
     /// the unoccluded maximum and inflection points inserted in them, the
     /// cells entirely in light bi-quadratic.
     pub structured: bool,
+    /// Refinement of the structured sampling's lines (Sec. IV, after
+    /// \[11\]): until the bi-quadratic interpolant of the unoccluded
+    /// irradiance is within this share of its maximum on every cell of the
+    /// grid ([`structured::refined_structured_sampling`]); `None`: the
+    /// lines of the maximum and inflection points only.
+    pub structured_tol: Option<f64>,
     /// Degenerate tensor-product elements on the penumbra triangles at
     /// singular vertices (Sec. VI-C, [`singular`]); quadratic elements only.
     pub singular: bool,
 }
+
+/// The default [`Options::structured_tol`]: 0.2% of the receiver's
+/// unoccluded maximum, about half an 8-bit level of a render exposed for it.
+pub const STRUCTURED_TOL: f64 = 0.002;
 
 impl Default for Options {
     /// Quadratic elements on the mesh with its structured sampling, the
@@ -88,6 +98,7 @@ impl Default for Options {
             degree: Degree::Quadratic,
             subdivision: None,
             structured: true,
+            structured_tol: Some(STRUCTURED_TOL),
             singular: true,
         }
     }
@@ -359,7 +370,7 @@ fn structured_sampling(
     if !options.structured {
         return None;
     }
-    structured::structured_sampling(scene, &mesh.receiver)
+    structured::refined_structured_sampling(scene, &mesh.receiver, options.structured_tol)
 }
 
 /// The domain of `mesh`, every face's triangles and the grid's cells
