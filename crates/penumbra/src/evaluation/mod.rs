@@ -33,6 +33,8 @@ use crate::render::{self, Camera, CameraError, Method, RenderOptions, RenderedIm
 use crate::scene::Scene;
 use crate::scene::View;
 
+pub mod table;
+
 /// The object-space error of Eq. 7 and what it was computed from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct ObjectSpaceError {
@@ -281,8 +283,8 @@ pub struct ErrorRow {
     pub paper: Option<[f64; 2]>,
 }
 
-/// Table III of `rows` as `[table3.md, table3.csv]`, ours with the paper's
-/// values beside them.
+/// Table III of `rows` as `[table3.md, table3.csv]`, ours with the
+/// paper's values beside them.
 ///
 /// ```
 /// use penumbra::evaluation::{table3, ErrorRow};
@@ -291,40 +293,27 @@ pub struct ErrorRow {
 /// assert!(md.contains("| Simple Desk | 9 |") && csv.lines().count() == 2);
 /// ```
 pub fn table3(rows: &[ErrorRow]) -> [String; 2] {
-    let mut md = String::from(
-        "# Table III: error of the interpolant on the discontinuity mesh\n\n\
-         Ours, with the paper's value in parentheses. `eps_os`: area-weighted object-space \
-         error (Eq. 7, W/m^2); `eps_is`: image-space error (Eq. 8, 8-bit pixel values), \
-         averaged over the runs and their views.\n\n\
-         | Scene | runs | elements | eps_os | eps_is |\n|---|---|---|---|---|\n",
-    );
-    let mut csv = String::from("scene,runs,elements,eps_os,eps_is,paper_eps_os,paper_eps_is\n");
-    for r in rows {
-        let paper = |k: usize| r.paper.map(|p| p[k]);
-        // eps_os spans decades between scenes: scientific notation.
-        let cell = |ours: String, paper: Option<f64>| match paper {
-            Some(p) => format!("{ours} ({p:.3})"),
-            None => ours,
-        };
-        md.push_str(&format!(
-            "| {} | {} | {:.1} | {} | {} |\n",
-            r.label,
-            r.runs,
-            r.elements,
-            cell(format!("{:.2e}", r.eps_os), paper(0)),
-            cell(format!("{:.3}", r.eps_is), paper(1))
-        ));
-        let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
-        csv.push_str(&format!(
-            "{},{},{},{},{},{},{}\n",
-            r.label,
-            r.runs,
-            r.elements,
-            r.eps_os,
-            r.eps_is,
-            opt(paper(0)),
-            opt(paper(1))
-        ));
-    }
-    [md, csv]
+    use table::{Column, Format};
+    let t = table::Table {
+        title: "Table III: error of the interpolant on the discontinuity mesh".into(),
+        caption: "Ours, with the paper's value in parentheses. `eps_os`: area-weighted \
+                  object-space error (Eq. 7, W/m^2); `eps_is`: image-space error (Eq. 8, \
+                  8-bit pixel values), averaged over the runs and their views."
+            .into(),
+        columns: vec![
+            Column::ours("runs", Format::Count),
+            Column::ours("elements", Format::Fixed(1)),
+            Column::paper("eps_os", Format::Scientific, Format::Fixed(3)),
+            Column::paper("eps_is", Format::Fixed(3), Format::Fixed(3)),
+        ],
+        rows: rows
+            .iter()
+            .map(|r| table::Row {
+                label: r.label.clone(),
+                values: vec![r.runs as f64, r.elements, r.eps_os, r.eps_is],
+                paper: r.paper.map(|p| p.to_vec()),
+            })
+            .collect(),
+    };
+    [t.markdown(), t.csv()]
 }
