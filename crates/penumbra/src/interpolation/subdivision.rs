@@ -17,7 +17,7 @@ use rustc_hash::FxHashSet;
 use super::domain::Domain;
 use super::triangulation::Triangle;
 use crate::backprojection::FaceClass;
-use crate::geometry::tolerance::{SUBDIVISION_MIN_SIDE, ZERO_DERIVATIVE};
+use crate::geometry::tolerance::SUBDIVISION_MIN_SIDE;
 use crate::mesh::ReceiverMesh;
 use crate::scene::Scene;
 
@@ -100,6 +100,5 @@ pub fn needs_split(
 ) -> bool {
     let (va, da) = crate::study::along(scene, mesh, f, a, b, 0.0);
     let (vb, db) = crate::study::along(scene, mesh, f, a, b, 1.0);
-    let zero = ZERO_DERIVATIVE * da.abs().max(db.abs());
-    (va - vb).abs() > eps || (da.abs() > zero && db.abs() > zero && da * db < 0.0)
+    (va - vb).abs() > eps || !crate::study::endpoints_monotonic(da, db)
 }

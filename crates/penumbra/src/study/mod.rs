@@ -31,9 +31,31 @@ const ZERO: f64 = crate::geometry::tolerance::ZERO_DERIVATIVE;
 /// (receiver frame) at `a + t (b - a)`, from face `f`'s backprojection.
 pub fn along(scene: &Scene, m: &ReceiverMesh, f: usize, a: DVec2, b: DVec2, t: f64) -> (f64, f64) {
     let e: Dual3 = m.face_irradiance(scene, f, a + (b - a) * t);
-    let d = b - a;
+    (e.v, derivative_along(m, e, b - a))
+}
+
+/// The derivative of irradiance `e` (value and gradient in the world frame)
+/// along the unit direction of `d` (receiver frame): the gradient, once per
+/// point, serves every segment through it.
+pub fn derivative_along(m: &ReceiverMesh, e: Dual3, d: DVec2) -> f64 {
     let dir: DVec3 = (m.receiver.frame.u * d.x + m.receiver.frame.v * d.y).normalize_or_zero();
-    (e.v, e.d.dot(dir))
+    e.d.dot(dir)
+}
+
+/// The endpoint test of Sec. III-B on the derivatives `da`, `db` along a
+/// segment at its two ends: monotonic unless they have opposite signs. A
+/// derivative within `ZERO_DERIVATIVE` of the larger one has no sign (it is
+/// zero to rounding), so the segment then counts as monotonic.
+///
+/// ```
+/// use penumbra::study::endpoints_monotonic;
+/// assert!(endpoints_monotonic(1.0, 2.0));
+/// assert!(!endpoints_monotonic(1.0, -2.0));
+/// assert!(endpoints_monotonic(1e-15, -2.0));
+/// ```
+pub fn endpoints_monotonic(da: f64, db: f64) -> bool {
+    let zero = ZERO * da.abs().max(db.abs());
+    !(da.abs() > zero && db.abs() > zero && da * db < 0.0)
 }
 
 /// The verdicts on one segment.
