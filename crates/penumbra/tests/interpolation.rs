@@ -4,27 +4,13 @@
 //! the interpolant equals the exact (from-point) irradiance at its nodes and
 //! is continuous across every shared side but D0 ones.
 
-use std::collections::HashMap;
+mod common;
 
-use glam::DVec2;
+use common::continuity::{d0_sides, shared_sides_agree, sides};
 use penumbra::interpolation::{self, triangulation, Degree, ReceiverInterpolant};
 use penumbra::irradiance;
 use penumbra::mesh::{self, ReceiverMesh};
 use penumbra::scene::{builtin, Scene};
-
-/// Every side of the triangulation, as a sorted node pair, with the elements
-/// having it.
-fn sides(i: &ReceiverInterpolant) -> HashMap<[u32; 2], Vec<usize>> {
-    let mut out: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (e, el) in i.elements.iter().enumerate() {
-        let n = el.triangle.nodes;
-        for k in 0..3 {
-            let (a, b) = (n[k], n[(k + 1) % 3]);
-            out.entry([a.min(b), a.max(b)]).or_default().push(e);
-        }
-    }
-    out
-}
 
 /// The triangulation is proper and conforming, carries every mesh edge and
 /// tiles the receiver (areas to 1e-9).
@@ -158,61 +144,6 @@ fn check_values(
         }
     }
     shared_sides_agree(i, &d0, scale, what);
-}
-
-/// The D0 sides of the domain: every side of a D0 edge's chain.
-fn d0_sides(m: &ReceiverMesh, i: &ReceiverInterpolant) -> std::collections::HashSet<[u32; 2]> {
-    (0..m.edges.len())
-        .filter(|&k| m.edges[k].order == Some(0))
-        .flat_map(|k| {
-            i.domain
-                .edge_chain(m, k)
-                .windows(2)
-                .map(|w| [w[0].min(w[1]), w[0].max(w[1])])
-                .collect::<Vec<_>>()
-        })
-        .collect()
-}
-
-/// The two elements of every shared side but D0 ones agree at five points
-/// of it.
-fn shared_sides_agree(
-    i: &ReceiverInterpolant,
-    d0: &std::collections::HashSet<[u32; 2]>,
-    scale: f64,
-    what: &str,
-) {
-    for (key, users) in sides(i) {
-        if users.len() != 2 || d0.contains(&key) {
-            continue;
-        }
-        let (a, b) = (i.nodes()[key[0] as usize], i.nodes()[key[1] as usize]);
-        for t in [0.1, 0.3, 0.5, 0.7, 0.9] {
-            // Exactly on the side (barycentric), and at the rounded point.
-            let on_side = |e: usize| {
-                let n = i.elements[e].triangle.nodes;
-                let mut l = [0.0; 3];
-                l[n.iter().position(|&x| x == key[0]).unwrap()] = 1.0 - t;
-                l[n.iter().position(|&x| x == key[1]).unwrap()] = t;
-                i.element_value_at(e, l)
-            };
-            let (u, v) = (on_side(users[0]), on_side(users[1]));
-            assert!(
-                (u - v).abs() <= 1e-12 * scale,
-                "{what}: side {key:?} at t = {t}: {u} vs {v}"
-            );
-            // At a point, the coordinates of a rounded position in a sliver
-            // (a side of 1e-9 next to sides of 1) carry errors near 1e-7 of
-            // the far corner's weight (measured up to 1.3e-6 of the scale on
-            // big-scene): agreement is looser there.
-            let p: DVec2 = a + (b - a) * t;
-            let (u, v) = (i.element_value(users[0], p), i.element_value(users[1], p));
-            assert!(
-                (u - v).abs() <= 1e-4 * scale,
-                "{what}: side {key:?} at the point {p} (t = {t}): {u} vs {v}"
-            );
-        }
-    }
 }
 
 #[test]

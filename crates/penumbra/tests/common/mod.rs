@@ -2,6 +2,7 @@
 //! the independent oracles of backprojections (`oracles`).
 #![allow(dead_code)]
 
+pub mod continuity;
 pub mod oracles;
 
 use glam::DVec3;
