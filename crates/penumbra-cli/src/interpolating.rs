@@ -35,6 +35,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         subdivision,
         structured: !args.no_structured,
         singular: !args.no_singular,
+        degree_selection: None,
     })
 }
 

@@ -4,6 +4,7 @@
 //! * [`triangulation`]: every face of a receiver's planar map triangulated on
 //!   its own (constrained Delaunay), conforming across faces;
 //! * [`basis`]: linear and quadratic Lagrange bases on a triangle;
+//! * [`degree`]: the degree selection of Sec. VI-A, a class per side;
 //! * [`ReceiverInterpolant`]: an element per triangle, its node values the
 //!   exact irradiance from a face's backprojection, evaluated anywhere on the
 //!   receiver.
@@ -26,6 +27,7 @@
 //! ```
 
 pub mod basis;
+pub mod degree;
 pub mod domain;
 pub mod grid;
 pub mod locate;
@@ -43,6 +45,7 @@ use crate::geometry::tolerance::SUBDIVISION_MIN_SIDE;
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 use crate::topology::PolygonId;
+pub use degree::{ClassifiedSide, DegreeSelection, DegreeStats, SideClass};
 use domain::{Domain, Place};
 use locate::TriangleLocator;
 pub use subdivision::Subdivision;
@@ -78,6 +81,12 @@ pub struct Options {
     /// Degenerate tensor-product elements on the penumbra triangles at
     /// singular vertices (Sec. VI-C, [`singular`]); quadratic elements only.
     pub singular: bool,
+    /// Degree selection (Sec. VI-A, [`degree`]), quadratic elements only:
+    /// each side of every triangle is constant, linear or quadratic by the
+    /// irradiance along it, and each triangle gets the mixed basis its sides
+    /// call for (Fig. 16); the sides of cells and of triangles at singular
+    /// vertices stay quadratic. None: every side of `degree`.
+    pub degree_selection: Option<DegreeSelection>,
 }
 
 impl Default for Options {
@@ -89,6 +98,7 @@ impl Default for Options {
             subdivision: None,
             structured: true,
             singular: true,
+            degree_selection: None,
         }
     }
 }
@@ -174,7 +184,24 @@ pub struct ReceiverInterpolant {
     /// The receiver's structured sampling, if it was asked for and light
     /// reaches the receiver (Sec. IV).
     pub sampling: Option<structured::StructuredSampling>,
+    /// Every side of the elements' triangles once, sorted by its nodes, with
+    /// its class: from degree selection (Sec. VI-A) if it was asked for,
+    /// else the degree of every side (linear or quadratic, never constant).
+    /// An element's side is quadratic iff its class is (Fig. 15 draws the
+    /// linear ones red, the quadratic ones green).
+    pub sides: Vec<ClassifiedSide>,
+    /// Exact values stored for the elements ([`DegreeStats::node_values`]).
+    node_values: usize,
     locator: TriangleLocator,
+}
+
+/// Where the degree of each side of an interpolant comes from.
+#[derive(Clone, Copy)]
+enum SideDegrees<'a> {
+    /// The options: `degree` on every side, or degree selection.
+    Options,
+    /// The caller's, per side (no cells, no singular elements).
+    Given(&'a (dyn Fn([u32; 2]) -> Degree + Sync)),
 }
 
 impl ReceiverInterpolant {
@@ -204,7 +231,7 @@ impl ReceiverInterpolant {
             (domain, triangles, cells),
             sampling,
             options,
-            None,
+            SideDegrees::Options,
         )
     }
 
@@ -214,7 +241,10 @@ impl ReceiverInterpolant {
     /// it per edge): each triangle gets the linear, quadratic or mixed basis
     /// its sides call for (Fig. 16), C0 because both triangles at a side see
     /// its one degree. Bi-quadratic cells and singular-vertex elements,
-    /// whose sides are quadratic, are not made.
+    /// whose sides are quadratic, are not made; `options.degree_selection`
+    /// is not used (the degrees are the caller's). For the degrees of Sec.
+    /// VI-A, with cells and singular elements, set
+    /// [`Options::degree_selection`] instead.
     ///
     /// ```
     /// use penumbra::interpolation::{Degree, Options, ReceiverInterpolant};
@@ -234,28 +264,39 @@ impl ReceiverInterpolant {
         let sampling = structured_sampling(scene, mesh, options);
         let (domain, triangles, _) = build_domain(scene, mesh, sampling.as_ref(), options);
         let parts = (domain, triangles, Vec::new());
-        ReceiverInterpolant::from_domain(scene, mesh, parts, sampling, options, Some(side_degree))
+        let given = SideDegrees::Given(side_degree);
+        ReceiverInterpolant::from_domain(scene, mesh, parts, sampling, options, given)
     }
 
-    /// The elements on a domain's triangles, face by face: of
-    /// `options.degree`, or with the degrees `side_degree` gives their sides.
+    /// The elements on a domain's triangles, face by face, each side's
+    /// degree from `side_degrees`: a triangle's element has the basis its
+    /// sides' classes call for (Sec. VI-B).
     fn from_domain(
         scene: &Scene,
         mesh: &ReceiverMesh,
         (domain, triangles, grid_cells): (Domain, Vec<Vec<Triangle>>, Vec<grid::GridCell>),
         sampling: Option<structured::StructuredSampling>,
         options: &Options,
-        side_degree: Option<&(dyn Fn([u32; 2]) -> Degree + Sync)>,
+        side_degrees: SideDegrees,
     ) -> ReceiverInterpolant {
-        let degree = options.degree;
-        let sides_of = |t: &Triangle| -> [bool; 3] {
-            let [a, b, c] = t.nodes;
-            match side_degree {
-                Some(d) => [[a, b], [b, c], [c, a]]
-                    .map(|[x, y]| d([x.min(y), x.max(y)]) == Degree::Quadratic),
-                None => [degree == Degree::Quadratic; 3],
+        // `options.degree` when no side is selected or given.
+        let uniform = options.degree;
+        let build_singular = options.singular
+            && uniform == Degree::Quadratic
+            && matches!(side_degrees, SideDegrees::Options);
+        let classes = match (side_degrees, options.degree_selection) {
+            (SideDegrees::Given(d), _) => degree::given(&triangles, d),
+            (SideDegrees::Options, Some(selection)) if uniform == Degree::Quadratic => {
+                // Cells and singular elements read their sides' midpoints,
+                // so their neighbours must too (C0).
+                let forced =
+                    degree::forced_quadratic(mesh, &triangles, &grid_cells, build_singular);
+                degree::select(scene, mesh, &domain.nodes, &triangles, &forced, selection)
             }
+            (SideDegrees::Options, _) => degree::given(&triangles, &|_| uniform),
         };
+        let sides_of =
+            |t: &Triangle| degree::sides_of(t).map(|s| classes[&s] == SideClass::Quadratic);
         let mut values = NodeValues::new(scene, mesh, &domain);
         let mut cell_of: FxHashMap<(u32, usize), u32> = FxHashMap::default();
         let mut cells: Vec<CellElement> = grid_cells
@@ -277,11 +318,15 @@ impl ReceiverInterpolant {
                 ..values.element(triangle, sides_of(&triangle))
             })
             .collect();
-        let singular = if options.singular && degree == Degree::Quadratic && side_degree.is_none() {
+        let singular = if build_singular {
             singular::build(&mut values, &mut elements, &mut cells)
         } else {
             Vec::new()
         };
+        // The cells' and singular elements' centres are evaluated on their
+        // own, every other value once in `values`.
+        let node_values =
+            values.at_node.len() + values.at_midpoint.len() + cells.len() + singular.len();
         let corners: Vec<[u32; 3]> = elements.iter().map(|e| e.triangle.nodes).collect();
         ReceiverInterpolant {
             polygon: mesh.receiver.polygon,
@@ -291,7 +336,52 @@ impl ReceiverInterpolant {
             cells,
             singular,
             sampling,
+            sides: degree::sorted(classes),
+            node_values,
         }
+    }
+
+    /// The class of the side `a`-`b` (domain node ids, either order), if it
+    /// is a side of the elements' triangles.
+    ///
+    /// ```
+    /// use penumbra::interpolation::{DegreeSelection, Options, ReceiverInterpolant, SideClass};
+    /// use penumbra::{mesh, scene::builtin};
+    /// let scene = builtin::load("simple-desk", 0).unwrap();
+    /// let m = mesh::mesh_receiver(&scene, 0);
+    /// let options = Options { degree_selection: Some(DegreeSelection { linear_tol: 1e-3 }), ..Options::default() };
+    /// let i = ReceiverInterpolant::with_options(&scene, &m, &options);
+    /// let e = &i.elements[0];
+    /// let [a, b, _] = e.triangle.nodes;
+    /// let class = i.side_class(a, b).unwrap();
+    /// assert_eq!(e.quadratic_sides[0], class == SideClass::Quadratic);
+    /// ```
+    pub fn side_class(&self, a: u32, b: u32) -> Option<SideClass> {
+        let key = degree::key(a, b);
+        self.sides
+            .binary_search_by_key(&key, |s| s.nodes)
+            .ok()
+            .map(|k| self.sides[k].class)
+    }
+
+    /// The counts of Tables VI and VII over the receiver's sides: `n_eq`,
+    /// `n_el` (constant sides included), constant sides, and the exact
+    /// values the elements use.
+    ///
+    /// ```
+    /// use penumbra::interpolation::{DegreeSelection, Options, ReceiverInterpolant};
+    /// use penumbra::{mesh, scene::builtin};
+    /// let scene = builtin::load("simple-desk", 0).unwrap();
+    /// let m = mesh::mesh_receiver(&scene, 0);
+    /// let all = ReceiverInterpolant::with_options(&scene, &m, &Options::default());
+    /// let options = Options { degree_selection: Some(DegreeSelection { linear_tol: 1e-2 }), ..Options::default() };
+    /// let selected = ReceiverInterpolant::with_options(&scene, &m, &options);
+    /// let (a, s) = (all.degree_stats(), selected.degree_stats());
+    /// assert_eq!(a.n_el, 0);
+    /// assert!(s.n_el > 0 && s.node_values < a.node_values);
+    /// ```
+    pub fn degree_stats(&self) -> DegreeStats {
+        DegreeStats::of(&self.sides, self.node_values)
     }
 
     /// Node positions (receiver frame), the domain's.
@@ -605,6 +695,15 @@ impl Interpolant {
             .and_then(|(rm, p)| self.receivers[rm.receiver.polygon as usize].value(p))
             .unwrap_or_else(|| crate::irradiance::value_at_point(scene, q))
     }
+
+    /// The counts of Tables VI and VII over every receiver
+    /// ([`ReceiverInterpolant::degree_stats`]).
+    pub fn degree_stats(&self) -> DegreeStats {
+        self.receivers
+            .iter()
+            .map(ReceiverInterpolant::degree_stats)
+            .sum()
+    }
 }
 
 /// Wall-clock seconds of the stages of [`build`] (Table VIII's columns).
@@ -659,7 +758,14 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
         .zip(domains)
         .zip(samplings)
         .map(|((m, domain), sampling)| {
-            ReceiverInterpolant::from_domain(scene, m, domain, sampling, options, None)
+            ReceiverInterpolant::from_domain(
+                scene,
+                m,
+                domain,
+                sampling,
+                options,
+                SideDegrees::Options,
+            )
         })
         .collect();
     let timings = Timings {
