@@ -41,6 +41,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         structured: !args.no_structured,
         structured_tol,
         singular: !args.no_singular,
+        degree_selection: None,
     })
 }
 
