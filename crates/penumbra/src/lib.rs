@@ -43,6 +43,9 @@
 //! * Mesh: [`mesh`], the discovery loop (`mesh::discovery`) and the merging of equal structures;
 //!   [`mesh::ReceiverMesh`] is the planar map (half-edges, faces, point
 //!   location), [`mesh::verify`] checks its invariants.
+//! * Reduction: [`reduction`], area-based edge elimination on a receiver's
+//!   planar map (Sec. V-B.1): small faces merged into neighbours, merged
+//!   faces keeping their exact faces as parts so that evaluation stays exact.
 //! * Backprojection: [`backprojection`], the labelled visible part of the light
 //!   from a point, and its evaluation for any point of a face (Sec. II-B).
 //! * Irradiance: [`irradiance`], Lambert's formula over a backprojection and its
@@ -91,6 +94,7 @@ pub mod irradiance;
 pub mod mesh;
 pub mod montecarlo;
 pub mod plot;
+pub mod reduction;
 pub mod render;
 pub mod scene;
 pub mod study;

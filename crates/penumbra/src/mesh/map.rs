@@ -24,7 +24,7 @@ use crate::arrangement::Arrangement;
 use crate::backprojection::{BackprojectionType, FaceClass, Structure};
 use crate::events::{Event, EventCounts, Receiver};
 use crate::geometry::box_index::{bounding_box, BoxIndex};
-use crate::geometry::polygon2d::{project_on_segment, winding_number};
+use crate::geometry::polygon2d::{distance_to_boundary, project_on_segment, winding_number};
 use crate::geometry::predicates::straight_through;
 use crate::irradiance::{
     self,
@@ -51,6 +51,58 @@ pub struct MeshFace {
     pub backprojection_type: Option<BackprojectionType>,
     /// A point well inside the face.
     pub sample: DVec2,
+    /// The exact faces a merged face is made of (mesh reduction, paper
+    /// Sec. V-B.1: "it is necessary to maintain the backprojection
+    /// information, together with the geometry of the deleted faces"),
+    /// the surviving one included; empty for a face of the exact mesh. A
+    /// point of a merged face is evaluated by the part containing it, so
+    /// that evaluation stays exact on a reduced mesh.
+    pub parts: Vec<FacePart>,
+}
+
+/// One exact face inside a merged face ([`MeshFace::parts`]): its geometry
+/// and everything its evaluation needs.
+#[derive(Clone, Debug)]
+pub struct FacePart {
+    /// Its rings as points: the counter-clockwise outer boundary first, then
+    /// the clockwise holes (straight-through nodes left out, as in point
+    /// location).
+    pub rings: Vec<Vec<DVec2>>,
+    /// The backprojection structure, constant over the part.
+    pub structure: Structure,
+    /// Umbra, penumbra or light.
+    pub class: FaceClass,
+    /// Shape of a penumbral backprojection.
+    pub backprojection_type: Option<BackprojectionType>,
+    /// Area.
+    pub area: f64,
+    /// A point well inside the part.
+    pub sample: DVec2,
+    /// Bounding box of the outer ring (lower and upper corners), to reject
+    /// parts cheaply in [`ReceiverMesh::part_at`].
+    pub bounds: (DVec2, DVec2),
+}
+
+impl FacePart {
+    /// Whether `p` is inside the part (inside its outer ring, outside its holes).
+    pub fn contains(&self, p: DVec2) -> bool {
+        let (lo, hi) = self.bounds;
+        p.cmpge(lo).all()
+            && p.cmple(hi).all()
+            && winding_number(&self.rings[0], p) != 0
+            && self.rings[1..].iter().all(|h| winding_number(h, p) == 0)
+    }
+
+    /// Distance from `p` to the part's boundary, zero inside.
+    pub fn distance(&self, p: DVec2) -> f64 {
+        if self.contains(p) {
+            return 0.0;
+        }
+        self.rings
+            .iter()
+            .map(|r| distance_to_boundary(r, p))
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// An edge of a receiver's mesh.
@@ -188,7 +240,7 @@ pub(super) fn planar_map(
             faces: e.faces.map(|f| f.and_then(|f| face_index[f as usize])),
         })
         .collect();
-    let (edges, became) = merge_collinear_edges(&arr.nodes, edges);
+    let (edges, became) = merge_collinear_edges(&arr.nodes, edges, |_, _| true);
     let old_nodes: Vec<[u32; 2]> = edges.iter().map(|e| e.nodes).collect();
     let (nodes, edges) = compact_nodes(&arr.nodes, edges);
     let edge_of: rustc_hash::FxHashMap<[u32; 2], u32> = arr
@@ -232,14 +284,21 @@ pub(super) fn planar_map(
                 class: d.class,
                 backprojection_type: d.backprojection_type,
                 sample: d.sample,
+                parts: Vec::new(),
             }
         })
         .collect();
     (nodes, edges, faces)
 }
 
-/// The index of a mesh's faces, from the bounding boxes of their outer cycles.
-pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]) -> FaceIndex {
+/// The rings of a face as points for containment tests (outer first, then
+/// holes): point location and the parts of merged faces use the same ones,
+/// so that both put a point in the same exact face.
+pub(crate) fn containment_rings(
+    nodes: &[DVec2],
+    edges: &[MeshEdge],
+    face: &MeshFace,
+) -> Vec<Vec<DVec2>> {
     // Straight-angle nodes (where a contact edge continues an event's
     // trace) change no winding number: left out, the rings are shorter.
     let ring = |c: &Vec<HalfEdge>| -> Vec<DVec2> {
@@ -255,14 +314,17 @@ pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]
             points
         }
     };
+    std::iter::once(&face.outer)
+        .chain(&face.holes)
+        .map(ring)
+        .collect()
+}
+
+/// The index of a mesh's faces, from the bounding boxes of their outer cycles.
+pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]) -> FaceIndex {
     let rings: Vec<Vec<Vec<DVec2>>> = faces
         .iter()
-        .map(|f| {
-            std::iter::once(&f.outer)
-                .chain(&f.holes)
-                .map(ring)
-                .collect()
-        })
+        .map(|f| containment_rings(nodes, edges, f))
         .collect();
     let boxes: Vec<(DVec2, DVec2)> = rings
         .iter()
@@ -286,8 +348,13 @@ pub(super) fn face_index(nodes: &[DVec2], edges: &[MeshEdge], faces: &[MeshFace]
 
 /// Join edges meeting at a node of degree two when they are collinear and
 /// separate the same faces: split points of traces that were merged away.
-/// Returns the edges left and, for every input edge, the one it became part of.
-fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<MeshEdge>, Vec<u32>) {
+/// `joinable` may refuse a pair besides. Returns the edges left and, for
+/// every input edge, the one it became part of.
+pub(crate) fn merge_collinear_edges(
+    nodes: &[DVec2],
+    mut edges: Vec<MeshEdge>,
+    joinable: impl Fn(&MeshEdge, &MeshEdge) -> bool,
+) -> (Vec<MeshEdge>, Vec<u32>) {
     let mut merged_into: Vec<u32> = (0..edges.len() as u32).collect();
     let mut incident: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
     for (k, e) in edges.iter().enumerate() {
@@ -314,7 +381,12 @@ fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<Mesh
         let kinds = |e: &MeshEdge| e.events.iter().any(|ev| ev.kind() == "D0");
         // Keep nodes where the kind of discontinuity changes (a D0 contact
         // ending where an EV trace continues along the same line).
-        if a == b || faces_a != faces_b || !collinear || kinds(&edges[e1]) != kinds(&edges[e2]) {
+        if a == b
+            || faces_a != faces_b
+            || !collinear
+            || kinds(&edges[e1]) != kinds(&edges[e2])
+            || !joinable(&edges[e1], &edges[e2])
+        {
             continue;
         }
         let mut events = edges[e1].events.clone();
@@ -356,7 +428,10 @@ fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<Mesh
 }
 
 /// Keep only the nodes some edge uses, renumbered in order.
-fn compact_nodes(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<DVec2>, Vec<MeshEdge>) {
+pub(crate) fn compact_nodes(
+    nodes: &[DVec2],
+    mut edges: Vec<MeshEdge>,
+) -> (Vec<DVec2>, Vec<MeshEdge>) {
     let mut new_id = vec![u32::MAX; nodes.len()];
     let mut kept = Vec::new();
     for e in &mut edges {
@@ -382,6 +457,67 @@ impl ReceiverMesh {
             counts: EventCounts::default(),
             arrangement_faces: 0,
             index: FaceIndex::default(),
+        }
+    }
+
+    /// This receiver's mesh with other nodes, edges and faces (a reduced
+    /// mesh), its point location rebuilt for them.
+    pub(crate) fn with_map(
+        &self,
+        nodes: Vec<DVec2>,
+        edges: Vec<MeshEdge>,
+        faces: Vec<MeshFace>,
+    ) -> ReceiverMesh {
+        ReceiverMesh {
+            receiver: self.receiver.clone(),
+            index: face_index(&nodes, &edges, &faces),
+            nodes,
+            edges,
+            faces,
+            counts: self.counts.clone(),
+            arrangement_faces: self.arrangement_faces,
+        }
+    }
+
+    /// The part of merged face `f` that evaluates local point `p` (see
+    /// [`MeshFace::parts`]), `None` for an unmerged face: the first part
+    /// containing `p`, else the nearest one. Near a removed edge either side
+    /// will do: only edges across which irradiance is continuous (order 1 or
+    /// 2) are removed by reduction.
+    ///
+    /// ```
+    /// use penumbra::{mesh, reduction, scene::builtin};
+    /// let scene = builtin::load("simple-desk", 0).unwrap();
+    /// let exact = mesh::mesh_receiver(&scene, 0);
+    /// let (reduced, _) = reduction::reduce_receiver(&exact, 0.09);
+    /// for face in &exact.faces {
+    ///     // At an exact face's sample, its merged face is evaluated by it.
+    ///     let g = reduced.locate(face.sample).unwrap();
+    ///     assert_eq!(*reduced.structure_at(g, face.sample), face.structure);
+    /// }
+    /// ```
+    pub fn part_at(&self, f: usize, p: DVec2) -> Option<&FacePart> {
+        let parts = &self.faces[f].parts;
+        if let Some(part) = parts.iter().find(|part| part.contains(p)) {
+            return Some(part);
+        }
+        // The first of equally near parts, for a deterministic answer.
+        let mut nearest: Option<(f64, &FacePart)> = None;
+        for part in parts {
+            let d = part.distance(p);
+            if nearest.is_none_or(|(best, _)| d < best) {
+                nearest = Some((d, part));
+            }
+        }
+        nearest.map(|(_, part)| part)
+    }
+
+    /// The backprojection structure that evaluates local point `p` of face
+    /// `f`: the face's own, or for a merged face its part's at `p`.
+    pub fn structure_at(&self, f: usize, p: DVec2) -> &Structure {
+        match self.part_at(f, p) {
+            Some(part) => &part.structure,
+            None => &self.faces[f].structure,
         }
     }
 
@@ -438,7 +574,8 @@ impl ReceiverMesh {
     /// gradient with respect to the point (Sec. II-A). The one evaluation of a
     /// face that every stage uses; `p` need not lie in the face (the labels
     /// are placed for it all the same), which is how limits at the boundary
-    /// are taken from one side.
+    /// are taken from one side. A merged face of a reduced mesh is
+    /// evaluated by its part at `p` ([`ReceiverMesh::part_at`]).
     ///
     /// ```
     /// use penumbra::{irradiance::real::Dual3, mesh, scene::builtin};
@@ -458,7 +595,7 @@ impl ReceiverMesh {
         irradiance::from_structure(
             scene,
             source,
-            &self.faces[f].structure,
+            self.structure_at(f, p),
             &T::point(q.point),
             q.normal,
         )
@@ -480,11 +617,13 @@ impl ReceiverMesh {
         p: DVec2,
     ) -> crate::backprojection::Instance {
         use crate::backprojection::{evaluate, Instance, Loop};
-        let face = &self.faces[f];
+        let (structure, class) = match self.part_at(f, p) {
+            Some(part) => (&part.structure, part.class),
+            None => (&self.faces[f].structure, self.faces[f].class),
+        };
         let point = self.receiver.frame.to_world(p);
         let loops = match &self.receiver.source {
-            Some(source) => face
-                .structure
+            Some(source) => structure
                 .iter()
                 .map(|labels| Loop {
                     labels: labels.clone(),
@@ -498,7 +637,7 @@ impl ReceiverMesh {
         };
         Instance {
             loops,
-            class: face.class,
+            class,
             degenerate: false,
             carriers: Vec::new(),
         }
@@ -520,18 +659,46 @@ impl ReceiverMesh {
             for &n in &e.nodes {
                 contact[n as usize] |= d0;
                 for f in e.faces.iter().flatten() {
-                    let k = match self.faces[*f as usize].class {
-                        FaceClass::Umbra => 0,
-                        FaceClass::Penumbra => 1,
-                        FaceClass::Light => 2,
-                    };
-                    classes[n as usize][k] = true;
+                    for class in self.classes_at(*f as usize, self.nodes[n as usize]) {
+                        let k = match class {
+                            FaceClass::Umbra => 0,
+                            FaceClass::Penumbra => 1,
+                            FaceClass::Light => 2,
+                        };
+                        classes[n as usize][k] = true;
+                    }
                 }
             }
         }
         (0..self.nodes.len() as u32)
             .filter(|&n| contact[n as usize] && classes[n as usize] == [true; 3])
             .collect()
+    }
+
+    /// The classes face `f` has at its node at `p`: its own, or for a merged
+    /// face those of the parts whose boundary passes through `p` (its own if
+    /// none does).
+    fn classes_at(&self, f: usize, p: DVec2) -> Vec<FaceClass> {
+        let face = &self.faces[f];
+        // A part's rings leave out its straight-through nodes: `p` may lie
+        // on a side as well as at a corner.
+        let touches = |ring: &Vec<DVec2>| {
+            (0..ring.len()).any(|k| {
+                let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                a == p || straight_through(a, p, b)
+            })
+        };
+        let at: Vec<FaceClass> = face
+            .parts
+            .iter()
+            .filter(|part| part.rings.iter().any(touches))
+            .map(|part| part.class)
+            .collect();
+        if at.is_empty() {
+            vec![face.class]
+        } else {
+            at
+        }
     }
 
     /// Distance from `p` to the nearest mesh edge.

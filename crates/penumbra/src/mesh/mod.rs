@@ -34,7 +34,8 @@ use serde::Serialize;
 
 use self::discovery::discover;
 use self::map::FaceData;
-pub use self::map::{HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
+pub(crate) use self::map::{compact_nodes, containment_rings, merge_collinear_edges};
+pub use self::map::{FacePart, HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
 use crate::arrangement::Arrangement;
 use crate::backprojection::{Instance, Structure};

@@ -166,7 +166,7 @@ fn sample_point(scene: &Scene, rm: &super::ReceiverMesh, p: glam::DVec3) -> Samp
     let Some(f) = rm.locate(local) else {
         return out;
     };
-    if from_point(scene, &q).structure() != rm.faces[f].structure {
+    if from_point(scene, &q).structure() != *rm.structure_at(f, local) {
         return out;
     }
     out.pure = 1;
