@@ -108,12 +108,25 @@ pub struct InterpolantArgs {
     /// interpolant of the unoccluded irradiance is within this share of the
     /// receiver's unoccluded maximum on every cell (0: no refinement, the
     /// lines of the maximum and inflection points only).
-    #[arg(long, default_value_t = penumbra::interpolation::STRUCTURED_TOL)]
+    #[arg(long, default_value_t = penumbra::interpolation::STRUCTURED_TOL, allow_hyphen_values = true)]
     pub ss_tol: f64,
     /// Leave out the degenerate tensor-product elements at singular vertices
     /// (quadratic elements only).
     #[arg(long)]
     pub no_singular: bool,
+    /// Mesh reduction (Sec. V-B.1): merge the faces whose area is below this
+    /// share of the receiver's largest penumbral face into neighbours (the
+    /// paper's Tables IV and V use 0.01 and 0.09). The exact irradiance is
+    /// kept (`--method mesh` stays exact); the interpolant is built on the
+    /// merged faces. Off when not given.
+    #[arg(long, allow_hyphen_values = true)]
+    pub area_tol: Option<f64>,
+    /// Degree selection (Sec. VI-A): a triangle side along which irradiance
+    /// is monotonic and whose end values differ by less than this share of
+    /// the scene's largest unoccluded irradiance is linear (Tables VI and
+    /// VII use 0.001 and 0.008). Off when not given.
+    #[arg(long, allow_hyphen_values = true)]
+    pub linear_tol: Option<f64>,
 }
 
 #[derive(Args, Debug)]

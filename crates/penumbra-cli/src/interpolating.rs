@@ -1,8 +1,11 @@
 //! Building the interpolant of a mesh for a command.
 
 use anyhow::{bail, Result};
-use penumbra::interpolation::{self, Degree, Interpolant, Options, Subdivision, Timings};
+use penumbra::interpolation::{
+    self, structured, Degree, DegreeSelection, Interpolant, Options, Subdivision, Timings,
+};
 use penumbra::mesh::SceneMesh;
+use penumbra::reduction::{self, Reduction};
 use penumbra::scene::Scene;
 
 use crate::args::{DegreeArg, InterpolantArgs};
@@ -27,6 +30,19 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
             args.max_passes
         );
     }
+    if let Some(t) = args.area_tol {
+        if !(t > 0.0 && t < 1.0) {
+            bail!("--area-tol must be in (0, 1) (a share of the largest penumbral face's area), got {t}");
+        }
+    }
+    if let Some(t) = args.linear_tol {
+        if !(t > 0.0 && t.is_finite()) {
+            bail!("--linear-tol must be positive and finite (a share of the scene's largest unoccluded irradiance), got {t}");
+        }
+        if args.degree == DegreeArg::Linear {
+            bail!("--linear-tol selects linear sides among quadratic elements: it needs --degree quadratic");
+        }
+    }
     let structured_tol = match args.ss_tol {
         0.0 => None,
         t if t > 0.0 && t < 1.0 => Some(t),
@@ -43,6 +59,41 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         singular: !args.no_singular,
         degree_selection: None,
     })
+}
+
+/// The scene's mesh (with a progress bar, failures reported), reduced as
+/// `--area-tol` asks.
+pub fn mesh_for(scene: &Scene, args: &InterpolantArgs) -> (SceneMesh, Option<Reduction>) {
+    reduce(crate::meshing::build(scene), args)
+}
+
+/// `mesh` reduced as `--area-tol` asks (Sec. V-B.1), with what was done.
+pub fn reduce(mesh: SceneMesh, args: &InterpolantArgs) -> (SceneMesh, Option<Reduction>) {
+    match args.area_tol {
+        Some(t) => {
+            let (m, r) = reduction::reduce_scene(&mesh, t);
+            eprintln!(
+                "reduced: {} faces to {} ({:.1}%) in {:.3} s",
+                r.n_f,
+                r.n_f_reduced,
+                r.percent(),
+                r.t_r
+            );
+            (m, Some(r))
+        }
+        None => (mesh, None),
+    }
+}
+
+/// `options` with the degree selection `--linear-tol` asks for `scene`: the
+/// share times the scene's irradiance scale (Sec. VI-A).
+pub fn for_scene(options: &Options, args: &InterpolantArgs, scene: &Scene) -> Options {
+    Options {
+        degree_selection: args.linear_tol.map(|t| DegreeSelection {
+            linear_tol: t * structured::irradiance_scale(scene),
+        }),
+        ..*options
+    }
 }
 
 /// The interpolant of `mesh` and its stage timings, with a note on standard error.

@@ -202,6 +202,14 @@ fn bad_interpolant_arguments_name_the_parameter() {
         (vec!["--eps", "nan"], "--eps"),
         (vec!["--max-passes", "99"], "--max-passes"),
         (vec!["--degree", "cubic"], "--degree"),
+        (vec!["--area-tol", "0"], "--area-tol"),
+        (vec!["--area-tol", "1.5"], "--area-tol"),
+        (vec!["--linear-tol", "-0.1"], "--linear-tol"),
+        (
+            vec!["--linear-tol", "0.01", "--degree", "linear"],
+            "--linear-tol",
+        ),
+        (vec!["--ss-tol", "2"], "--ss-tol"),
     ] {
         let dir = temp_dir("interpolate-bad");
         let mut all = vec![
@@ -254,4 +262,77 @@ fn evaluate_writes_table3_and_images() {
     }
     let csv = std::fs::read_to_string(dir.join("table3.csv")).unwrap();
     assert_eq!(csv.lines().count(), 2);
+    // Tables IV-VIII, each a header and the scene's row, and the images of
+    // the reduced and degree-selected variants (Figs. 18b, 19).
+    for k in 4..=8 {
+        let csv = std::fs::read_to_string(dir.join(format!("table{k}.csv"))).unwrap();
+        assert_eq!(csv.lines().count(), 2, "table{k}: {csv}");
+        assert!(out.contains(&format!(
+            "Table {}",
+            ["IV", "V", "VI", "VII", "VIII"][k - 4]
+        )));
+    }
+    let name = views[0]["view"].as_str().unwrap();
+    for slug in ["reduced-0.09", "degrees-0.008"] {
+        let png = dir.join(format!(
+            "images/cornell-box-{name}-{slug}-difference-x20.png"
+        ));
+        assert!(image::open(&png).is_ok(), "{}", png.display());
+    }
+    let variants = record["runs"][0]["variants"].as_array().unwrap();
+    assert_eq!(variants.len(), 5);
+}
+
+#[test]
+fn reduction_and_degree_selection_are_recorded_and_keep_the_mesh_exact() {
+    // interpolate --area-tol --linear-tol: fewer faces, linear sides, in
+    // stats.json; irradiance --method mesh on the reduced mesh stays exact.
+    let dir = temp_dir("interpolate-reduced");
+    let d = dir.to_str().unwrap();
+    let (code, _, err) = penumbra(&[
+        "interpolate",
+        "--scene",
+        "simple-desk",
+        "--area-tol",
+        "0.09",
+        "--linear-tol",
+        "0.008",
+        "-o",
+        d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let stats = json(&std::fs::read_to_string(dir.join("stats.json")).unwrap());
+    let (before, after) = (
+        stats["faces_before"].as_u64().unwrap(),
+        stats["faces_after"].as_u64().unwrap(),
+    );
+    assert!(after < before, "{before} -> {after}");
+    assert!(stats["t_r_s"].as_f64().unwrap() > 0.0);
+    let (n_eq, n_el) = (
+        stats["sides"]["n_eq"].as_u64().unwrap(),
+        stats["sides"]["n_el"].as_u64().unwrap(),
+    );
+    assert!(n_eq > 0 && n_el > 0, "{}", stats["sides"]);
+    let at = |extra: &[&str]| {
+        let mut args = vec![
+            "irradiance",
+            "--scene",
+            "simple-desk",
+            "--at",
+            "0.9,0,0.7",
+            "--json",
+            "--method",
+            "mesh",
+        ];
+        args.extend(extra);
+        let (code, out, err) = penumbra(&args);
+        assert_eq!(code, 0, "{err}");
+        json(&out)["irradiance"].as_f64().unwrap()
+    };
+    let (exact, reduced) = (at(&[]), at(&["--area-tol", "0.09"]));
+    assert!(exact > 0.0);
+    assert!(
+        (exact - reduced).abs() <= 1e-12 * exact,
+        "{exact} vs {reduced}"
+    );
 }

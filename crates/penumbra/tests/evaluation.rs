@@ -162,3 +162,96 @@ fn without_sampling_or_subdivision_the_domain_is_the_map() {
         .domain
         .is_map());
 }
+
+#[test]
+fn an_interpolant_against_itself_has_no_error_and_against_another_the_difference() {
+    // eps_os of Eq. 7 against a reference interpolant: 0 against itself;
+    // against the exact solution's stand-in (a subdivided interpolant far
+    // closer to it) about the error against the exact solution.
+    let scene = builtin::load("simple-desk", 3).unwrap();
+    let m = mesh::mesh_scene(&scene);
+    let (i, _) = interpolation::build(&scene, &m, &Options::default());
+    let itself = evaluation::object_space_against(&scene, &m, &i, 16, &m, &i);
+    assert_eq!(itself.eps_os, 0.0);
+    assert!(itself.points > 1000);
+    let fine_options = Options {
+        subdivision: Some(Subdivision {
+            eps: 1e-4,
+            max_passes: 8,
+        }),
+        ..Options::default()
+    };
+    let (fine, _) = interpolation::build(&scene, &m, &fine_options);
+    let exact = evaluation::object_space(&scene, &m, &i, 16).eps_os;
+    let against_fine = evaluation::object_space_against(&scene, &m, &i, 16, &m, &fine).eps_os;
+    let fine_error = evaluation::object_space(&scene, &m, &fine, 16).eps_os;
+    assert!(fine_error < 0.5 * exact, "{fine_error} vs {exact}");
+    // |e(i, fine) - e(i, exact)| <= e(fine, exact) (triangle inequality of
+    // the RMS norm, on the same points), with room for the sampling.
+    assert!(
+        (against_fine - exact).abs() <= 1.5 * fine_error,
+        "{against_fine} vs {exact} (fine: {fine_error})"
+    );
+}
+
+#[test]
+fn a_run_measures_every_variant_against_exact_and_full() {
+    // The run of Sec. VII's tables: the Table III interpolant first (no
+    // error against itself), then the reduced and degree-selected
+    // variants, with their statistics consistent and their errors those of
+    // object_space recomputed here.
+    use penumbra::evaluation::runs::{self, Settings, VariantKind};
+    let scene = builtin::load("simple-desk", 2).unwrap();
+    let m = mesh::mesh_scene(&scene);
+    let settings = Settings {
+        size: (64, 48),
+        ..Settings::default()
+    };
+    let run = runs::evaluate_run(&scene, &m, &Options::default(), &settings).unwrap();
+    assert_eq!(run.variants.len(), 5);
+    let full = &run.variants[0];
+    assert!(matches!(full.kind, VariantKind::Full));
+    assert_eq!(full.eps_os_full, 0.0);
+    assert!(full.eps_is_full.iter().all(|&e| e == 0.0));
+    assert_eq!(full.eps_is.len(), scene.views().len());
+    let (i, _) = interpolation::build(&scene, &m, &Options::default());
+    assert_eq!(
+        full.eps_os,
+        evaluation::object_space(&scene, &m, &i, 16).eps_os
+    );
+    let faces: usize = m.receivers.iter().map(|r| r.faces.len()).sum();
+    for v in &run.variants[1..] {
+        assert!(v.eps_os > 0.0 && v.eps_os_full > 0.0, "{}", v.slug);
+        match &v.kind {
+            VariantKind::Reduced {
+                n_f, n_f_reduced, ..
+            } => {
+                assert_eq!(*n_f, faces);
+                assert!(n_f_reduced < n_f, "{}", v.slug);
+            }
+            VariantKind::Degrees { stats, .. } => {
+                assert!(stats.n_el > 0 && stats.n_eq > 0, "{}", v.slug);
+                assert!(
+                    v.nodes < full.nodes,
+                    "{}: {} vs {}",
+                    v.slug,
+                    v.nodes,
+                    full.nodes
+                );
+            }
+            VariantKind::Full => panic!("one full variant"),
+        }
+    }
+    let tables = runs::tables(
+        &[runs::RowRuns {
+            label: "Simple Desk".into(),
+            runs: std::slice::from_ref(&run),
+            paper: Some(&penumbra::study::paper::suite()[0]),
+        }],
+        &settings,
+    );
+    let stems: Vec<&str> = tables.iter().map(|(s, _)| s.as_str()).collect();
+    assert_eq!(stems, ["table4", "table5", "table6", "table7", "table8"]);
+    // The paper's Table IV row stands beside ours.
+    assert!(tables[0].1.markdown().contains("(344.9)"));
+}

@@ -21,10 +21,10 @@ use rand::{Rng, RngExt};
 
 const TOLS: [f64; 2] = [0.01, 0.09];
 
-/// Every reduction tested: both tolerances, light faces merging (the
-/// default) and kept.
+/// Every reduction tested: both tolerances, light faces kept (the
+/// default) and merging.
 fn options() -> Vec<Options> {
-    [LightFaces::Merge, LightFaces::Keep]
+    [LightFaces::Keep, LightFaces::Merge]
         .into_iter()
         .flat_map(|light| TOLS.map(|area_tol| Options { area_tol, light }))
         .collect()
@@ -469,7 +469,8 @@ fn reduction_removes_faces() {
         // Higher tolerance, fewer faces; keeping light faces, more.
         let n = |k: usize| c.reduced[k].1.n_f_reduced;
         assert!(n(1) <= n(0) && n(3) <= n(2), "{}", c.name());
-        assert!(n(2) >= n(0) && n(3) >= n(1), "{}", c.name());
+        // Keeping light faces (0, 1) merges less than merging them (2, 3).
+        assert!(n(0) >= n(2) && n(1) >= n(3), "{}", c.name());
     }
     eprintln!("{table}");
     let desk = &cases()[0];

@@ -1,12 +1,13 @@
-//! `penumbra evaluate`: the numerical evaluation of Sec. VII (Table III).
+//! `penumbra evaluate`: the numerical evaluation of Sec. VII (Tables III-VIII).
 
 use std::path::Path;
 
 use anyhow::{bail, Result};
+use penumbra::evaluation::runs::{self, RowRuns, RunEvaluation, Settings, VariantKind};
 use penumbra::evaluation::{self, ErrorRow};
 use penumbra::interpolation::Options;
 use penumbra::scene::Scene;
-use penumbra::study::paper::suite;
+use penumbra::study::paper::{suite, Group};
 
 use crate::args::{EvaluateArgs, SceneArgs};
 use crate::output::AtomicDir;
@@ -18,89 +19,94 @@ const DIFFERENCE_GAIN: f64 = 20.0;
 /// Whether `rel` (relative to the output directory) is a file `evaluate` writes.
 fn owned(rel: &Path) -> bool {
     let name = rel.to_string_lossy();
-    matches!(
-        name.as_ref(),
-        "table3.md" | "table3.csv" | "evaluation.json" | "images"
-    ) || (rel.parent() == Some(Path::new("images")) && rel.extension().is_some_and(|e| e == "png"))
+    let table =
+        |n: &str| (3..=8).any(|k| n == format!("table{k}.md") || n == format!("table{k}.csv"));
+    table(&name)
+        || matches!(name.as_ref(), "evaluation.json" | "images")
+        || (rel.parent() == Some(Path::new("images"))
+            && rel.extension().is_some_and(|e| e == "png"))
 }
 
-/// One scene's evaluation: its row values and its JSON record.
-struct Run {
-    elements: usize,
-    eps_os: f64,
-    eps_is: Vec<f64>,
-    record: serde_json::Value,
-}
-
-/// Mesh, interpolate and evaluate one scene at every view, writing its
-/// images into `out` if `images`.
+/// Mesh one scene and evaluate it (Table III and the variants of Tables
+/// IV-VII), writing its images into `out` if `images`.
 fn evaluate(
     scene: &Scene,
     options: &Options,
-    args: &EvaluateArgs,
+    settings: &Settings,
     out: &AtomicDir,
-    images: bool,
-) -> Result<Run> {
+) -> Result<RunEvaluation> {
     let m = meshing::build(scene);
     meshing::check(scene, &m)?;
-    let (i, timings) = interpolating::build(scene, &m, options);
-    let os = evaluation::object_space(scene, &m, &i, args.points);
-    let mut views = Vec::new();
-    for view in scene.views() {
-        let v = evaluation::image_space_view(scene, &m, &i, view, (args.width, args.height))?;
-        if images {
-            let stem = format!("images/{}-{}", scene.name(), v.view);
-            out.write(
-                &format!("{stem}-exact.png"),
-                &v.reference.encode_png(v.exposure)?,
-            )?;
-            out.write(
-                &format!("{stem}-interpolant.png"),
-                &v.approximate.encode_png(v.exposure)?,
-            )?;
-            let diff = evaluation::difference_image(
-                &v.reference,
-                &v.approximate,
-                v.exposure,
-                DIFFERENCE_GAIN,
-            )
-            .expect("one camera, one size");
-            let mut png = Vec::new();
-            diff.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
-            out.write(&format!("{stem}-difference-x20.png"), &png)?;
-        }
-        views.push(v);
+    let run = runs::evaluate_run(scene, &m, options, settings)?;
+    if settings.keep_images {
+        write_images(&run, out)?;
     }
-    let elements = i.receivers.iter().map(|r| r.elements.len()).sum();
-    let eps_is: Vec<f64> = views.iter().map(|v| v.eps_is).collect();
-    let record = serde_json::json!({
-        "scene": scene.name(),
-        "elements": elements,
-        "eps_os": os,
-        "eps_is": views.iter().map(|v| serde_json::json!({"view": v.view, "eps_is": v.eps_is, "exposure": v.exposure})).collect::<Vec<_>>(),
-        "t_m_s": m.t_mesh, "t_bp_s": m.t_backprojection,
-        "t_ss_s": timings.structured_sampling, "t_tri_s": timings.triangulation, "t_int_s": timings.interpolants,
-    });
-    Ok(Run {
-        elements,
-        eps_os: os.eps_os,
-        eps_is,
-        record,
-    })
+    Ok(run)
 }
 
-/// The row averaging `runs`.
-fn row(label: &str, runs: &[Run], paper: Option<[f64; 2]>) -> ErrorRow {
-    let n = runs.len().max(1) as f64;
-    let views: Vec<f64> = runs.iter().flat_map(|r| r.eps_is.iter().copied()).collect();
+/// The renders of every view and variant, and their differences from the
+/// exact render times 20 (Figs. 18a, 18b, 19): `images/SCENE-VIEW-exact.png`,
+/// `-interpolant.png`, `-difference-x20.png` for the interpolant of Table
+/// III, `-SLUG.png` and `-SLUG-difference-x20.png` for the others.
+fn write_images(run: &RunEvaluation, out: &AtomicDir) -> Result<()> {
+    for (k, view) in run.views.iter().enumerate() {
+        let stem = format!("images/{}-{view}", run.scene);
+        let exposure = run.exposures[k];
+        out.write(
+            &format!("{stem}-exact.png"),
+            &run.references[k].encode_png(exposure)?,
+        )?;
+        for (v, variant) in run.variants.iter().enumerate() {
+            let slug = &variant.slug;
+            out.write(
+                &format!("{stem}-{slug}.png"),
+                &variant.images[k].encode_png(exposure)?,
+            )?;
+            let diff = run.difference(v, k, DIFFERENCE_GAIN).expect("images kept");
+            let mut png = Vec::new();
+            diff.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
+            let name = match variant.kind {
+                VariantKind::Full => format!("{stem}-difference-x20.png"),
+                _ => format!("{stem}-{slug}-difference-x20.png"),
+            };
+            out.write(&name, &png)?;
+        }
+    }
+    Ok(())
+}
+
+/// The Table III row of `runs` (their interpolant on the exact mesh).
+fn row(label: &str, runs: &[RunEvaluation], paper: Option<[f64; 2]>) -> ErrorRow {
+    let full: Vec<&runs::Variant> = runs.iter().map(|r| &r.variants[0]).collect();
+    let n = full.len().max(1) as f64;
+    let views: Vec<f64> = full.iter().flat_map(|v| v.eps_is.iter().copied()).collect();
     ErrorRow {
         label: label.to_string(),
         runs: runs.len(),
-        elements: runs.iter().map(|r| r.elements as f64).sum::<f64>() / n,
-        eps_os: runs.iter().map(|r| r.eps_os).sum::<f64>() / n,
+        elements: full.iter().map(|v| v.elements as f64).sum::<f64>() / n,
+        eps_os: full.iter().map(|v| v.eps_os).sum::<f64>() / n,
         eps_is: views.iter().sum::<f64>() / views.len().max(1) as f64,
         paper,
     }
+}
+
+/// The JSON record of one run: Table III's figures as before, every
+/// variant with its statistics, the timings.
+fn record(run: &RunEvaluation) -> serde_json::Value {
+    let full = &run.variants[0];
+    serde_json::json!({
+        "scene": run.scene,
+        "elements": full.elements,
+        "eps_os": full.eps_os,
+        "eps_is": run.views.iter().zip(&full.eps_is).zip(&run.exposures)
+            .map(|((view, e), x)| serde_json::json!({"view": view, "eps_is": e, "exposure": x}))
+            .collect::<Vec<_>>(),
+        "t_m_s": run.t_m, "t_bp_s": run.t_bp,
+        "t_ss_s": run.timings.structured_sampling, "t_tri_s": run.timings.triangulation,
+        "t_int_s": run.timings.interpolants, "t_tot_s": run.t_tot(),
+        "irradiance_scale": run.irradiance_scale,
+        "variants": run.variants,
+    })
 }
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
@@ -113,23 +119,30 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     if args.points == 0 {
         bail!("--points must be positive");
     }
+    if args.interpolant.area_tol.is_some() || args.interpolant.linear_tol.is_some() {
+        bail!("evaluate runs the paper's tolerances (--area-tol 0.01 and 0.09, --linear-tol 0.001 and 0.008) for Tables IV-VII: leave --area-tol and --linear-tol out");
+    }
     let options = interpolating::options(&args.interpolant)?;
     let out = AtomicDir::create(&args.output, &owned)?;
-    let mut rows = Vec::new();
-    let mut records = Vec::new();
+    let mut settings = Settings {
+        points: args.points,
+        size: (args.width, args.height),
+        keep_images: args.images,
+        ..Settings::default()
+    };
+    let groups = suite();
+    let mut evaluated: Vec<(String, Vec<RunEvaluation>, Option<&Group>)> = Vec::new();
     match (&args.suite, &args.scene) {
         (Some(_), _) => {
-            let groups = suite();
             let bar = progress::bar(groups.iter().map(|g| g.runs.len() as u64).sum(), "evaluate");
-            for g in groups {
+            for g in &groups {
                 let mut runs = Vec::new();
                 for (name, k) in &g.runs {
                     let scene = penumbra::scene::builtin::load(name, *k)?;
-                    runs.push(evaluate(&scene, &options, args, &out, args.images)?);
+                    runs.push(evaluate(&scene, &options, &settings, &out)?);
                     bar.inc(1);
                 }
-                rows.push(row(g.label, &runs, Some(g.paper_errors)));
-                records.extend(runs.into_iter().map(|r| r.record));
+                evaluated.push((g.label.to_string(), runs, Some(g)));
             }
             bar.finish_and_clear();
         }
@@ -139,21 +152,45 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
                 light: args.light.clone(),
                 radiance: args.radiance,
             })?;
-            let run = evaluate(&scene, &options, args, &out, true)?;
-            rows.push(row(scene.name(), std::slice::from_ref(&run), None));
-            records.push(run.record);
+            settings.keep_images = true;
+            let run = evaluate(&scene, &options, &settings, &out)?;
+            evaluated.push((scene.name().to_string(), vec![run], None));
         }
         (None, None) => bail!("give --suite paper or --scene NAME"),
     }
+    let rows: Vec<ErrorRow> = evaluated
+        .iter()
+        .map(|(label, runs, g)| row(label, runs, g.map(|g| g.paper_errors)))
+        .collect();
     let [md, csv] = evaluation::table3(&rows);
     out.write("table3.md", md.as_bytes())?;
     out.write("table3.csv", csv.as_bytes())?;
+    let row_runs: Vec<RowRuns> = evaluated
+        .iter()
+        .map(|(label, runs, g)| RowRuns {
+            label: label.clone(),
+            runs,
+            paper: *g,
+        })
+        .collect();
+    let mut printed = md;
+    for (stem, table) in runs::tables(&row_runs, &settings) {
+        let md = table.markdown();
+        out.write(&format!("{stem}.md"), md.as_bytes())?;
+        out.write(&format!("{stem}.csv"), table.csv().as_bytes())?;
+        printed.push('\n');
+        printed.push_str(&md);
+    }
+    let records: Vec<serde_json::Value> = evaluated
+        .iter()
+        .flat_map(|(_, runs, _)| runs.iter().map(record))
+        .collect();
     out.write(
         "evaluation.json",
         serde_json::to_string_pretty(&serde_json::json!({ "runs": records, "rows": rows }))?
             .as_bytes(),
     )?;
     out.commit()?;
-    output::print(&md)?;
+    output::print(&printed)?;
     Ok(())
 }

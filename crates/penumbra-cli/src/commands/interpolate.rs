@@ -26,7 +26,8 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     let scene = scene_arg::load(&args.scene)?;
     let out = output::AtomicDir::create(&args.output, &owned)?;
     let start = Instant::now();
-    let m = meshing::build(&scene);
+    let (m, reduction) = interpolating::mesh_for(&scene, &args.interpolant);
+    let options = interpolating::for_scene(&options, &args.interpolant, &scene);
     let (i, timings) = interpolating::build(&scene, &m, &options);
     let t_total = start.elapsed().as_secs_f64();
     for (rm, ri) in m.receivers.iter().zip(&i.receivers) {
@@ -52,7 +53,21 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
         "max_passes": options.subdivision.map(|s| s.max_passes),
         "structured": options.structured,
         "singular": options.singular,
+        "structured_tol": options.structured_tol,
+        "area_tol": args.interpolant.area_tol,
+        "linear_tol": args.interpolant.linear_tol,
+        "linear_tol_absolute": options.degree_selection.map(|d| d.linear_tol),
     });
+    // Mesh reduction (Sec. V-B.1): faces before and after, t_r.
+    value["faces_before"] = serde_json::json!(reduction.as_ref().map_or_else(
+        || m.receivers.iter().map(|r| r.faces.len()).sum(),
+        |r| r.n_f
+    ));
+    value["faces_after"] =
+        serde_json::json!(m.receivers.iter().map(|r| r.faces.len()).sum::<usize>());
+    value["t_r_s"] = serde_json::json!(reduction.as_ref().map_or(0.0, |r| r.t_r));
+    // Degree selection (Sec. VI-A): sides per degree.
+    value["sides"] = serde_json::to_value(i.degree_stats())?;
     value["eps_os"] = serde_json::to_value(error)?;
     value["t_m_s"] = serde_json::json!(m.t_mesh);
     value["t_bp_s"] = serde_json::json!(m.t_backprojection);

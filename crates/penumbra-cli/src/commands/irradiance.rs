@@ -68,11 +68,12 @@ impl Through {
         Ok(match args.method {
             PointMethod::Exact | PointMethod::Montecarlo => Through::default(),
             PointMethod::Mesh => Through {
-                mesh: Some(meshing::build(scene)),
+                mesh: Some(interpolating::mesh_for(scene, &args.interpolant).0),
                 interpolant: None,
             },
             PointMethod::Interpolant => {
-                let mesh = meshing::build(scene);
+                let mesh = interpolating::mesh_for(scene, &args.interpolant).0;
+                let options = interpolating::for_scene(&options, &args.interpolant, scene);
                 let interpolant = Some(interpolating::build(scene, &mesh, &options).0);
                 Through {
                     mesh: Some(mesh),

@@ -79,7 +79,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         })?;
     let mesh_start = Instant::now();
     let needs_mesh = matches!(args.method, PointMethod::Mesh | PointMethod::Interpolant);
-    let mesh = needs_mesh.then(|| meshing::build(&scene));
+    let mesh = needs_mesh.then(|| interpolating::mesh_for(&scene, &args.interpolant).0);
+    let interpolation = interpolating::for_scene(&interpolation, &args.interpolant, &scene);
     if mesh.is_some() {
         eprintln!(
             "meshed {} in {:.3} s",

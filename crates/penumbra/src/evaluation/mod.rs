@@ -33,6 +33,7 @@ use crate::render::{self, Camera, CameraError, Method, RenderOptions, RenderedIm
 use crate::scene::Scene;
 use crate::scene::View;
 
+pub mod runs;
 pub mod table;
 
 /// The object-space error of Eq. 7 and what it was computed from.
@@ -112,7 +113,47 @@ pub fn object_space_receiver(
     receiver_sums(scene, mesh, interpolant, n).error()
 }
 
+/// `eps_os` of Eq. 7 of `interpolant` (on `mesh`) against another
+/// interpolant, `reference` on `reference_mesh` (the same scene's receivers,
+/// e.g. the unreduced interpolant of Table III against a reduced one),
+/// sampled as [`object_space`]; where a point is off the reference's
+/// elements (by rounding at a receiver's boundary) the exact value stands in.
+pub fn object_space_against(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    interpolant: &Interpolant,
+    n: usize,
+    reference_mesh: &SceneMesh,
+    reference: &Interpolant,
+) -> ObjectSpaceError {
+    (mesh.receivers.par_iter().enumerate())
+        .zip(&interpolant.receivers)
+        .map(|((k, m), i)| {
+            let (rm, ri) = (&reference_mesh.receivers[k], &reference.receivers[k]);
+            let value = |f: usize, p: DVec2| {
+                ri.value(p).unwrap_or_else(|| match rm.locate(p) {
+                    Some(g) => rm.face_irradiance(scene, g, p),
+                    None => m.face_irradiance(scene, f, p),
+                })
+            };
+            face_sums(m, i, n, &value)
+        })
+        .reduce(Sums::default, Sums::add)
+        .error()
+}
+
 fn receiver_sums(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant, n: usize) -> Sums {
+    face_sums(m, i, n, &|f, p| m.face_irradiance::<f64>(scene, f, p))
+}
+
+/// The sums of Eq. 7 over a receiver's faces in light or penumbra, the
+/// interpolant against `reference(face, point)`.
+fn face_sums(
+    m: &ReceiverMesh,
+    i: &ReceiverInterpolant,
+    n: usize,
+    reference: &dyn Fn(usize, DVec2) -> f64,
+) -> Sums {
     let mut by_face: Vec<Vec<usize>> = vec![Vec::new(); m.faces.len()];
     for (e, el) in i.elements.iter().enumerate() {
         by_face[el.triangle.face as usize].push(e);
@@ -129,7 +170,7 @@ fn receiver_sums(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant, n: us
         let mut squares = 0.0;
         for _ in 0..n {
             let (e, p) = sample_face(i, elements, &areas, total, &mut rng);
-            let d = i.element_value(e, p) - m.face_irradiance::<f64>(scene, f, p);
+            let d = i.element_value(e, p) - reference(f, p);
             squares += d * d;
             sums.max_error = sums.max_error.max(d.abs());
         }

@@ -403,6 +403,32 @@ pub fn structured_sampling(scene: &Scene, receiver: &Receiver) -> Option<Structu
     refined_structured_sampling(scene, receiver, None)
 }
 
+/// The largest unoccluded irradiance over every receiver of the scene (the
+/// maximum of [`structured_sampling`] without its inflections and lines):
+/// the scene's irradiance scale, of which the tolerances of degree
+/// selection are shares (Sec. VI-A; the paper's irradiance unit is its own).
+///
+/// ```
+/// use penumbra::interpolation::structured::irradiance_scale;
+/// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
+/// let scale = irradiance_scale(&scene);
+/// assert!(scale > 0.0 && scale < 1.0); // W/m^2, a light of radiance 1
+/// ```
+pub fn irradiance_scale(scene: &Scene) -> f64 {
+    use rayon::prelude::*;
+    (0..scene.polygons().len() as u32)
+        .into_par_iter()
+        .filter_map(|id| {
+            let receiver = Receiver::new(scene, id);
+            let field = UnoccludedField::new(scene, &receiver)?;
+            let size = receiver_size(&receiver.local);
+            (size > 0.0).then(|| maximum(&field, &receiver.local, size).1)
+        })
+        .filter(|v| v.is_finite())
+        .fold(|| 0.0, f64::max)
+        .reduce(|| 0.0, f64::max)
+}
+
 /// [`structured_sampling`], with the lines refined (if `tol` is given)
 /// until the bi-quadratic interpolant of the unoccluded irradiance over
 /// every cell of the grid is within `tol` times its maximum

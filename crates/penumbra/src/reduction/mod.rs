@@ -159,17 +159,20 @@ impl Reduction {
 /// ([`LightFaces::Merge`]), it sets the tolerance and, being concave (so
 /// rule 3 does not protect it), absorbs the small penumbral faces around it
 /// until most penumbrae are merged into it. [`LightFaces::Keep`] treats it
-/// as the paper's cells behave.
+/// as the paper's cells behave, and is the default: a penumbra merged into
+/// the lit face would also take that face out of structured sampling
+/// (whose lines and cells go into light faces only), and the interpolant
+/// of the whole lit region would lose its cells.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LightFaces {
     /// Rules 1-3 only: light faces merge like any other, and the
     /// tolerance is a share of the largest face.
-    #[default]
     Merge,
     /// As if the lit region were cells of structured sampling: edges
     /// between light and penumbra are kept, and the tolerance is a share of
     /// the largest penumbral face.
+    #[default]
     Keep,
 }
 
@@ -184,11 +187,11 @@ pub struct Options {
 }
 
 impl Options {
-    /// Tolerance `area_tol`, light faces merging like any other.
+    /// Tolerance `area_tol`, light faces kept ([`LightFaces::Keep`]).
     pub fn new(area_tol: f64) -> Options {
         Options {
             area_tol,
-            light: LightFaces::Merge,
+            light: LightFaces::default(),
         }
     }
 

@@ -28,6 +28,8 @@ pub fn interpolate(args: &BenchInterpolateArgs) -> Result<()> {
         let start = Instant::now();
         let m = meshing::build(&scene);
         let t_mesh = start.elapsed().as_secs_f64();
+        let (m, _) = interpolating::reduce(m, &args.interpolant);
+        let options = interpolating::for_scene(&options, &args.interpolant, &scene);
         let (i, t) = interpolating::build(&scene, &m, &options);
         let t_tot = start.elapsed().as_secs_f64();
         // Per-receiver mesh times are summed over threads: scale them to the wall clock.
