@@ -273,8 +273,9 @@ pub fn reduce_receiver(mesh: &ReceiverMesh, area_tol: f64) -> (ReceiverMesh, Rec
 /// let scene = builtin::load("simple-desk", 0).unwrap();
 /// let floor = mesh::mesh_receiver(&scene, 0);
 /// let keep = Options { area_tol: 0.09, light: LightFaces::Keep };
+/// let merge = Options { area_tol: 0.09, light: LightFaces::Merge };
 /// let (cells, _) = reduction::reduce_receiver_with(&floor, &keep);
-/// let (merged, _) = reduction::reduce_receiver(&floor, 0.09);
+/// let (merged, _) = reduction::reduce_receiver_with(&floor, &merge);
 /// // Keeping the light's boundary keeps more of the penumbra's structure.
 /// assert!(cells.faces.len() > merged.faces.len());
 /// ```
