@@ -170,7 +170,8 @@ pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<Polygon
     Ok(a)
 }
 
-fn register_font() {
+/// Register the bundled DejaVu Sans as `sans-serif` for plotters (once).
+pub(crate) fn register_font() {
     static FONT: std::sync::Once = std::sync::Once::new();
     FONT.call_once(|| {
         // DejaVu Sans ships with the crate, so no system font library is needed.

@@ -1,7 +1,8 @@
 //! Files describing an interpolant (paper Secs. IV-VI): a glTF binary of
 //! its elements coloured by the interpolated irradiance, its nodes and
-//! elements as JSON, an SVG of the triangulation per receiver (Fig. 10c)
-//! and statistics (Table VIII's timings).
+//! elements as JSON, a drawing of the triangulation per receiver (Fig. 10c)
+//! and of its sides' degrees (Fig. 15), and statistics (Table VIII's
+//! timings).
 //!
 //! ```
 //! use penumbra::{export::interpolant, interpolation::{self, Degree}, mesh, scene::builtin};
@@ -19,8 +20,10 @@ use rustc_hash::FxHashMap;
 use serde::Serialize;
 use serde_json::json;
 
-use super::{receiver_drawing, shaded_glb, world, Overlay};
+use super::drawing::{Drawing, Stroke};
+use super::{receiver_drawing, shaded_glb, world, Overlay, View, GREEN, RED};
 use crate::geometry::tolerance::EXPORT_LIFT;
+use crate::interpolation::degree::ClassifiedSide;
 use crate::interpolation::{Degree, Interpolant, ReceiverInterpolant};
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
@@ -31,6 +34,11 @@ use crate::scene::Scene;
 /// inserted in light faces, solid green (Fig. 10b); the sides of the
 /// triangles in thin grey (Fig. 10c).
 pub fn triangulation_svg(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> String {
+    triangulation_drawing(scene, m, i).svg()
+}
+
+/// The drawing [`triangulation_svg`] writes, for its SVG or PNG.
+pub fn triangulation_drawing(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolant) -> Drawing {
     let mut sides: Vec<[u32; 2]> = i
         .elements
         .iter()
@@ -51,8 +59,66 @@ pub fn triangulation_svg(scene: &Scene, m: &ReceiverMesh, i: &ReceiverInterpolan
                 .collect()
         }),
         inserted_lines: i.domain.face_segments.iter().flatten().map(at).collect(),
+        ..Overlay::default()
     };
-    receiver_drawing(scene, m, &overlay)
+    receiver_drawing(scene, m, &overlay, View::Whole)
+}
+
+/// A drawing of one receiver's degree selection (Sec. VI-A, Fig. 15): the
+/// mesh's faces as [`super::receiver_svg`] fills them and every side of the
+/// interpolant's triangles ([`ReceiverInterpolant::sides`]) over them,
+/// linear and constant sides red (`class="side-linear"`), quadratic ones
+/// green (`class="side-quadratic"`); the mesh's edges are not drawn apart,
+/// their sides show them. A legend gives the counts (Tables VI and VII's
+/// `n_el`, `n_eq`, `%Lin.`).
+///
+/// ```
+/// use penumbra::interpolation::{DegreeSelection, Options, ReceiverInterpolant};
+/// use penumbra::{export::{interpolant, View}, mesh, scene::builtin};
+/// let scene = builtin::load("simple-desk", 0).unwrap();
+/// let m = mesh::mesh_receiver(&scene, 0);
+/// let options = Options { degree_selection: Some(DegreeSelection { linear_tol: 1e-3 }), ..Options::default() };
+/// let i = ReceiverInterpolant::with_options(&scene, &m, &options);
+/// let svg = interpolant::degree_drawing(&scene, &m, &i, View::Whole).svg();
+/// let count = |c: &str| svg.matches(&format!("class=\"{c}\"")).count();
+/// assert_eq!(count("side-linear") + count("side-quadratic"), i.sides.len());
+/// assert_eq!(count("side-linear"), i.degree_stats().n_el);
+/// ```
+pub fn degree_drawing(
+    scene: &Scene,
+    m: &ReceiverMesh,
+    i: &ReceiverInterpolant,
+    view: View,
+) -> Drawing {
+    let at = |s: &[u32; 2]| s.map(|n| i.nodes()[n as usize]);
+    // Quadratic sides first, so the linear ones (the selection's work)
+    // stay on top where they meet.
+    let mut sides: Vec<&ClassifiedSide> = i.sides.iter().collect();
+    sides.sort_by_key(|s| !s.class.is_quadratic());
+    let classed_sides = sides
+        .iter()
+        .map(|s| {
+            if s.class.is_quadratic() {
+                (at(&s.nodes), "side-quadratic", Stroke::solid(GREEN, 0.9))
+            } else {
+                (at(&s.nodes), "side-linear", Stroke::solid(RED, 0.9))
+            }
+        })
+        .collect();
+    let stats = i.degree_stats();
+    let overlay = Overlay {
+        classed_sides,
+        no_edges: true,
+        legend: vec![format!(
+            "degree selection: {} linear sides in red ({} of them constant), {} quadratic in green: {:.1}% linear",
+            stats.n_el,
+            stats.n_constant,
+            stats.n_eq,
+            stats.percent_linear()
+        )],
+        ..Overlay::default()
+    };
+    receiver_drawing(scene, m, &overlay, view)
 }
 
 /// The barycentric coordinates of a triangle split into four by its side

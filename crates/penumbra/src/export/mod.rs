@@ -1,4 +1,6 @@
-//! Files describing a scene's discontinuity mesh: an SVG picture per receiver,
+//! Files describing a scene's discontinuity mesh: a picture per receiver
+//! (SVG or PNG, from one [`drawing::Drawing`]; of the exact mesh, of a
+//! detail window of it, of the reduced mesh: the paper's Figs. 13 and 14),
 //! a glTF 2.0 binary (`.glb`) of the whole meshed scene with irradiance as
 //! vertex colours, the mesh as JSON, and statistics (counts and timings split
 //! like the paper's Table VIII).
@@ -8,6 +10,7 @@
 //! Every function returns the file's bytes; writing them (atomically) is the
 //! caller's business.
 
+pub mod drawing;
 pub mod interpolant;
 
 use std::collections::BTreeMap;
@@ -21,33 +24,42 @@ use crate::events::{Event, EventCounts};
 use crate::geometry::tolerance::{EXPORT_LIFT, TINY};
 use crate::mesh::{MeshFace, ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
+use drawing::{Drawing, Item, Rgb, Stroke, TEXT_LINE};
 
 /// Fill colour of a face: dark umbra, pale light, penumbra by backprojection type.
-fn face_colour(f: &MeshFace) -> &'static str {
+fn face_colour(f: &MeshFace) -> Rgb {
     match (f.class, f.backprojection_type) {
-        (FaceClass::Umbra, _) => "#3b3b4f",
-        (FaceClass::Light, _) => "#fff6d5",
-        (_, Some(BackprojectionType::SimpleConvex)) => "#a9d4f5",
-        (_, Some(BackprojectionType::SimpleConcave)) => "#f5c28f",
-        _ => "#d3a8e8",
+        (FaceClass::Umbra, _) => Rgb([0x3b, 0x3b, 0x4f]),
+        (FaceClass::Light, _) => Rgb([0xff, 0xf6, 0xd5]),
+        (_, Some(BackprojectionType::SimpleConvex)) => Rgb([0xa9, 0xd4, 0xf5]),
+        (_, Some(BackprojectionType::SimpleConcave)) => Rgb([0xf5, 0xc2, 0x8f]),
+        _ => Rgb([0xd3, 0xa8, 0xe8]),
     }
 }
 
 /// Stroke colour of an edge by the kind of its events (D0 over EEE over EV).
-fn edge_colour(events: &[Event]) -> &'static str {
+fn edge_colour(events: &[Event]) -> Rgb {
     let has = |k: &str| events.iter().any(|e| e.kind() == k);
     if has("D0") {
-        "#000000"
+        Rgb([0x00, 0x00, 0x00])
     } else if has("EEE") {
-        "#d62728"
+        Rgb([0xd6, 0x27, 0x28])
     } else if has("EV") {
-        "#1f60c4"
+        Rgb([0x1f, 0x60, 0xc4])
     } else if has("source-plane") {
-        "#2ca02c"
+        Rgb([0x2c, 0xa0, 0x2c])
     } else {
-        "#777777"
+        Rgb([0x77, 0x77, 0x77])
     }
 }
+
+/// Green of the structured sampling's lines (Fig. 10) and of quadratic
+/// sides (Fig. 15).
+const GREEN: Rgb = Rgb([0x2c, 0xa0, 0x2c]);
+/// Red of linear and constant sides (Fig. 15).
+const RED: Rgb = Rgb([0xd6, 0x27, 0x28]);
+/// Outline of a merged face of a reduced mesh (Fig. 14).
+const MERGED: Rgb = Rgb([0xe0, 0x20, 0xa0]);
 
 /// An SVG drawing of one receiver's mesh: faces filled by class (umbra,
 /// light; penumbra by convex / concave / disconnected backprojection), edges
@@ -60,108 +72,326 @@ fn edge_colour(events: &[Event]) -> &'static str {
 /// assert!(svg.starts_with("<svg"));
 /// ```
 pub fn receiver_svg(scene: &Scene, m: &ReceiverMesh) -> String {
-    receiver_drawing(scene, m, &Overlay::default())
+    receiver_drawing(scene, m, &Overlay::default(), View::Whole).svg()
 }
 
-/// Segments (receiver frame) drawn over a receiver's faces, under its edges.
+/// Which part of a receiver a drawing shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum View {
+    /// The whole receiver, 1000 units along its longer side, with a margin.
+    Whole,
+    /// A window of the receiver frame (lower and upper corners), enlarged
+    /// to 1000 units along its longer side and clipped: a detail view
+    /// (Figs. 13d, 14d).
+    Detail([DVec2; 2]),
+}
+
+/// Share of a receiver's longer side that the automatic detail window spans.
+pub const DETAIL_SHARE: f64 = 0.25;
+
+/// The detail window of a receiver (Figs. 13d, 14d): the square of side
+/// [`DETAIL_SHARE`] of the receiver's longer extent, inside its bounding
+/// box, holding the most faces (counted by their sample points), among the
+/// squares centred on a face's sample point. The whole bounding box for a
+/// receiver without faces.
+///
+/// ```
+/// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
+/// let m = penumbra::mesh::mesh_receiver(&scene, 0);
+/// let [lo, hi] = penumbra::export::detail_window(&m);
+/// assert!(hi.x > lo.x && hi.y > lo.y);
+/// ```
+pub fn detail_window(m: &ReceiverMesh) -> [DVec2; 2] {
+    let (lo, hi) = receiver_bounds(m);
+    let side = DETAIL_SHARE * (hi - lo).max_element();
+    let size = DVec2::splat(side).min(hi - lo);
+    let square = |c: DVec2| {
+        let a = (c - 0.5 * size).clamp(lo, (hi - size).max(lo));
+        [a, a + size]
+    };
+    let inside = |[a, b]: [DVec2; 2], p: DVec2| p.cmpge(a).all() && p.cmple(b).all();
+    m.faces
+        .iter()
+        .map(|f| square(f.sample))
+        .map(|w| (m.faces.iter().filter(|f| inside(w, f.sample)).count(), w))
+        // The first of the fullest, for a deterministic choice.
+        .fold(
+            None,
+            |best: Option<(usize, [DVec2; 2])>, (n, w)| match best {
+                Some((b, _)) if b >= n => best,
+                _ => Some((n, w)),
+            },
+        )
+        .map_or([lo, hi], |(_, w)| w)
+}
+
+/// The bounding box of a receiver (receiver frame).
+fn receiver_bounds(m: &ReceiverMesh) -> (DVec2, DVec2) {
+    let pts = &m.receiver.local;
+    (
+        pts.iter().fold(DVec2::INFINITY, |a, &p| a.min(p)),
+        pts.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p)),
+    )
+}
+
+/// A drawing of a receiver's exact mesh ([`receiver_svg`]'s) with a legend
+/// line of its counts: the whole receiver, with `window` marked (dashed
+/// black) if given, or a detail of it (Fig. 13b, d).
+///
+/// ```
+/// use penumbra::export::{self, View};
+/// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
+/// let m = penumbra::mesh::mesh_receiver(&scene, 0);
+/// let w = export::detail_window(&m);
+/// let whole = export::mesh_drawing(&scene, &m, View::Whole, Some(w)).svg();
+/// let detail = export::mesh_drawing(&scene, &m, View::Detail(w), None).svg();
+/// assert_eq!(whole.matches("class=\"face\"").count(), m.faces.len());
+/// assert!(detail.matches("class=\"face\"").count() < m.faces.len());
+/// ```
+pub fn mesh_drawing(
+    scene: &Scene,
+    m: &ReceiverMesh,
+    view: View,
+    window: Option<[DVec2; 2]>,
+) -> Drawing {
+    let overlay = Overlay {
+        window,
+        legend: vec![format!(
+            "exact mesh: {} faces, {} edges",
+            m.faces.len(),
+            m.edges.len()
+        )],
+        ..Overlay::default()
+    };
+    receiver_drawing(scene, m, &overlay, view)
+}
+
+/// A drawing of a receiver's reduced mesh (Sec. V-B.1, Fig. 14b, d): its
+/// faces and edges as [`mesh_drawing`] draws them; every merged face (one
+/// with [`MeshFace::parts`]) outlined in magenta, the boundaries of the
+/// exact faces it was made of (the removed edges) faint and dashed inside
+/// it; a legend with the counts before (`exact_faces`) and after.
+///
+/// ```
+/// use penumbra::export::{self, View};
+/// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
+/// let exact = penumbra::mesh::mesh_receiver(&scene, 0);
+/// let (reduced, _) = penumbra::reduction::reduce_receiver(&exact, 0.09);
+/// let svg = export::reduced_drawing(&scene, &reduced, exact.faces.len(), 0.09, View::Whole, None).svg();
+/// assert_eq!(svg.matches("class=\"face\"").count(), reduced.faces.len());
+/// assert!(svg.contains("class=\"merged-face\"") && svg.contains("class=\"removed-edge\""));
+/// ```
+pub fn reduced_drawing(
+    scene: &Scene,
+    reduced: &ReceiverMesh,
+    exact_faces: usize,
+    area_tol: f64,
+    view: View,
+    window: Option<[DVec2; 2]>,
+) -> Drawing {
+    let merged: Vec<usize> = (0..reduced.faces.len())
+        .filter(|&f| reduced.faces[f].parts.len() > 1)
+        .collect();
+    let removed_rings = merged
+        .iter()
+        .flat_map(|&f| reduced.faces[f].parts.iter().flat_map(|p| p.rings.clone()))
+        .collect();
+    let n = reduced.faces.len();
+    let percent = if exact_faces == 0 {
+        0.0
+    } else {
+        100.0 * (exact_faces.saturating_sub(n)) as f64 / exact_faces as f64
+    };
+    let overlay = Overlay {
+        window,
+        merged_faces: merged.clone(),
+        removed_rings,
+        legend: vec![
+            format!(
+                "reduced mesh (area-tol {area_tol}): {n} faces of {exact_faces} ({percent:.1}% removed), {} edges",
+                reduced.edges.len()
+            ),
+            format!(
+                "{} merged faces outlined in magenta; the edges removed inside them faint, dashed",
+                merged.len()
+            ),
+        ],
+        ..Overlay::default()
+    };
+    receiver_drawing(scene, reduced, &overlay, view)
+}
+
+/// Segments (receiver frame) and marks drawn over a receiver's faces.
 #[derive(Default)]
 struct Overlay {
+    /// Faint dashed grey: the boundaries of the exact faces inside merged
+    /// faces of a reduced mesh (the removed edges).
+    removed_rings: Vec<Vec<DVec2>>,
+    /// Faces outlined in magenta: the merged faces of a reduced mesh.
+    merged_faces: Vec<usize>,
     /// Thin grey: the sides of the interpolant's triangles.
     triangle_sides: Vec<[DVec2; 2]>,
     /// Dashed green: the lines of structured sampling over the receiver.
     sampling_lines: Vec<[DVec2; 2]>,
     /// Solid green: those lines where they were inserted (light faces).
     inserted_lines: Vec<[DVec2; 2]>,
+    /// Sides drawn with a class and stroke of their own (Fig. 15's degrees).
+    classed_sides: Vec<([DVec2; 2], &'static str, Stroke)>,
+    /// Leave the mesh's edges out (the sides drawn over them show them).
+    no_edges: bool,
+    /// A window of the receiver frame marked dashed black (where a detail
+    /// view is taken).
+    window: Option<[DVec2; 2]>,
+    /// Lines of text under the drawing.
+    legend: Vec<String>,
 }
 
-/// [`receiver_svg`] with the segments of `overlay`.
-fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay) -> String {
-    use svg::node::element::{Path, Rectangle, Title};
-    use svg::Document;
-    let lo = m
-        .receiver
-        .local
-        .iter()
-        .fold(DVec2::INFINITY, |a, &p| a.min(p));
-    let hi = m
-        .receiver
-        .local
-        .iter()
-        .fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+/// Font size of legend lines.
+const LEGEND_SIZE: f64 = 14.0;
+
+/// The drawing of a receiver's faces, `overlay` and edges (in that order)
+/// and the legend under them, of the whole receiver or a detail.
+fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: View) -> Drawing {
+    let (lo, hi) = match view {
+        View::Whole => receiver_bounds(m),
+        View::Detail([a, b]) => (a, b),
+    };
     let size = (hi - lo).max(DVec2::splat(TINY));
     let scale = 1000.0 / size.max_element();
-    // SVG's y axis points down: flip.
-    let map = |p: DVec2| ((p.x - lo.x) * scale, (hi.y - p.y) * scale);
+    // Drawing y points down: flip.
+    let map = |p: DVec2| [(p.x - lo.x) * scale, (hi.y - p.y) * scale];
     let (w, h) = (size.x * scale, size.y * scale);
-    let mut doc = Document::new()
-        .set("viewBox", (-10.0, -10.0, w + 20.0, h + 20.0))
-        .set("width", (w + 20.0).round())
-        .set("height", (h + 20.0).round())
-        .add(Title::new(format!(
-            "{} {}: {} faces, {} edges",
+    let margin = match view {
+        View::Whole => 10.0,
+        View::Detail(_) => 0.0,
+    };
+    let what = match view {
+        View::Whole => String::new(),
+        View::Detail([a, b]) => format!(
+            "detail [{:.4}, {:.4}] x [{:.4}, {:.4}] of the receiver frame",
+            a.x, b.x, a.y, b.y
+        ),
+    };
+    let mut legend = overlay.legend.clone();
+    if !what.is_empty() {
+        legend.push(what.clone());
+    }
+    let legend_height = if legend.is_empty() {
+        0.0
+    } else {
+        8.0 + TEXT_LINE * legend.len() as f64
+    };
+    let mut d = Drawing::new(
+        [
+            -margin,
+            -margin,
+            w + 2.0 * margin,
+            h + 2.0 * margin + legend_height,
+        ],
+        format!(
+            "{} {}: {} faces, {} edges{}{what}",
             scene.name(),
             scene.polygon_label(m.receiver.polygon as usize),
             m.faces.len(),
-            m.edges.len()
-        )))
-        .add(
-            Rectangle::new()
-                .set("x", -10)
-                .set("y", -10)
-                .set("width", w + 20.0)
-                .set("height", h + 20.0)
-                .set("fill", "white"),
-        );
+            m.edges.len(),
+            if what.is_empty() { "" } else { "; " }
+        ),
+    );
+    if let View::Detail(_) = view {
+        d.clip = Some([0.0, 0.0, w, h]);
+    }
+    let ring = |r: &[DVec2]| r.iter().map(|&p| map(p)).collect::<Vec<_>>();
     for (k, f) in m.faces.iter().enumerate() {
-        let mut d = String::new();
-        for ring in &m.face_rings(k) {
-            for (k, p) in ring.iter().enumerate() {
-                let (x, y) = map(*p);
-                d.push_str(&format!("{}{x:.3},{y:.3} ", if k == 0 { "M" } else { "L" }));
-            }
-            d.push_str("Z ");
-        }
-        doc = doc.add(
-            Path::new()
-                .set("d", d)
-                .set("fill", face_colour(f))
-                .set("fill-rule", "evenodd"),
-        );
+        d.items.push(Item::Fill {
+            class: "face",
+            rings: m.face_rings(k).iter().map(|r| ring(r)).collect(),
+            colour: face_colour(f),
+        });
     }
-    let styles: [(&[[DVec2; 2]], &str, f64, &str); 3] = [
-        (&overlay.triangle_sides, "#8a8a8a", 0.4, "none"),
-        (&overlay.sampling_lines, "#2ca02c", 0.8, "6 4"),
-        (&overlay.inserted_lines, "#2ca02c", 1.6, "none"),
+    let grey = Rgb([0x8a, 0x8a, 0x8a]);
+    for r in &overlay.removed_rings {
+        d.items.push(Item::Outline {
+            class: "removed-edge",
+            rings: vec![ring(r)],
+            stroke: Stroke::dashed(Rgb([0x30, 0x30, 0x30]), 0.8, [3.0, 2.0]).faint(0.6),
+        });
+    }
+    for &f in &overlay.merged_faces {
+        d.items.push(Item::Outline {
+            class: "merged-face",
+            rings: m.face_rings(f).iter().map(|r| ring(r)).collect(),
+            stroke: Stroke::solid(MERGED, 3.0),
+        });
+    }
+    let styles: [(&[[DVec2; 2]], &str, Stroke); 3] = [
+        (
+            &overlay.triangle_sides,
+            "triangle-side",
+            Stroke::solid(grey, 0.4),
+        ),
+        (
+            &overlay.sampling_lines,
+            "sampling-line",
+            Stroke::dashed(GREEN, 0.8, [6.0, 4.0]),
+        ),
+        (
+            &overlay.inserted_lines,
+            "inserted-line",
+            Stroke::solid(GREEN, 1.6),
+        ),
     ];
-    for (segments, colour, width, dashes) in styles {
+    for (segments, class, stroke) in styles {
         for [a, b] in segments {
-            doc = doc.add(
-                svg_line(map(*a), map(*b))
-                    .set("stroke", colour)
-                    .set("stroke-width", width)
-                    .set("stroke-dasharray", dashes),
-            );
+            d.items.push(Item::Line {
+                class,
+                from: map(*a),
+                to: map(*b),
+                stroke,
+            });
         }
     }
-    for e in &m.edges {
-        let [a, b] = e.nodes.map(|n| map(m.nodes[n as usize]));
-        doc = doc.add(
-            svg_line(a, b)
-                .set("stroke", edge_colour(&e.events))
-                .set("stroke-width", 1.2)
-                .set("stroke-linecap", "round"),
-        );
+    for ([a, b], class, stroke) in &overlay.classed_sides {
+        d.items.push(Item::Line {
+            class,
+            from: map(*a),
+            to: map(*b),
+            stroke: *stroke,
+        });
     }
-    doc.to_string()
-}
-
-/// An SVG line between two drawing points (coordinates to 0.001).
-fn svg_line((x1, y1): (f64, f64), (x2, y2): (f64, f64)) -> svg::node::element::Line {
-    svg::node::element::Line::new()
-        .set("x1", format!("{x1:.3}"))
-        .set("y1", format!("{y1:.3}"))
-        .set("x2", format!("{x2:.3}"))
-        .set("y2", format!("{y2:.3}"))
+    if !overlay.no_edges {
+        for e in &m.edges {
+            let [a, b] = e.nodes.map(|n| map(m.nodes[n as usize]));
+            d.items.push(Item::Line {
+                class: "edge",
+                from: a,
+                to: b,
+                stroke: Stroke::solid(edge_colour(&e.events), 1.2),
+            });
+        }
+    }
+    if let Some([a, b]) = overlay.window {
+        let ([x0, y1], [x1, y0]) = (map(a), map(b));
+        d.items.push(Item::Outline {
+            class: "detail-window",
+            rings: vec![vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]],
+            stroke: Stroke::dashed(Rgb([0, 0, 0]), 2.5, [10.0, 6.0]),
+        });
+    }
+    if let View::Detail(_) = view {
+        d.items.push(Item::Outline {
+            class: "frame",
+            rings: vec![vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]]],
+            stroke: Stroke::solid(Rgb([0, 0, 0]), 1.0),
+        });
+    }
+    for (k, line) in legend.iter().enumerate() {
+        d.items.push(Item::Text {
+            at: [4.0, h + margin + 6.0 + TEXT_LINE * k as f64],
+            size: LEGEND_SIZE,
+            text: line.clone(),
+        });
+    }
+    d
 }
 
 /// Triangles of a face (ear clipping over its outer ring and holes), as local points.
