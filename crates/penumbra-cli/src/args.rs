@@ -303,6 +303,23 @@ pub struct VerifyArgs {
 pub struct MeshArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
+    /// Mesh reduction (Sec. V-B.1, Figs. 13 and 14): also draw the mesh
+    /// reduced at this area tolerance (a share of the receiver's largest
+    /// penumbral face, in (0, 1)) into reduced/ and reduced-detail/.
+    #[arg(long, allow_hyphen_values = true)]
+    pub area_tol: Option<f64>,
+    /// The detail window (Figs. 13d, 14d) as x0,y0,x1,y1 in the detail
+    /// receiver's frame (printed, with the frame's bounds); by default the
+    /// square of a quarter of the receiver holding the most faces.
+    #[arg(long, allow_hyphen_values = true)]
+    pub detail: Option<String>,
+    /// The receiver (polygon index) of the detail view; by default the one
+    /// with the most faces.
+    #[arg(long)]
+    pub detail_receiver: Option<u32>,
+    /// Also write a PNG beside every SVG.
+    #[arg(long)]
+    pub png: bool,
     /// Output directory (created if missing).
     #[arg(short, long)]
     pub output: PathBuf,
@@ -314,6 +331,9 @@ pub struct InterpolateArgs {
     pub scene: SceneArgs,
     #[command(flatten)]
     pub interpolant: InterpolantArgs,
+    /// Also write a PNG beside every SVG.
+    #[arg(long)]
+    pub png: bool,
     /// Output directory (created if missing).
     #[arg(short, long)]
     pub output: PathBuf,

@@ -123,18 +123,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// Whether `rel` (relative to an output directory) is one of `files`,
-/// the directory `dir`, or a `receiver-NNNN.svg` inside it: what `mesh` and
-/// `interpolate` own in the directory they replace.
-pub fn is_receiver_output(rel: &Path, files: &[&str], dir: &str) -> bool {
+/// Whether `rel` (relative to an output directory) is one of `files`, one
+/// of the directories `dirs`, or a `receiver-NNNN.svg` or `.png` inside one:
+/// what `mesh` and `interpolate` own in the directory they replace.
+pub fn is_receivers_output(rel: &Path, files: &[&str], dirs: &[&str]) -> bool {
     let name = rel.to_string_lossy();
-    name == dir
+    dirs.contains(&name.as_ref())
         || files.contains(&name.as_ref())
-        || (rel.parent() == Some(Path::new(dir))
-            && rel
-                .file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("receiver-") && n.ends_with(".svg")))
+        || dirs.iter().any(|dir| {
+            rel.parent() == Some(Path::new(dir))
+                && rel.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                    n.starts_with("receiver-") && (n.ends_with(".svg") || n.ends_with(".png"))
+                })
+        })
 }
 
 /// A directory of outputs written atomically: files go into a temporary
@@ -306,4 +307,29 @@ pub fn print(text: &str) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
         other => other.context("writing to standard output"),
     }
+}
+
+/// Write each `(stem, drawing)` into `out` as `stem.svg` and, if `png`,
+/// `stem.png` (rasterised on all cores). Errors name the file.
+pub fn write_drawings(
+    out: &AtomicDir,
+    drawings: &[(String, penumbra::export::drawing::Drawing)],
+    png: bool,
+) -> Result<()> {
+    use rayon::prelude::*;
+    let pngs: Vec<Option<Vec<u8>>> = drawings
+        .par_iter()
+        .map(|(stem, d)| {
+            png.then(|| d.png())
+                .transpose()
+                .map_err(|e| anyhow::anyhow!("{stem}.png: cannot draw: {e}"))
+        })
+        .collect::<Result<_>>()?;
+    for ((stem, d), png) in drawings.iter().zip(pngs) {
+        out.write(&format!("{stem}.svg"), d.svg().as_bytes())?;
+        if let Some(bytes) = png {
+            out.write(&format!("{stem}.png"), &bytes)?;
+        }
+    }
+    Ok(())
 }

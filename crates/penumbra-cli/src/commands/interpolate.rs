@@ -1,4 +1,6 @@
-//! `penumbra interpolate`: build the mesh and its interpolant, write their files.
+//! `penumbra interpolate`: build the mesh and its interpolant, write their
+//! files: the triangulation of every receiver (Fig. 10) and, with
+//! `--linear-tol`, its sides' degrees (Sec. VI-A, Fig. 15).
 
 use std::path::Path;
 use std::time::Instant;
@@ -14,10 +16,10 @@ const EPS_OS_POINTS: usize = 16;
 
 /// Whether `rel` (relative to the output directory) is a file `interpolate` writes.
 fn owned(rel: &Path) -> bool {
-    output::is_receiver_output(
+    output::is_receivers_output(
         rel,
         &["interpolant.glb", "interpolant.json", "stats.json"],
-        "triangulation",
+        &["triangulation", "degrees", "degrees-detail"],
     )
 }
 
@@ -30,12 +32,34 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     let options = interpolating::for_scene(&options, &args.interpolant, &scene);
     let (i, timings) = interpolating::build(&scene, &m, &options);
     let t_total = start.elapsed().as_secs_f64();
+    let mut drawings = Vec::new();
     for (rm, ri) in m.receivers.iter().zip(&i.receivers) {
-        out.write(
-            &format!("triangulation/receiver-{:04}.svg", rm.receiver.polygon),
-            export::interpolant::triangulation_svg(&scene, rm, ri).as_bytes(),
-        )?;
+        let name = |dir: &str| format!("{dir}/receiver-{:04}", rm.receiver.polygon);
+        drawings.push((
+            name("triangulation"),
+            export::interpolant::triangulation_drawing(&scene, rm, ri),
+        ));
+        // Degree selection (Sec. VI-A, Fig. 15): linear sides red, quadratic green.
+        if options.degree_selection.is_some() {
+            drawings.push((
+                name("degrees"),
+                export::interpolant::degree_drawing(&scene, rm, ri, export::View::Whole),
+            ));
+        }
     }
+    // And a detail of the receiver with the most faces (the first of them).
+    let detail = (0..m.receivers.len())
+        .rev()
+        .max_by_key(|&k| m.receivers[k].faces.len());
+    if let (Some(k), Some(_)) = (detail, options.degree_selection) {
+        let (rm, ri) = (&m.receivers[k], &i.receivers[k]);
+        let view = export::View::Detail(export::detail_window(rm));
+        drawings.push((
+            format!("degrees-detail/receiver-{:04}", rm.receiver.polygon),
+            export::interpolant::degree_drawing(&scene, rm, ri, view),
+        ));
+    }
+    output::write_drawings(&out, &drawings, args.png)?;
     out.write(
         "interpolant.glb",
         &export::interpolant::interpolant_glb(&scene, &m, &i),
@@ -81,14 +105,20 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     )?;
     out.commit()?;
     eprintln!(
-        "{}: {} elements, {} nodes on {} receivers, eps_os {:.3e} in {:.3} s; wrote {}/{{interpolant.glb, interpolant.json, stats.json, triangulation/*.svg}}",
+        "{}: {} elements, {} nodes on {} receivers, eps_os {:.3e} in {:.3} s; wrote {}/{{interpolant.glb, interpolant.json, stats.json}} and {} drawings in triangulation/{}",
         scene.name(),
         stats.elements,
         stats.nodes,
         m.receivers.len(),
         error.eps_os,
         t_total,
-        args.output.display()
+        args.output.display(),
+        if args.png { "SVG and PNG" } else { "SVG" },
+        if options.degree_selection.is_some() {
+            ", degrees/, degrees-detail/"
+        } else {
+            ""
+        }
     );
     meshing::check(&scene, &m)
 }

@@ -1,20 +1,74 @@
-//! `penumbra mesh`: build the discontinuity mesh and write its files.
+//! `penumbra mesh`: build the discontinuity mesh and write its files, and
+//! with `--area-tol` the drawings of its reduction (Figs. 13, 14).
 
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::Result;
-use penumbra::export;
+use anyhow::{bail, Context, Result};
+use glam::DVec2;
+use penumbra::export::{self, drawing::Drawing, View};
+use penumbra::mesh::SceneMesh;
+use penumbra::reduction;
 
 use crate::args::MeshArgs;
 use crate::{meshing, output, scene_arg};
 
+/// Directories of receiver drawings: the exact mesh, its detail window, the
+/// reduced mesh and its detail window.
+const DIRS: [&str; 4] = ["receivers", "detail", "reduced", "reduced-detail"];
+
 /// Whether `rel` (relative to the output directory) is a file `mesh` writes.
 fn owned(rel: &Path) -> bool {
-    output::is_receiver_output(rel, &["mesh.glb", "mesh.json", "stats.json"], "receivers")
+    output::is_receivers_output(rel, &["mesh.glb", "mesh.json", "stats.json"], &DIRS)
+}
+
+/// Parse `--detail x0,y0,x1,y1` into the window's lower and upper corners.
+fn parse_window(s: &str) -> Result<[DVec2; 2]> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .with_context(|| format!("--detail '{s}': '{}' is not a number", p.trim()))
+        })
+        .collect::<Result<_>>()?;
+    if v.len() != 4 {
+        bail!("--detail '{s}': expected four comma-separated numbers x0,y0,x1,y1 (receiver frame)");
+    }
+    if !(v.iter().all(|x| x.is_finite()) && v[0] < v[2] && v[1] < v[3]) {
+        bail!("--detail '{s}': expected finite x0 < x1 and y0 < y1");
+    }
+    Ok([DVec2::new(v[0], v[1]), DVec2::new(v[2], v[3])])
+}
+
+/// The index (in `m.receivers`) of the detail receiver: `--detail-receiver`,
+/// or the receiver with the most faces (the first of them).
+fn detail_receiver(m: &SceneMesh, polygon: Option<u32>) -> Result<usize> {
+    match polygon {
+        Some(p) => m
+            .receivers
+            .iter()
+            .position(|r| r.receiver.polygon == p)
+            .with_context(|| {
+                format!(
+                    "--detail-receiver {p}: not a receiver of this scene (polygons 0 to {})",
+                    m.receivers.len().saturating_sub(1)
+                )
+            }),
+        None => Ok((0..m.receivers.len())
+            .rev()
+            .max_by_key(|&k| m.receivers[k].faces.len())
+            .unwrap_or(0)),
+    }
 }
 
 pub fn run(args: &MeshArgs) -> Result<()> {
+    if let Some(t) = args.area_tol {
+        if !(t > 0.0 && t < 1.0) {
+            bail!("--area-tol must be in (0, 1) (a share of the largest penumbral face's area), got {t}");
+        }
+    }
+    let window = args.detail.as_deref().map(parse_window).transpose()?;
     let scene = scene_arg::load(&args.scene)?;
     // Everything is written into a temporary directory, moved into place at the end.
     let out = output::AtomicDir::create(&args.output, &owned)?;
@@ -22,12 +76,88 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     let start = Instant::now();
     let m = meshing::build(&scene);
     let t_total = start.elapsed().as_secs_f64();
-    for rm in &m.receivers {
-        out.write(
-            &format!("receivers/receiver-{:04}.svg", rm.receiver.polygon),
-            export::receiver_svg(&scene, rm).as_bytes(),
-        )?;
+    let mut stats_extra = serde_json::Map::new();
+    let mut drawings: Vec<(String, Drawing)> = Vec::new();
+    if !m.receivers.is_empty() {
+        let d = detail_receiver(&m, args.detail_receiver)?;
+        let rm = &m.receivers[d];
+        let window = window.unwrap_or_else(|| export::detail_window(rm));
+        let (lo, hi) = rm
+            .receiver
+            .local
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), &p| {
+                (a.min(p), b.max(p))
+            });
+        let [a, b] = window;
+        eprintln!(
+            "detail: {}, window --detail {:.4},{:.4},{:.4},{:.4} (its frame spans [{:.4}, {:.4}] x [{:.4}, {:.4}])",
+            scene.polygon_label(rm.receiver.polygon as usize),
+            a.x,
+            a.y,
+            b.x,
+            b.y,
+            lo.x,
+            hi.x,
+            lo.y,
+            hi.y
+        );
+        stats_extra.insert(
+            "detail".into(),
+            serde_json::json!({"receiver": rm.receiver.polygon, "window": [a.x, a.y, b.x, b.y],
+                               "frame_bounds": [lo.x, lo.y, hi.x, hi.y]}),
+        );
+        let name = |dir: &str, r: &penumbra::mesh::ReceiverMesh| {
+            format!("{dir}/receiver-{:04}", r.receiver.polygon)
+        };
+        for (k, r) in m.receivers.iter().enumerate() {
+            let mark = (k == d).then_some(window);
+            drawings.push((
+                name("receivers", r),
+                export::mesh_drawing(&scene, r, View::Whole, mark),
+            ));
+        }
+        drawings.push((
+            name("detail", rm),
+            export::mesh_drawing(&scene, rm, View::Detail(window), None),
+        ));
+        if let Some(t) = args.area_tol {
+            let (reduced, r) = reduction::reduce_scene(&m, t);
+            eprintln!(
+                "reduced: {} faces to {} ({:.1}%) in {:.3} s",
+                r.n_f,
+                r.n_f_reduced,
+                r.percent(),
+                r.t_r
+            );
+            for (k, (e, rr)) in m.receivers.iter().zip(&reduced.receivers).enumerate() {
+                let mark = (k == d).then_some(window);
+                let n = e.faces.len();
+                drawings.push((
+                    name("reduced", rr),
+                    export::reduced_drawing(&scene, rr, n, t, View::Whole, mark),
+                ));
+            }
+            let n = rm.faces.len();
+            drawings.push((
+                name("reduced-detail", rm),
+                export::reduced_drawing(
+                    &scene,
+                    &reduced.receivers[d],
+                    n,
+                    t,
+                    View::Detail(window),
+                    None,
+                ),
+            ));
+            stats_extra.insert(
+                "reduction".into(),
+                serde_json::json!({"area_tol": t, "faces_before": r.n_f, "faces_after": r.n_f_reduced,
+                                   "percent": r.percent(), "edges_removed": r.edges_removed, "t_r_s": r.t_r}),
+            );
+        }
     }
+    output::write_drawings(&out, &drawings, args.png)?;
     out.write("mesh.glb", &export::scene_glb(&scene, &m))?;
     out.write(
         "mesh.json",
@@ -36,20 +166,30 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     let stats = export::mesh_stats(&scene, &m);
     let mut value = serde_json::to_value(&stats)?;
     value["t_total_s"] = serde_json::json!(t_total);
+    for (k, v) in stats_extra {
+        value[k] = v;
+    }
     out.write(
         "stats.json",
         serde_json::to_string_pretty(&value)?.as_bytes(),
     )?;
     out.commit()?;
+    let dirs = if args.area_tol.is_some() {
+        &DIRS[..]
+    } else {
+        &DIRS[..2]
+    };
     eprintln!(
-        "{}: {} faces, {} edges, {} vertices on {} receivers in {:.3} s; wrote {}/{{mesh.glb, mesh.json, stats.json, receivers/*.svg}}",
+        "{}: {} faces, {} edges, {} vertices on {} receivers in {:.3} s; wrote {}/{{mesh.glb, mesh.json, stats.json}} and {} drawings in {}",
         scene.name(),
         stats.faces,
         stats.edges,
         stats.vertices,
         m.receivers.len(),
         t_total,
-        dir.display()
+        dir.display(),
+        if args.png { "SVG and PNG" } else { "SVG" },
+        dirs.iter().map(|d| format!("{d}/")).collect::<Vec<_>>().join(", ")
     );
     meshing::check(&scene, &m)
 }
