@@ -35,6 +35,11 @@ pub enum Command {
     /// irradiance, in object space (Eq. 7) and image space (Eq. 8, every view),
     /// laid out like the paper's Table III, with difference images.
     Evaluate(EvaluateArgs),
+    /// Size against error: sweep the mesh reduction's area tolerance and the
+    /// degree selection's linear tolerance (each alone, and paired), measure
+    /// every interpolant's eps_os (Eq. 7) and eps_is (Eq. 8) against the
+    /// exact irradiance, and plot them against its nodes.
+    Tradeoff(TradeoffArgs),
     /// The empirical study of penumbral irradiance: monotonicity along mesh
     /// edges and face diagonals (Tables I and II of the paper).
     Study(StudyArgs),
@@ -127,6 +132,13 @@ pub struct InterpolantArgs {
     /// VII use 0.001 and 0.008). Off when not given.
     #[arg(long, allow_hyphen_values = true)]
     pub linear_tol: Option<f64>,
+    /// A bound on the interpolant's error, in W/m^2 (absolute irradiance):
+    /// every element is checked against the exact irradiance at sample
+    /// points and refined until its error is at most this (a bounded build;
+    /// see the README). Without --linear-tol, degree selection uses 4 times
+    /// this bound. Off when not given.
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_error: Option<f64>,
 }
 
 #[derive(Args, Debug)]
@@ -349,6 +361,35 @@ pub struct EvaluateArgs {
     #[arg(long)]
     pub images: bool,
     /// Directory for table3.md, table3.csv, evaluation.json and images/.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct TradeoffArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Comma-separated area tolerances swept alone (mesh reduction, Sec.
+    /// V-B.1: shares of each receiver's largest penumbral face, in (0, 1)).
+    #[arg(long, default_value = "0.005,0.01,0.03,0.09,0.2")]
+    pub area_tols: String,
+    /// Comma-separated linear tolerances swept alone (degree selection, Sec.
+    /// VI-A: shares of the scene's largest unoccluded irradiance).
+    #[arg(long, default_value = "0.0005,0.001,0.002,0.008,0.02,0.05")]
+    pub linear_tols: String,
+    /// Comma-separated AREA:LINEAR pairs applied together ("" for none).
+    #[arg(long, default_value = "0.01:0.001,0.09:0.008")]
+    pub combined: String,
+    /// Width of the images of eps_is in pixels.
+    #[arg(long, default_value_t = 320)]
+    pub width: u32,
+    /// Height of the images of eps_is in pixels.
+    #[arg(long, default_value_t = 240)]
+    pub height: u32,
+    /// Sample points per face for eps_os (Eq. 7).
+    #[arg(long, default_value_t = 16)]
+    pub points: usize,
+    /// Directory for tradeoff.json, tradeoff.csv, tradeoff.svg and tradeoff.png.
     #[arg(short, long)]
     pub output: PathBuf,
 }

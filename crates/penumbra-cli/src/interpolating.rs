@@ -2,7 +2,8 @@
 
 use anyhow::{bail, Result};
 use penumbra::interpolation::{
-    self, structured, Degree, DegreeSelection, Interpolant, Options, Subdivision, Timings,
+    self, structured, BoundReport, Degree, DegreeSelection, Interpolant, Options, Subdivision,
+    Timings,
 };
 use penumbra::mesh::SceneMesh;
 use penumbra::reduction::{self, Reduction};
@@ -43,6 +44,11 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
             bail!("--linear-tol selects linear sides among quadratic elements: it needs --degree quadratic");
         }
     }
+    if let Some(e) = args.max_error {
+        if !(e > 0.0 && e.is_finite()) {
+            bail!("--max-error must be positive and finite (W/m^2, absolute irradiance), got {e}");
+        }
+    }
     let structured_tol = match args.ss_tol {
         0.0 => None,
         t if t > 0.0 && t < 1.0 => Some(t),
@@ -58,6 +64,7 @@ pub fn options(args: &InterpolantArgs) -> Result<Options> {
         structured_tol,
         singular: !args.no_singular,
         degree_selection: None,
+        max_error: args.max_error,
     })
 }
 
@@ -98,12 +105,33 @@ pub fn for_scene(options: &Options, args: &InterpolantArgs, scene: &Scene) -> Op
 
 /// The interpolant of `mesh` and its stage timings, with a note on standard error.
 pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant, Timings) {
-    let (i, t) = interpolation::build(scene, mesh, options);
+    let (i, t, _) = build_reporting(scene, mesh, options);
+    (i, t)
+}
+
+/// [`build`], with the report of a bounded build (`--max-error`, Secs.
+/// IV-A, VI-C), which is also summarised on standard error.
+pub fn build_reporting(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    options: &Options,
+) -> (Interpolant, Timings, Option<BoundReport>) {
+    let (i, t, report) = match options.max_error {
+        Some(e) => {
+            let (i, t, r) = interpolation::build_bounded(scene, mesh, options, e);
+            eprintln!("bounded {}: {}", scene.name(), r.summary());
+            (i, t, Some(r))
+        }
+        None => {
+            let (i, t) = interpolation::build(scene, mesh, options);
+            (i, t, None)
+        }
+    };
     let elements: usize = i.receivers.iter().map(|r| r.elements.len()).sum();
     eprintln!(
         "interpolated {}: {elements} elements in {:.3} s",
         scene.name(),
         t.structured_sampling + t.triangulation + t.interpolants
     );
-    (i, t)
+    (i, t, report)
 }

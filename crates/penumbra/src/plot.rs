@@ -2,14 +2,18 @@
 //! Figs. 4-6 and 12): irradiance, its analytic first derivative and
 //! numerically differentiated second and third derivatives, with the
 //! crossings of mesh edges marked; and the log-log plots of how meshing
-//! scales with the size of a scene ([`scaling_svg`], [`scaling_png`]).
+//! scales with the size of a scene ([`scaling_svg`], [`scaling_png`]); the
+//! trade-off between an interpolant's size and its error
+//! ([`tradeoff_svg`], [`tradeoff_png`]).
 
 mod scaling;
+mod tradeoff;
 
 use glam::{DVec2, DVec3};
 use plotters::prelude::*;
 
 pub use scaling::{scaling_png, scaling_svg, ScalingPoint};
+pub use tradeoff::{tradeoff_png, tradeoff_svg};
 
 use crate::backprojection::{containing_polygon, Query};
 use crate::geometry::tolerance::{RELATIVE_EQUAL, TINY};

@@ -10,6 +10,7 @@ mod plot_line;
 mod render;
 mod scenes;
 mod study;
+mod tradeoff;
 mod verify;
 
 use anyhow::Result;
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Interpolate(args) => interpolate::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),
         Command::Study(args) => study::run(&args),
+        Command::Tradeoff(args) => tradeoff::run(&args),
         Command::PlotLine(args) => plot_line::run(&args),
         Command::Verify(args) => verify::run(&args),
         Command::Bench(BenchCommand::Irradiance(args)) => bench::irradiance(&args),

@@ -5,7 +5,9 @@
 //!   Eq. 7, from sample points in every face in light or penumbra;
 //! * [`image_space`]: the image-space error `eps_is` of Eq. 8 between a
 //!   reference and an approximate render, in 8-bit pixel values, and
-//!   [`difference_image`] (Fig. 18a).
+//!   [`difference_image`] (Fig. 18a);
+//! * [`tradeoff`]: size against error over a sweep of the area and linear
+//!   tolerances (Secs. V-B.1, VI-A).
 //!
 //! The exact value at a sample point comes from its face's backprojection
 //! ([`ReceiverMesh::face_irradiance`]), the approximation from the element
@@ -35,6 +37,7 @@ use crate::scene::View;
 
 pub mod runs;
 pub mod table;
+pub mod tradeoff;
 
 /// The object-space error of Eq. 7 and what it was computed from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]

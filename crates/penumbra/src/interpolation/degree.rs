@@ -262,13 +262,14 @@ pub(super) fn sides_of(t: &Triangle) -> [[u32; 2]; 3] {
 }
 
 /// The sides that must be quadratic whatever irradiance does along them:
-/// every side of a cell's two triangles, and (if singular elements will be
-/// built) every side of a triangle with a corner at a singular vertex.
+/// every side of a cell's two triangles, and every side of a triangle with
+/// a corner at one of `singular_vertices` (where singular elements will be
+/// built).
 pub(super) fn forced_quadratic(
     mesh: &ReceiverMesh,
     triangles: &[Vec<Triangle>],
     cells: &[GridCell],
-    singular: bool,
+    singular_vertices: &[u32],
 ) -> FxHashSet<[u32; 2]> {
     let mut forced = FxHashSet::default();
     for c in cells {
@@ -276,8 +277,8 @@ pub(super) fn forced_quadratic(
             forced.extend(sides_of(&triangles[c.face as usize][t]));
         }
     }
-    if singular && mesh.receiver.source.is_some() {
-        let vertices: FxHashSet<u32> = mesh.singular_vertices().into_iter().collect();
+    if !singular_vertices.is_empty() && mesh.receiver.source.is_some() {
+        let vertices: FxHashSet<u32> = singular_vertices.iter().copied().collect();
         for t in triangles.iter().flatten() {
             if t.nodes.iter().any(|n| vertices.contains(n)) {
                 forced.extend(sides_of(t));

@@ -27,6 +27,7 @@
 //! ```
 
 pub mod basis;
+pub mod bounded;
 pub mod degree;
 pub mod domain;
 pub mod grid;
@@ -45,6 +46,7 @@ use crate::geometry::tolerance::SUBDIVISION_MIN_SIDE;
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 use crate::topology::PolygonId;
+pub use bounded::{build_bounded, BoundReport};
 pub use degree::{ClassifiedSide, DegreeSelection, DegreeStats, SideClass};
 use domain::{Domain, Place};
 use locate::TriangleLocator;
@@ -93,6 +95,13 @@ pub struct Options {
     /// call for (Fig. 16); the sides of cells and of triangles at singular
     /// vertices stay quadratic. None: every side of `degree`.
     pub degree_selection: Option<DegreeSelection>,
+    /// A bound on the interpolant's error (W/m^2, absolute irradiance) at
+    /// every point of every receiver: [`build`] and
+    /// [`ReceiverInterpolant::with_options`] then build through
+    /// [`bounded`], refining the elements whose sampled error against the
+    /// exact irradiance exceeds it (Secs. IV-A, VI-C, VI-D). None: the
+    /// interpolant the other options describe, unchecked.
+    pub max_error: Option<f64>,
 }
 
 /// The default [`Options::structured_tol`]: 0.2% of the receiver's
@@ -110,6 +119,7 @@ impl Default for Options {
             structured_tol: Some(STRUCTURED_TOL),
             singular: true,
             degree_selection: None,
+            max_error: None,
         }
     }
 }
@@ -234,6 +244,9 @@ impl ReceiverInterpolant {
         mesh: &ReceiverMesh,
         options: &Options,
     ) -> ReceiverInterpolant {
+        if let Some(max_error) = options.max_error {
+            return bounded::receiver(scene, mesh, options, max_error).0;
+        }
         let sampling = structured_sampling(scene, mesh, options);
         let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
         ReceiverInterpolant::from_domain(
@@ -243,6 +256,7 @@ impl ReceiverInterpolant {
             sampling,
             options,
             SideDegrees::Options,
+            Apex::Eq5,
         )
     }
 
@@ -253,9 +267,9 @@ impl ReceiverInterpolant {
     /// its sides call for (Fig. 16), C0 because both triangles at a side see
     /// its one degree. Bi-quadratic cells and singular-vertex elements,
     /// whose sides are quadratic, are not made; `options.degree_selection`
-    /// is not used (the degrees are the caller's). For the degrees of Sec.
-    /// VI-A, with cells and singular elements, set
-    /// [`Options::degree_selection`] instead.
+    /// is not used (the degrees are the caller's), nor is
+    /// `options.max_error`. For the degrees of Sec. VI-A, with cells and
+    /// singular elements, set [`Options::degree_selection`] instead.
     ///
     /// ```
     /// use penumbra::interpolation::{Degree, Options, ReceiverInterpolant};
@@ -276,12 +290,13 @@ impl ReceiverInterpolant {
         let (domain, triangles, _) = build_domain(scene, mesh, sampling.as_ref(), options);
         let parts = (domain, triangles, Vec::new());
         let given = SideDegrees::Given(side_degree);
-        ReceiverInterpolant::from_domain(scene, mesh, parts, sampling, options, given)
+        ReceiverInterpolant::from_domain(scene, mesh, parts, sampling, options, given, Apex::Eq5)
     }
 
     /// The elements on a domain's triangles, face by face, each side's
     /// degree from `side_degrees`: a triangle's element has the basis its
-    /// sides' classes call for (Sec. VI-B).
+    /// sides' classes call for (Sec. VI-B); the singular elements' values at
+    /// their vertex as `apex` says (Sec. VI-C).
     fn from_domain(
         scene: &Scene,
         mesh: &ReceiverMesh,
@@ -289,19 +304,24 @@ impl ReceiverInterpolant {
         sampling: Option<structured::StructuredSampling>,
         options: &Options,
         side_degrees: SideDegrees,
+        apex: Apex,
     ) -> ReceiverInterpolant {
         // `options.degree` when no side is selected or given.
         let uniform = options.degree;
         let build_singular = options.singular
             && uniform == Degree::Quadratic
             && matches!(side_degrees, SideDegrees::Options);
+        let vertices = if build_singular {
+            singular::vertices(mesh, apex)
+        } else {
+            Vec::new()
+        };
         let classes = match (side_degrees, options.degree_selection) {
             (SideDegrees::Given(d), _) => degree::given(&triangles, d),
             (SideDegrees::Options, Some(selection)) if uniform == Degree::Quadratic => {
                 // Cells and singular elements read their sides' midpoints,
                 // so their neighbours must too (C0).
-                let forced =
-                    degree::forced_quadratic(mesh, &triangles, &grid_cells, build_singular);
+                let forced = degree::forced_quadratic(mesh, &triangles, &grid_cells, &vertices);
                 degree::select(scene, mesh, &domain.nodes, &triangles, &forced, selection)
             }
             (SideDegrees::Options, _) => degree::given(&triangles, &|_| uniform),
@@ -329,15 +349,16 @@ impl ReceiverInterpolant {
                 ..values.element(triangle, sides_of(&triangle))
             })
             .collect();
-        let singular = if build_singular {
-            singular::build(&mut values, &mut elements, &mut cells)
+        let (singular, limits) = if build_singular {
+            singular::build(&mut values, &mut elements, &mut cells, apex, &vertices)
         } else {
-            Vec::new()
+            (Vec::new(), 0)
         };
-        // The cells' and singular elements' centres are evaluated on their
-        // own, every other value once in `values`.
+        // The cells' and singular elements' centres (and limits at singular
+        // vertices) are evaluated on their own, every other value once in
+        // `values`.
         let node_values =
-            values.at_node.len() + values.at_midpoint.len() + cells.len() + singular.len();
+            values.at_node.len() + values.at_midpoint.len() + cells.len() + singular.len() + limits;
         let corners: Vec<[u32; 3]> = elements.iter().map(|e| e.triangle.nodes).collect();
         ReceiverInterpolant {
             polygon: mesh.receiver.polygon,
@@ -473,6 +494,19 @@ fn build_domain(
     sampling: Option<&structured::StructuredSampling>,
     options: &Options,
 ) -> (Domain, Vec<Vec<Triangle>>, Vec<grid::GridCell>) {
+    let (domain, triangles, grid) = subdivided_domain(scene, mesh, sampling, options);
+    let cells = grid.map_or_else(Vec::new, |g| grid::cells(mesh, &domain, &g, &triangles));
+    (domain, triangles, cells)
+}
+
+/// [`build_domain`] before its cells: the domain, every face's triangles and
+/// the grid of structured sampling (if any).
+fn subdivided_domain(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    sampling: Option<&structured::StructuredSampling>,
+    options: &Options,
+) -> (Domain, Vec<Vec<Triangle>>, Option<grid::Grid>) {
     let mut domain = Domain::of(mesh);
     let snap = SUBDIVISION_MIN_SIDE * scene.tolerance().diameter;
     let grid = sampling.map(|s| grid::insert(mesh, &mut domain, s, snap));
@@ -490,8 +524,18 @@ fn build_domain(
             }
         }
     }
-    let cells = grid.map_or_else(Vec::new, |g| grid::cells(mesh, &domain, &g, &triangles));
-    (domain, triangles, cells)
+    (domain, triangles, grid)
+}
+
+/// The values of the singular elements at their vertex (Sec. VI-C).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Apex<'a> {
+    /// The paper's approximation, Eq. 5, at the map's singular vertices.
+    Eq5,
+    /// The limits of the exact irradiance along the element's sides and
+    /// its middle direction ([`bounded`]), at the map's singular vertices
+    /// and these further vertices (where objects touch).
+    Limits(&'a [u32]),
 }
 
 /// The exact irradiance at the nodes of a receiver, computed once per node
@@ -746,7 +790,13 @@ pub fn interpolate_with(scene: &Scene, mesh: &SceneMesh, options: &Options) -> I
 /// Interpolate every receiver of `mesh` as `options` ask, and time the two
 /// stages: every receiver's domain (in parallel), then every receiver's
 /// elements (in parallel).
+///
+/// With [`Options::max_error`] set, this is [`build_bounded`] without its report.
 pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant, Timings) {
+    if let Some(max_error) = options.max_error {
+        let (i, t, _) = build_bounded(scene, mesh, options, max_error);
+        return (i, t);
+    }
     let start = std::time::Instant::now();
     let samplings: Vec<Option<structured::StructuredSampling>> = mesh
         .receivers
@@ -776,6 +826,7 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
                 sampling,
                 options,
                 SideDegrees::Options,
+                Apex::Eq5,
             )
         })
         .collect();

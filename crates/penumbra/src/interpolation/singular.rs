@@ -26,7 +26,7 @@
 use glam::DVec2;
 use rustc_hash::FxHashMap;
 
-use super::{basis, CellElement, Element, NodeValues};
+use super::{basis, Apex, CellElement, Element, NodeValues};
 use crate::backprojection::FaceClass;
 use crate::irradiance;
 
@@ -84,21 +84,41 @@ struct AtVertex {
     class: FaceClass,
 }
 
-/// Build the singular elements of every singular vertex of the map, set
+/// The vertices singular elements are built at: the map's singular
+/// vertices, and with [`Apex::Limits`] its further vertices, sorted.
+pub(super) fn vertices(mesh: &crate::mesh::ReceiverMesh, apex: Apex) -> Vec<u32> {
+    let mut v = mesh.singular_vertices();
+    if let Apex::Limits(more) = apex {
+        v.extend(more);
+        v.sort_unstable();
+        v.dedup();
+    }
+    v
+}
+
+/// Build the singular elements of `vertices` (of the map, see [`vertices`]), set
 /// `elements[e].singular` for the fan triangles, and give the umbra and light
 /// triangles (and cells) at a singular vertex their own face's value there.
+/// The values at the vertex are Eq. 5's, or with [`Apex::Limits`] the limits
+/// of the exact irradiance along each fan triangle's sides `s-a`, `s-b` (one
+/// value per side, shared by the triangles on it but across D0 edges) and
+/// its middle direction `t = 1/2` ([`limit`]). Returns the elements and the
+/// number of limits evaluated.
 pub(super) fn build(
     values: &mut NodeValues,
     elements: &mut [Element],
     cells: &mut [CellElement],
-) -> Vec<SingularElement> {
+    apex_mode: Apex,
+    vertices: &[u32],
+) -> (Vec<SingularElement>, usize) {
     let (scene, mesh, domain) = (values.scene, values.mesh, values.domain);
-    let vertices = mesh.singular_vertices();
     if vertices.is_empty() || mesh.receiver.source.is_none() {
-        return Vec::new();
+        return (Vec::new(), 0);
     }
+    let mut side_limits: FxHashMap<([u32; 2], u32), f64> = FxHashMap::default();
+    let mut middle_limits = 0;
     let mut at: FxHashMap<u32, Vec<AtVertex>> = FxHashMap::default();
-    for s in &vertices {
+    for s in vertices {
         at.insert(*s, Vec::new());
     }
     let p = |n: u32| domain.nodes[n as usize];
@@ -122,7 +142,7 @@ pub(super) fn build(
     }
     let step = 1e-6 * scene.tolerance().diameter;
     let mut out = Vec::new();
-    for s in vertices {
+    for &s in vertices {
         let tris = &at[&s];
         let d0 = |x: u32| {
             let ends = [s.min(x), s.max(x)];
@@ -243,7 +263,23 @@ pub(super) fn build(
                 let f = el.triangle.face;
                 let [_, a, b] = tri.nodes;
                 let g = geometry(t);
-                let apex = basis::apex_values(interval);
+                let (interval, apex) = match apex_mode {
+                    Apex::Eq5 => (interval, basis::apex_values(interval)),
+                    Apex::Limits(_) => {
+                        let mut along = |x: u32| {
+                            let ends = [s.min(x), s.max(x)];
+                            let on_d0 = values.edge_of.get(&ends).is_some_and(|&k| values.is_d0(k));
+                            let key = (ends, if on_d0 { f } else { u32::MAX });
+                            *side_limits
+                                .entry(key)
+                                .or_insert_with(|| limit(values, f, g.s, p(x) - g.s))
+                        };
+                        let (lo, hi) = (along(a), along(b));
+                        middle_limits += 1;
+                        let mid = limit(values, f, g.s, 0.5 * (g.a + g.b) - g.s);
+                        ([lo, hi], [lo, mid, hi])
+                    }
+                };
                 let node_values = [
                     apex[0],
                     apex[1],
@@ -282,5 +318,22 @@ pub(super) fn build(
             }
         }
     }
-    out
+    (out, side_limits.len() + middle_limits)
+}
+
+/// The limit at `s` of face `f`'s exact irradiance along direction `d`
+/// (Secs. III, VI-C: at a singular vertex irradiance is a limit depending
+/// on the direction of approach): the face's backprojection evaluated at
+/// `s + h d` and `s + 2 h d`, `h` a millionth of the scene's diameter, and
+/// extrapolated to `h = 0` (Richardson: along a ray from `s` irradiance is
+/// smooth, the planes through the point and the occluder's edges at `s`
+/// depending only on the direction).
+fn limit(values: &NodeValues, f: u32, s: DVec2, d: DVec2) -> f64 {
+    let h = 1e-6 * values.scene.tolerance().diameter;
+    let u = d.normalize_or_zero();
+    let (near, far) = (
+        values.evaluate(f, s + h * u),
+        values.evaluate(f, s + 2.0 * h * u),
+    );
+    2.0 * near - far
 }
