@@ -371,14 +371,26 @@ pub struct TradeoffArgs {
     pub scene: SceneArgs,
     /// Comma-separated area tolerances swept alone (mesh reduction, Sec.
     /// V-B.1: shares of each receiver's largest penumbral face, in (0, 1)).
-    #[arg(long, default_value = "0.005,0.01,0.03,0.09,0.2")]
+    #[arg(
+        long,
+        default_value = "0.005,0.01,0.03,0.09,0.2",
+        allow_hyphen_values = true
+    )]
     pub area_tols: String,
     /// Comma-separated linear tolerances swept alone (degree selection, Sec.
     /// VI-A: shares of the scene's largest unoccluded irradiance).
-    #[arg(long, default_value = "0.0005,0.001,0.002,0.008,0.02,0.05")]
+    #[arg(
+        long,
+        default_value = "0.0005,0.001,0.002,0.008,0.02,0.05",
+        allow_hyphen_values = true
+    )]
     pub linear_tols: String,
     /// Comma-separated AREA:LINEAR pairs applied together ("" for none).
-    #[arg(long, default_value = "0.01:0.001,0.09:0.008")]
+    #[arg(
+        long,
+        default_value = "0.01:0.001,0.09:0.008",
+        allow_hyphen_values = true
+    )]
     pub combined: String,
     /// Width of the images of eps_is in pixels.
     #[arg(long, default_value_t = 320)]

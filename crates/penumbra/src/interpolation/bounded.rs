@@ -435,7 +435,7 @@ fn check(scene: &Scene, mesh: &ReceiverMesh, i: &ReceiverInterpolant, e: usize) 
         }
         if let Some([ks, ka, kb]) = at_vertex {
             // The row next to the vertex (r = 10^-6), and the sides s-a, s-b.
-            if l[ks] > 0.5 && l[ks] >= 1.0 - 2e-6 {
+            if l[ks] >= 1.0 - 2e-6 {
                 c.apex = c.apex.max(d);
             }
             if l[ka] == 0.0 || l[kb] == 0.0 {
@@ -498,8 +498,8 @@ fn key(i: &ReceiverInterpolant, e: usize) -> Key {
             16
         }
         (None, None) => {
-            for k in 0..6 {
-                values[k] = el.values[k].to_bits();
+            for (v, x) in values.iter_mut().zip(&el.values) {
+                *v = x.to_bits();
             }
             el.quadratic_sides
                 .iter()
