@@ -274,8 +274,10 @@ pub fn reduce_receiver(mesh: &ReceiverMesh, area_tol: f64) -> (ReceiverMesh, Rec
 /// let floor = mesh::mesh_receiver(&scene, 0);
 /// let keep = Options { area_tol: 0.09, light: LightFaces::Keep };
 /// let (cells, _) = reduction::reduce_receiver_with(&floor, &keep);
-/// let (merged, _) = reduction::reduce_receiver(&floor, 0.09);
+/// let merge = Options { area_tol: 0.09, light: LightFaces::Merge };
+/// let (merged, _) = reduction::reduce_receiver_with(&floor, &merge);
 /// // Keeping the light's boundary keeps more of the penumbra's structure.
+/// assert_eq!(reduction::reduce_receiver(&floor, 0.09).0.faces.len(), cells.faces.len());
 /// assert!(cells.faces.len() > merged.faces.len());
 /// ```
 pub fn reduce_receiver_with(
