@@ -336,3 +336,27 @@ fn reduction_and_degree_selection_are_recorded_and_keep_the_mesh_exact() {
         "{exact} vs {reduced}"
     );
 }
+
+#[test]
+fn max_error_reports_its_bound_in_stats() {
+    let dir = temp_dir("interpolate-bounded");
+    let d = dir.to_str().unwrap();
+    let (code, _, err) = penumbra(&[
+        "interpolate",
+        "--scene",
+        "cornell-box",
+        "--max-error",
+        "0.001",
+        "-o",
+        d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let stats = json(&std::fs::read_to_string(dir.join("stats.json")).unwrap());
+    assert_eq!(stats["options"]["max_error"], 0.001);
+    let bound = &stats["bound"];
+    assert_eq!(bound["max_error"], 0.001, "{bound}");
+    // Every element's samples are within the bound (it checks at a share of it).
+    let worst = bound["worst"].as_f64().unwrap();
+    assert!(worst <= 0.001, "{bound}");
+    assert!(bound["checks"].as_u64().unwrap() > 0, "{bound}");
+}

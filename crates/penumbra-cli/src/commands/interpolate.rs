@@ -30,7 +30,7 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     let start = Instant::now();
     let (m, reduction) = interpolating::mesh_for(&scene, &args.interpolant);
     let options = interpolating::for_scene(&options, &args.interpolant, &scene);
-    let (i, timings) = interpolating::build(&scene, &m, &options);
+    let (i, timings, bound) = interpolating::build_reporting(&scene, &m, &options);
     let t_total = start.elapsed().as_secs_f64();
     let mut drawings = Vec::new();
     for (rm, ri) in m.receivers.iter().zip(&i.receivers) {
@@ -81,6 +81,7 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
         "area_tol": args.interpolant.area_tol,
         "linear_tol": args.interpolant.linear_tol,
         "linear_tol_absolute": options.degree_selection.map(|d| d.linear_tol),
+        "max_error": options.max_error,
     });
     // Mesh reduction (Sec. V-B.1): faces before and after, t_r.
     value["faces_before"] = serde_json::json!(reduction.as_ref().map_or_else(
@@ -92,6 +93,8 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     value["t_r_s"] = serde_json::json!(reduction.as_ref().map_or(0.0, |r| r.t_r));
     // Degree selection (Sec. VI-A): sides per degree.
     value["sides"] = serde_json::to_value(i.degree_stats())?;
+    // The bounded build (--max-error): what it chose and what it could not resolve.
+    value["bound"] = serde_json::to_value(&bound)?;
     value["eps_os"] = serde_json::to_value(error)?;
     value["t_m_s"] = serde_json::json!(m.t_mesh);
     value["t_bp_s"] = serde_json::json!(m.t_backprojection);
