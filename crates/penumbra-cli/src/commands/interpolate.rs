@@ -94,7 +94,7 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     // Degree selection (Sec. VI-A): sides per degree.
     value["sides"] = serde_json::to_value(i.degree_stats())?;
     // The bounded build (--max-error): what it chose and what it could not resolve.
-    value["bound"] = serde_json::to_value(&bound)?;
+    value["bound"] = serde_json::to_value(bound)?;
     value["eps_os"] = serde_json::to_value(error)?;
     value["t_m_s"] = serde_json::json!(m.t_mesh);
     value["t_bp_s"] = serde_json::json!(m.t_backprojection);
