@@ -284,6 +284,43 @@ pub struct ViewEvaluation {
     pub approximate: RenderedImage,
 }
 
+/// The scene's views as cameras of one image size, rendered one ray per
+/// pixel (the paper's ray-cast images), for comparing methods view by view.
+pub struct ViewRenders<'a> {
+    scene: &'a Scene,
+    cameras: Vec<Camera>,
+}
+
+impl<'a> ViewRenders<'a> {
+    /// Cameras for every view of `scene` at `width` by `height` pixels;
+    /// fails if a view is not a valid camera.
+    pub fn new(scene: &'a Scene, (width, height): (u32, u32)) -> Result<Self, CameraError> {
+        let cameras = (scene.views().iter())
+            .map(|v| Camera::from_view(v, width, height))
+            .collect::<Result<_, _>>()?;
+        Ok(ViewRenders { scene, cameras })
+    }
+
+    /// Every view rendered with `method`, in view order.
+    pub fn render(&self, method: Method) -> Vec<RenderedImage> {
+        (self.cameras.iter())
+            .map(|c| render::render(self.scene, c, &RenderOptions::new(method), &|_| {}))
+            .collect()
+    }
+}
+
+/// `eps_is` of Eq. 8 view by view: each image against its reference, both
+/// encoded with that view's exposure.
+pub fn image_space_views(
+    references: &[RenderedImage],
+    images: &[RenderedImage],
+    exposures: &[f64],
+) -> Vec<f64> {
+    (references.iter().zip(images).zip(exposures))
+        .map(|((r, a), &x)| image_space(r, a, x).expect("one camera, one size"))
+        .collect()
+}
+
 /// Render `view` exactly and through the interpolant, `width` by `height`
 /// pixels, one ray per pixel (the paper's ray-cast images), and compare
 /// them with Eq. 8.

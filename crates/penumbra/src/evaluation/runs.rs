@@ -13,13 +13,13 @@
 
 use serde::Serialize;
 
-use super::{difference_image, image_space, object_space, object_space_against};
+use super::{difference_image, image_space_views, object_space, object_space_against, ViewRenders};
 use crate::interpolation::{
     self, structured, DegreeSelection, DegreeStats, Interpolant, Options, Timings,
 };
 use crate::mesh::SceneMesh;
 use crate::reduction;
-use crate::render::{self, Camera, CameraError, Method, RenderOptions, RenderedImage};
+use crate::render::{CameraError, Method, RenderedImage};
 use crate::scene::Scene;
 
 /// What a run measures: the tolerances of Tables IV-VII and the sampling.
@@ -158,17 +158,8 @@ pub fn evaluate_run(
 ) -> Result<RunEvaluation, CameraError> {
     let (full, timings) = interpolation::build(scene, mesh, options);
     let scale = structured::irradiance_scale(scene);
-    let cameras: Vec<Camera> = scene
-        .views()
-        .iter()
-        .map(|v| Camera::from_view(v, settings.size.0, settings.size.1))
-        .collect::<Result<_, _>>()?;
-    let draw = |method: Method| -> Vec<RenderedImage> {
-        cameras
-            .iter()
-            .map(|c| render::render(scene, c, &RenderOptions::new(method), &|_| {}))
-            .collect()
-    };
+    let views = ViewRenders::new(scene, settings.size)?;
+    let draw = |method: Method| views.render(method);
     let references = draw(Method::Mesh(mesh));
     let exposures: Vec<f64> = references.iter().map(|r| r.auto_exposure).collect();
     let full_images = draw(Method::Interpolant(mesh, &full));
@@ -177,11 +168,7 @@ pub fn evaluate_run(
             VariantKind::Full => full_images.clone(),
             _ => draw(Method::Interpolant(m, i)),
         };
-        let against = |refs: &[RenderedImage]| -> Vec<f64> {
-            (refs.iter().zip(&images).zip(&exposures))
-                .map(|((r, a), &x)| image_space(r, a, x).expect("one camera, one size"))
-                .collect()
-        };
+        let against = |refs: &[RenderedImage]| image_space_views(refs, &images, &exposures);
         Variant {
             slug,
             kind,

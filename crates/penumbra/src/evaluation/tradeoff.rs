@@ -24,11 +24,11 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::runs::{PAPER_AREA_TOLS, PAPER_LINEAR_TOLS};
-use super::{image_space, object_space};
+use super::{image_space_views, object_space, ViewRenders};
 use crate::interpolation::{self, structured, DegreeSelection, Interpolant, Options};
 use crate::mesh::SceneMesh;
 use crate::reduction;
-use crate::render::{self, Camera, CameraError, Method, RenderOptions, RenderedImage};
+use crate::render::{CameraError, Method, RenderedImage};
 use crate::scene::Scene;
 
 /// What a sweep measures.
@@ -204,17 +204,8 @@ pub fn sweep(
     progress: &(dyn Fn(&Row) + Sync),
 ) -> Result<Tradeoff, CameraError> {
     let scale = structured::irradiance_scale(scene);
-    let cameras: Vec<Camera> = scene
-        .views()
-        .iter()
-        .map(|v| Camera::from_view(v, settings.size.0, settings.size.1))
-        .collect::<Result<_, _>>()?;
-    let draw = |method: Method| -> Vec<RenderedImage> {
-        cameras
-            .iter()
-            .map(|c| render::render(scene, c, &RenderOptions::new(method), &|_| {}))
-            .collect()
-    };
+    let views = ViewRenders::new(scene, settings.size)?;
+    let draw = |method: Method| views.render(method);
     let references = draw(Method::Mesh(mesh));
     let mut settings_list: Vec<(Series, Option<f64>, Option<f64>)> =
         vec![(Series::Baseline, None, None)];
@@ -293,11 +284,8 @@ fn measure(
 ) -> Row {
     let os = object_space(scene, m, i, settings.points);
     let images = draw(Method::Interpolant(m, i));
-    let eps_is_views: Vec<f64> = references
-        .iter()
-        .zip(&images)
-        .map(|(r, a)| image_space(r, a, r.auto_exposure).expect("one camera, one size"))
-        .collect();
+    let exposures: Vec<f64> = references.iter().map(|r| r.auto_exposure).collect();
+    let eps_is_views = image_space_views(references, &images, &exposures);
     Row {
         series: Series::Baseline,
         area_tol: None,

@@ -287,34 +287,15 @@ pub fn build_refined(
         "max_error must be positive and finite, got {max_error}"
     );
     let all = Instant::now();
-    let start = Instant::now();
-    let samplings: Vec<Option<structured::StructuredSampling>> = mesh
-        .receivers
-        .par_iter()
-        .map(|m| structured_sampling(scene, m, options))
-        .collect();
-    let structured_sampling = start.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let domains: Vec<_> = mesh
-        .receivers
-        .par_iter()
-        .zip(&samplings)
-        .map(|(m, s)| subdivided_domain(scene, m, s.as_ref(), options))
-        .collect();
-    let triangulation = start.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let (receivers, reports): (Vec<ReceiverInterpolant>, Vec<BoundReport>) = mesh
-        .receivers
-        .par_iter()
-        .zip(domains)
-        .zip(samplings)
-        .map(|((m, domain), sampling)| refine(scene, m, sampling, domain, options, max_error))
-        .unzip();
-    let timings = Timings {
-        structured_sampling,
-        triangulation,
-        interpolants: start.elapsed().as_secs_f64(),
-    };
+    let (built, timings) = super::staged(
+        scene,
+        mesh,
+        options,
+        |m, s| subdivided_domain(scene, m, s, options),
+        |m, domain, sampling| refine(scene, m, sampling, domain, options, max_error),
+    );
+    let (receivers, reports): (Vec<ReceiverInterpolant>, Vec<BoundReport>) =
+        built.into_iter().unzip();
     let mut report = reports
         .into_iter()
         .fold(base_report(options, max_error), BoundReport::add);

@@ -797,28 +797,12 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
         let (i, t, _) = build_bounded(scene, mesh, options, max_error);
         return (i, t);
     }
-    let start = std::time::Instant::now();
-    let samplings: Vec<Option<structured::StructuredSampling>> = mesh
-        .receivers
-        .par_iter()
-        .map(|m| structured_sampling(scene, m, options))
-        .collect();
-    let structured_sampling = start.elapsed().as_secs_f64();
-    let start = std::time::Instant::now();
-    let domains: Vec<_> = mesh
-        .receivers
-        .par_iter()
-        .zip(&samplings)
-        .map(|(m, s)| build_domain(scene, m, s.as_ref(), options))
-        .collect();
-    let triangulation = start.elapsed().as_secs_f64();
-    let start = std::time::Instant::now();
-    let receivers = mesh
-        .receivers
-        .par_iter()
-        .zip(domains)
-        .zip(samplings)
-        .map(|((m, domain), sampling)| {
+    let (receivers, timings) = staged(
+        scene,
+        mesh,
+        options,
+        |m, s| build_domain(scene, m, s, options),
+        |m, domain, sampling| {
             ReceiverInterpolant::from_domain(
                 scene,
                 m,
@@ -828,12 +812,49 @@ pub fn build(scene: &Scene, mesh: &SceneMesh, options: &Options) -> (Interpolant
                 SideDegrees::Options,
                 Apex::Eq5,
             )
-        })
+        },
+    );
+    (Interpolant { receivers }, timings)
+}
+
+/// The three stages of building every receiver's interpolant, each over
+/// all receivers in parallel and timed (`t_ss`, `t_tri`, `t_int` of
+/// [`Timings`]): structured sampling, the domain (`domain_of`), the
+/// elements on it (`elements_of`).
+pub(crate) fn staged<D: Send, R: Send>(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    options: &Options,
+    domain_of: impl Fn(&ReceiverMesh, Option<&structured::StructuredSampling>) -> D + Sync,
+    elements_of: impl Fn(&ReceiverMesh, D, Option<structured::StructuredSampling>) -> R + Sync,
+) -> (Vec<R>, Timings) {
+    let start = std::time::Instant::now();
+    let samplings: Vec<Option<structured::StructuredSampling>> = mesh
+        .receivers
+        .par_iter()
+        .map(|m| structured_sampling(scene, m, options))
+        .collect();
+    let structured_sampling = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
+    let domains: Vec<D> = mesh
+        .receivers
+        .par_iter()
+        .zip(&samplings)
+        .map(|(m, s)| domain_of(m, s.as_ref()))
+        .collect();
+    let triangulation = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
+    let out = mesh
+        .receivers
+        .par_iter()
+        .zip(domains)
+        .zip(samplings)
+        .map(|((m, domain), sampling)| elements_of(m, domain, sampling))
         .collect();
     let timings = Timings {
         structured_sampling,
         triangulation,
         interpolants: start.elapsed().as_secs_f64(),
     };
-    (Interpolant { receivers }, timings)
+    (out, timings)
 }
