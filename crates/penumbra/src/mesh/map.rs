@@ -263,14 +263,11 @@ pub(super) fn planar_map(
     };
     let cycle = |ring: &[u32]| -> Vec<HalfEdge> {
         let n = ring.len();
-        let mut out: Vec<HalfEdge> = (0..n)
-            .map(|k| half_edge(ring[k], ring[(k + 1) % n]))
-            .collect();
-        out.dedup();
-        while out.len() > 1 && out.first() == out.last() {
-            out.pop();
-        }
-        out
+        closed_cycle(
+            (0..n)
+                .map(|k| half_edge(ring[k], ring[(k + 1) % n]))
+                .collect(),
+        )
     };
     let faces = faces
         .into_iter()
@@ -318,6 +315,16 @@ pub(crate) fn containment_rings(
         .chain(&face.holes)
         .map(ring)
         .collect()
+}
+
+/// A cycle of half-edges with the repeats of joined edges taken out: pieces
+/// of one edge in a row become that edge once, also across the cycle's start.
+pub(crate) fn closed_cycle(mut cycle: Vec<HalfEdge>) -> Vec<HalfEdge> {
+    cycle.dedup();
+    while cycle.len() > 1 && cycle.first() == cycle.last() {
+        cycle.pop();
+    }
+    cycle
 }
 
 /// The index of a mesh's faces, from the bounding boxes of their outer cycles.

@@ -34,7 +34,7 @@ use serde::Serialize;
 
 use self::discovery::discover;
 use self::map::FaceData;
-pub(crate) use self::map::{compact_nodes, containment_rings, merge_collinear_edges};
+pub(crate) use self::map::{closed_cycle, compact_nodes, containment_rings, merge_collinear_edges};
 pub use self::map::{FacePart, HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, FailureEntry, Verification};
 use crate::arrangement::Arrangement;

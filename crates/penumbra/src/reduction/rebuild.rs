@@ -9,8 +9,8 @@ use super::groups::Groups;
 use crate::geometry::box_index::bounding_box;
 use crate::geometry::polygon2d::signed_area;
 use crate::mesh::{
-    compact_nodes, containment_rings, merge_collinear_edges, FacePart, HalfEdge, MeshEdge,
-    MeshFace, ReceiverMesh,
+    closed_cycle, compact_nodes, containment_rings, merge_collinear_edges, FacePart, HalfEdge,
+    MeshEdge, MeshFace, ReceiverMesh,
 };
 
 /// The mesh whose faces are the groups of `g`.
@@ -131,22 +131,18 @@ fn join_collinear(
     // A piece walks its (straight) joined edge forwards when it points the
     // same way.
     let cycle = |c: Vec<HalfEdge>| -> Vec<HalfEdge> {
-        let mut out: Vec<HalfEdge> = c
-            .into_iter()
-            .map(|h| {
-                let edge = became[h.edge as usize];
-                let same = along[edge as usize].dot(pieces[h.edge as usize]) > 0.0;
-                HalfEdge {
-                    edge,
-                    forward: h.forward == same,
-                }
-            })
-            .collect();
-        out.dedup();
-        while out.len() > 1 && out.first() == out.last() {
-            out.pop();
-        }
-        out
+        closed_cycle(
+            c.into_iter()
+                .map(|h| {
+                    let edge = became[h.edge as usize];
+                    let same = along[edge as usize].dot(pieces[h.edge as usize]) > 0.0;
+                    HalfEdge {
+                        edge,
+                        forward: h.forward == same,
+                    }
+                })
+                .collect(),
+        )
     };
     let faces = faces
         .into_iter()
