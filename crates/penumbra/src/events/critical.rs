@@ -25,6 +25,10 @@ pub const CURVE_TOLERANCE: f64 = crate::geometry::tolerance::CURVE;
 /// Uniform samples of the generator parameter before refinement.
 const SAMPLES: usize = 96;
 
+/// Halvings of a sampling step whose critical lines may cross the source
+/// between samples ([`Critical::source_crossings`]).
+const SOURCE_CROSSING_DEPTH: u32 = 16;
+
 /// Parameter along segment `ab` where the line `x + l d` meets the line of
 /// `ab` (they are coplanar by construction).
 fn meet(x: DVec3, d: DVec3, a: DVec3, b: DVec3) -> Option<(f64, DVec3)> {
@@ -39,7 +43,7 @@ fn meet(x: DVec3, d: DVec3, a: DVec3, b: DVec3) -> Option<(f64, DVec3)> {
 }
 
 /// Direction of the line through `x` meeting the lines of `l1` and `l2`.
-fn transversal(x: DVec3, l1: [DVec3; 2], l2: [DVec3; 2]) -> Option<DVec3> {
+pub(super) fn transversal(x: DVec3, l1: [DVec3; 2], l2: [DVec3; 2]) -> Option<DVec3> {
     let n1 = (l1[0] - x).cross(l1[1] - x);
     let n2 = (l2[0] - x).cross(l2[1] - x);
     let d = n1.cross(n2);
@@ -221,6 +225,65 @@ impl Critical<'_> {
                 }
             }
             _ => {}
+        }
+        out
+    }
+
+    /// For EEE of three scene edges (none crossing another): where the line
+    /// through the point of the first edge at parameter `t` and meeting the
+    /// other two reaches the light's plane, inside the source or not, in the
+    /// light's frame.
+    fn light_point(&self, event: &Event, t: f64) -> Option<DVec2> {
+        let Event::EdgeEdgeEdge {
+            edges: [e1, e2, e3],
+        } = *event
+        else {
+            return None;
+        };
+        let (l1, l2, l3) = (self.edge(e1), self.edge(e2), self.edge(e3));
+        let x = l1[0] + (l1[1] - l1[0]) * t;
+        let d = transversal(x, l2, l3)?;
+        let light = self.scene.light();
+        let denom = light.plane.normal.dot(d);
+        if denom == 0.0 {
+            return None;
+        }
+        let w = x - d * (light.plane.signed_distance(x) / denom);
+        Some(light.frame.to_local(w)).filter(|w| w.is_finite())
+    }
+
+    /// Parameters between samples `ts` where the EEE's critical lines may
+    /// cross the source unseen: where the light-plane points of two
+    /// consecutive samples, both outside the source, span a chord that meets
+    /// it (a run far shorter than a sampling step when the source is small
+    /// beside the edges). Each such step is sampled finer, recursively.
+    fn source_crossings(&self, event: &Event, ts: &[f64]) -> Vec<f64> {
+        let mut out = Vec::new();
+        let inside = |w: DVec2| winding_number(&self.source_local, w) != 0;
+        let meets = |a: DVec2, b: DVec2| {
+            inside(a)
+                || inside(b)
+                || (0..self.source_local.len()).any(|k| {
+                    let (p, q) = (
+                        self.source_local[k],
+                        self.source_local[(k + 1) % self.source_local.len()],
+                    );
+                    crate::geometry::polygon2d::segments_intersect(a, b, p, q)
+                })
+        };
+        let mut stack: Vec<(f64, f64, u32)> = ts.windows(2).map(|w| (w[0], w[1], 0)).collect();
+        while let Some((t0, t1, depth)) = stack.pop() {
+            let (Some(a), Some(b)) = (self.light_point(event, t0), self.light_point(event, t1))
+            else {
+                continue;
+            };
+            if inside(a) || inside(b) || !meets(a, b) || depth >= SOURCE_CROSSING_DEPTH {
+                continue;
+            }
+            let m = 0.5 * (t0 + t1);
+            out.push(m);
+            stack.push((t0, m, depth + 1));
+            stack.push((m, t1, depth + 1));
         }
         out
     }
@@ -407,6 +470,12 @@ fn sweep(c: &Critical, event: &Event, tol: f64) -> Vec<Trace> {
         }
         ts = with_mid;
     }
+    let crossings = c.source_crossings(event, &ts);
+    if !crossings.is_empty() {
+        ts.extend(crossings);
+        ts.sort_unstable_by(f64::total_cmp);
+        ts.dedup();
+    }
     let last = ts.len() - 1;
     let valid: Vec<bool> = ts.iter().map(|&t| c.point(event, t).is_some()).collect();
     let mut k = 0;
@@ -490,7 +559,7 @@ fn subdivide(
 }
 
 /// Whether source edge `j` joins two horizon vertices (it lies in the receiver's plane).
-fn horizon_edge(source: &crate::backprojection::EffectiveSource, j: u32) -> bool {
+pub(super) fn horizon_edge(source: &crate::backprojection::EffectiveSource, j: u32) -> bool {
     let n = source.kinds.len();
     let j = j as usize % n;
     [j, (j + 1) % n]

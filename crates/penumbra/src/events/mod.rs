@@ -13,11 +13,13 @@
 
 mod critical;
 mod discover;
+mod occlusion;
 mod source;
 
 use crate::geometry::plane::section_by_heights;
 pub use critical::{trace, TraceError, CURVE_TOLERANCE};
 pub use discover::{candidate_events, candidate_events_with_carriers};
+pub use occlusion::visible_parts;
 pub use source::source_traces;
 
 use glam::{DVec2, DVec3};
@@ -299,7 +301,8 @@ pub struct Trace {
 pub struct KindCounts {
     /// Generator combinations considered (before culling).
     pub enumerated: usize,
-    /// Removed by shaft, silhouette or ordering culling (or with no trace on the receiver).
+    /// Removed by shaft, silhouette or ordering culling, with no trace on
+    /// the receiver, or hidden along the whole of it.
     pub culled: usize,
     /// Traced onto the receiver's plane.
     pub traced: usize,

@@ -109,6 +109,10 @@ pub const SLIVER_AREA: f64 = 1e-14;
 /// Margin by which "strictly between the source point and the receiver" is
 /// kept off its ends (relative to the source point's height).
 pub const STRICT_MARGIN: f64 = 1e-9;
+/// Distance off a mesh edge at which discovery probes the structure on
+/// either side (relative to the receiver's size; at most a quarter of the
+/// edge's length).
+pub const PROBE_OFFSET: f64 = 1e-6;
 
 // --- Values ----------------------------------------------------------------
 

@@ -17,7 +17,7 @@ use crate::events::{self, Event, EventCounts, Receiver, Trace};
 use crate::geometry::box_index::bounding_box;
 use crate::geometry::clip::clip_to_polygon;
 use crate::geometry::polygon2d::winding_number;
-use crate::geometry::tolerance::ARRANGEMENT_MERGE;
+use crate::geometry::tolerance::{ARRANGEMENT_MERGE, PROBE_OFFSET};
 use crate::scene::Scene;
 
 /// Whether every source label of a structure indexes a vertex of an effective
@@ -38,6 +38,13 @@ const DISCOVERED_EVENTS_PER_POLYGON: usize = 1_000;
 
 /// The bound on discovered events of a receiver in a small scene.
 const MIN_DISCOVERED_EVENTS: usize = 200_000;
+
+/// Rounds of edge probing once the faces' sample points propose nothing new
+/// ([`edge_probes`]).
+const CLOSING_ROUNDS: usize = 3;
+
+/// Edges probed between two neighbouring faces (the longest ones).
+const PROBED_EDGES_PER_PAIR: usize = 3;
 
 /// What discovery found on a receiver: the final arrangement with the
 /// backprojection of every face (`None` after a failure that leaves the
@@ -66,7 +73,8 @@ pub(super) fn discover(
     start: Instant,
 ) -> Discovered {
     let mut d = Discovery::new(scene, receiver, counts);
-    let mut traces = d.finite(traces);
+    let traces = d.finite(traces);
+    let mut traces = d.visible(traces);
     let mut start_arr = start;
     let found = loop {
         let (arr, instances, dirty) = d.pass(std::mem::take(&mut traces), start_arr);
@@ -77,12 +85,28 @@ pub(super) fn discover(
         let mut candidates =
             proposed_events(scene, &instances, &dirty, &d.traced, d.source_len as u32);
         candidates.retain(|e| d.traced.insert(*e));
+        if candidates.is_empty() && d.closing_rounds < CLOSING_ROUNDS {
+            // Converged on what the faces' sample points show: probe both
+            // sides of the edges between different structures (all of them
+            // the first time, then those of the faces new events touched).
+            let all = vec![true; arr.faces.len()];
+            let which = if d.closing_rounds == 0 { &all } else { &dirty };
+            d.closing_rounds += 1;
+            let start_probe = Instant::now();
+            let probes = edge_probes(scene, receiver, &arr, &instances, which);
+            d.t_bp += start_probe.elapsed().as_secs_f64();
+            let flags = vec![true; probes.len()];
+            let probes: Vec<Option<Instance>> = probes.into_iter().map(Some).collect();
+            candidates = proposed_events(scene, &probes, &flags, &d.traced, d.source_len as u32);
+            candidates.retain(|e| d.traced.insert(*e));
+        }
         if candidates.is_empty() || d.over_bound() {
             break Some((arr, instances));
         }
         d.previous = Some(PassFaces::new(arr, instances));
         let start_tr = Instant::now();
         traces = d.trace(&candidates);
+        traces = d.visible(traces);
         d.t_mesh += start_tr.elapsed().as_secs_f64();
         start_arr = Instant::now();
     };
@@ -118,6 +142,8 @@ struct Discovery<'a> {
     /// snapping).
     previous: Option<PassFaces>,
     failures: Vec<MeshFailure>,
+    /// Rounds of edge probing done.
+    closing_rounds: usize,
     t_mesh: f64,
     t_bp: f64,
 }
@@ -140,6 +166,7 @@ impl<'a> Discovery<'a> {
             fresh: HashSet::default(),
             previous: None,
             failures: Vec::new(),
+            closing_rounds: 0,
             t_mesh: 0.0,
             t_bp: 0.0,
         }
@@ -159,6 +186,40 @@ impl<'a> Discovery<'a> {
             finite
         });
         traces
+    }
+
+    /// The parts of `traces` not hidden behind other polygons
+    /// ([`events::visible_parts`], in parallel, in order); an event hidden
+    /// along its whole trace counts as culled, and is not fresh.
+    fn visible(&mut self, traces: Vec<Trace>) -> Vec<Trace> {
+        let (scene, receiver, merge) = (self.scene, self.receiver, self.merge);
+        let parts: Vec<Vec<Trace>> = traces
+            .par_iter()
+            .map(|t| {
+                let mut out = Vec::new();
+                events::visible_parts(scene, receiver, t, merge, &mut out);
+                out
+            })
+            .collect();
+        // Events are hidden whole only if none of their pieces shows.
+        let mut shown: HashSet<Event> = HashSet::default();
+        for p in parts.iter().flatten() {
+            shown.insert(p.event);
+        }
+        let mut hidden: Vec<Event> = traces
+            .iter()
+            .map(|t| t.event)
+            .filter(|e| !shown.contains(e))
+            .collect();
+        hidden.sort_unstable();
+        hidden.dedup();
+        for e in hidden {
+            let c = self.counts.of(e.family());
+            c.traced = c.traced.saturating_sub(1);
+            c.culled += 1;
+            self.fresh.remove(&e);
+        }
+        parts.into_iter().flatten().collect()
     }
 
     /// One pass: the new traces into the arrangement (built incrementally),
@@ -418,4 +479,75 @@ fn faces_touched_by(arr: &Arrangement<Event>, events: &HashSet<Event>) -> Vec<bo
         }
     }
     touched
+}
+
+/// The backprojections, where they differ from their face's, at points just
+/// off the middle of every edge between two different structures (or on the
+/// receiver's boundary) of the `which` faces, on both sides.
+///
+/// A face's structure is read at one point; a region inside it whose
+/// structure differs (an event no sampled structure proposed) borders the
+/// face's edges, where these probes find it and propose its events. Probes
+/// sit a millionth of the receiver's size off the edge (at most a quarter of
+/// its length), far above rounding and well inside any face but slivers.
+fn edge_probes(
+    scene: &Scene,
+    receiver: &Receiver,
+    arr: &Arrangement<Event>,
+    instances: &[Option<Instance>],
+    which: &[bool],
+) -> Vec<Instance> {
+    let (lo, hi) = bounding_box(receiver.local.iter().copied());
+    let reach = PROBE_OFFSET * (hi - lo).length();
+    let structure = |f: Option<u32>| {
+        f.and_then(|f| instances[f as usize].as_ref())
+            .map(Instance::structure)
+    };
+    // Probes on the longest few edges between each pair of neighbouring faces
+    // (the pieces of one curved trace between two faces show one change).
+    let mut between: rustc_hash::FxHashMap<[Option<u32>; 2], Vec<(f64, usize)>> =
+        Default::default();
+    for (k, e) in arr.edges.iter().enumerate() {
+        let len = arr.nodes[e.nodes[0] as usize].distance(arr.nodes[e.nodes[1] as usize]);
+        let wanted = e.faces.iter().flatten().any(|&f| which[f as usize]);
+        if !wanted || len == 0.0 || structure(e.faces[0]) == structure(e.faces[1]) {
+            continue;
+        }
+        let key = [e.faces[0].min(e.faces[1]), e.faces[0].max(e.faces[1])];
+        between.entry(key).or_default().push((len, k));
+    }
+    let mut chosen: Vec<usize> = between
+        .into_values()
+        .flat_map(|mut edges| {
+            edges.sort_by(|a, b| b.0.total_cmp(&a.0));
+            edges
+                .into_iter()
+                .take(PROBED_EDGES_PER_PAIR)
+                .map(|(_, k)| k)
+        })
+        .collect();
+    chosen.sort_unstable();
+    chosen
+        .par_iter()
+        .flat_map_iter(|&k| {
+            let e = &arr.edges[k];
+            let sides = [structure(e.faces[0]), structure(e.faces[1])];
+            let (a, b) = (
+                arr.nodes[e.nodes[0] as usize],
+                arr.nodes[e.nodes[1] as usize],
+            );
+            let len = (b - a).length();
+            let (mid, left) = (0.5 * (a + b), (b - a).perp() / len);
+            let off = reach.min(0.25 * len);
+            (0..2).filter_map(move |k| {
+                let own = sides[k].as_ref()?;
+                let p = mid + left * if k == 0 { off } else { -off };
+                if winding_number(&receiver.local, p) == 0 {
+                    return None;
+                }
+                let inst = from_point(scene, &receiver.query(p));
+                (inst.structure() != *own).then_some(inst)
+            })
+        })
+        .collect()
 }

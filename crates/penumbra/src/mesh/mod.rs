@@ -17,9 +17,12 @@
 //! structure names the events its boundary can meet, with its own features
 //! and with the hidden edges whose projections reach the source
 //! ([`crate::events::candidate_events`]); those are traced exactly and the
-//! arrangement rebuilt until no new event turns up. Occluded parts of traces
-//! need no separate trimming: they separate equal structures and are merged
-//! away.
+//! arrangement rebuilt until no new event turns up; then both sides of the
+//! edges between different structures are probed, and the events of what
+//! the probes find are traced too. Parts of traces surely hidden behind
+//! other polygons are cut off before they are arranged
+//! ([`crate::events::visible_parts`]); what is left of the occluded parts
+//! separates equal structures and is merged away.
 
 mod discovery;
 mod map;

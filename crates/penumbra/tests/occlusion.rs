@@ -1,0 +1,227 @@
+//! The hidden parts of traces (`events::visible_parts`): what is cut off must
+//! separate equal structures, checked against from-point backprojections on
+//! either side; and it must cut something where an occluder is known to hide
+//! another one.
+
+mod common;
+
+use glam::{DVec2, DVec3};
+use penumbra::backprojection::from_point;
+use penumbra::events::{self, Event, Receiver, Trace};
+use penumbra::geometry::box_index::bounding_box;
+use penumbra::geometry::polygon2d::winding_number;
+use penumbra::scene::{Polygon, Scene};
+
+/// The traces on receiver `id`: the ones enumerated with the source, and
+/// those of every event on an edge of its final mesh (the discovered ones).
+fn all_traces(scene: &Scene, r: &Receiver, id: u32) -> Vec<Trace> {
+    let (mut traces, _) = events::source_traces(scene, r);
+    let mesh = penumbra::mesh::mesh_receiver(scene, id);
+    let mut discovered: Vec<Event> = mesh
+        .edges
+        .iter()
+        .flat_map(|e| e.events.iter().copied())
+        .filter(|e| events::trace(scene, r, e).is_ok() && !traces.iter().any(|t| t.event == *e))
+        .collect();
+    discovered.sort_unstable();
+    discovered.dedup();
+    for e in discovered {
+        traces.extend(events::trace(scene, r, &e).unwrap());
+    }
+    traces
+}
+
+/// Whether `p` lies within `tol` of a visible piece of another event's
+/// trace or of the receiver's boundary (a change there is that trace's).
+fn on_other(p: DVec2, event: Event, visible: &[Trace], r: &Receiver, tol: f64) -> bool {
+    let near = |a: DVec2, b: DVec2| {
+        let l = (b - a).length();
+        let u = (p - a).dot(b - a) / (l * l);
+        l > 0.0 && u > -1e-9 && u < 1.0 + 1e-9 && (p - a).perp_dot(b - a).abs() / l < tol
+    };
+    visible.iter().any(|o| o.event != event && near(o.a, o.b))
+        || (0..r.local.len()).any(|k| near(r.local[k], r.local[(k + 1) % r.local.len()]))
+}
+
+/// Samples the hidden parts of every trace on receiver `id` and returns how
+/// many points were checked and how many showed a change of structure
+/// across the trace (at the point and a little to either side along it).
+fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
+    let r = Receiver::new(scene, id);
+    let (lo, hi) = bounding_box(r.local.iter().copied());
+    let size = (hi - lo).length();
+    let merge = 1e-10 * size;
+    let traces = all_traces(scene, &r, id);
+    let mut visible = Vec::new();
+    for t in &traces {
+        events::visible_parts(scene, &r, t, merge, &mut visible);
+    }
+    let (mut checked, mut changes) = (0, Vec::new());
+    for t in &traces {
+        let mut parts = Vec::new();
+        events::visible_parts(scene, &r, t, merge, &mut parts);
+        let len = (t.b - t.a).length();
+        if len == 0.0 {
+            continue;
+        }
+        let (dir, normal) = ((t.b - t.a) / len, (t.b - t.a).perp() / len);
+        let param = |q: DVec2| (q - t.a).dot(dir) / len;
+        for k in 0..24 {
+            let s = (k as f64 + 0.5) / 24.0;
+            let p = t.a + (t.b - t.a) * s;
+            let shown = parts.iter().any(|o| {
+                let (u, v) = (param(o.a), param(o.b));
+                s >= u.min(v) - 1e-9 && s <= u.max(v) + 1e-9
+            });
+            if shown || winding_number(&r.local, p) == 0 {
+                continue;
+            }
+            checked += 1;
+            let d = 1e-7 * size;
+            let across = |q: DVec2| {
+                from_point(scene, &r.query(q + normal * d)).structure()
+                    != from_point(scene, &r.query(q - normal * d)).structure()
+            };
+            let along = dir * 1e-5 * size;
+            if across(p)
+                && across(p + along)
+                && across(p - along)
+                && !on_other(p, t.event, &visible, &r, 1e-9 * size)
+            {
+                changes.push(format!("{:?} at {p}", t.event));
+            }
+        }
+    }
+    (checked, changes)
+}
+
+#[test]
+fn hidden_parts_separate_equal_structures_on_builtin_scenes() {
+    for (name, light, receivers) in [
+        ("simple-desk", 0, 0..12),
+        ("big-scene", 0, 0..4),
+        ("desk-drawers", 4, 0..8),
+        ("tables-8", 0, 0..1),
+    ] {
+        let scene = penumbra::scene::builtin::load(name, light).unwrap();
+        let mut total = 0;
+        for id in receivers {
+            let (checked, changes) = hidden_changes(&scene, id);
+            assert!(
+                changes.is_empty(),
+                "{name} receiver {id}: {} hidden points see a change, e.g. {}",
+                changes.len(),
+                changes[0]
+            );
+            total += checked;
+        }
+        // The floors lie under furniture: a good share of their traces is hidden.
+        assert!(total > 1000, "{name}: only {total} hidden points checked");
+    }
+}
+
+#[test]
+fn hidden_parts_separate_equal_structures_on_random_scenes() {
+    let mut total = 0;
+    for seed in 0..12 {
+        let scene = common::random_scene(seed);
+        let (checked, changes) = hidden_changes(&scene, 0);
+        assert!(
+            changes.is_empty(),
+            "seed {seed}: {} hidden points see a change, e.g. {}",
+            changes.len(),
+            changes[0]
+        );
+        total += checked;
+    }
+    assert!(total > 100, "only {total} hidden points checked");
+}
+
+/// A square occluder of side `side` at height `h`, centred above (x, y).
+fn square(x: f64, y: f64, side: f64, h: f64) -> Polygon {
+    let s = 0.5 * side;
+    Polygon::new(vec![
+        DVec3::new(x - s, y - s, h),
+        DVec3::new(x + s, y - s, h),
+        DVec3::new(x + s, y + s, h),
+        DVec3::new(x - s, y + s, h),
+    ])
+}
+
+#[test]
+fn an_occluder_in_anothers_umbra_casts_no_visible_trace() {
+    // A small square 0.2 m under a big one, inside the big one's umbra seen
+    // from the whole light: from the floor, every critical line of the small
+    // square's events passes through the big square. Its EV traces with the
+    // source are hidden whole, and the mesh is the big square's alone.
+    let floor = Polygon::new(vec![
+        DVec3::new(-3.0, -3.0, 0.0),
+        DVec3::new(3.0, -3.0, 0.0),
+        DVec3::new(3.0, 3.0, 0.0),
+        DVec3::new(-3.0, 3.0, 0.0),
+    ]);
+    let big = square(0.0, 0.0, 2.0, 1.0);
+    let small = square(0.0, 0.0, 0.4, 0.8);
+    let light = common::square_light(0.2, 2.0);
+    let scene = common::scene_of(vec![floor.clone(), big.clone(), small], light.clone());
+    let r = Receiver::new(&scene, 0);
+    let (traces, _) = events::source_traces(&scene, &r);
+    let topo = scene.topology();
+    let of_small = |e: &Event| match *e {
+        Event::SourceVertexEdge { edge, .. } => topo.edge_polygons(edge).contains(&2),
+        Event::SourceEdgeVertex { vertex, .. } => topo
+            .vertex_edges(vertex)
+            .iter()
+            .any(|&e| topo.edge_polygons(e).contains(&2)),
+        _ => false,
+    };
+    let small_traces: Vec<&Trace> = traces.iter().filter(|t| of_small(&t.event)).collect();
+    assert!(!small_traces.is_empty(), "the small square casts EV traces");
+    for t in small_traces {
+        let mut out = Vec::new();
+        events::visible_parts(&scene, &r, t, 1e-10, &mut out);
+        assert!(out.is_empty(), "{:?} keeps {out:?}", t.event);
+    }
+    // The big square's own traces are seen whole.
+    for t in traces.iter().filter(|t| !of_small(&t.event)) {
+        let mut out = Vec::new();
+        assert_eq!(events::visible_parts(&scene, &r, t, 1e-10, &mut out), 1);
+        assert_eq!((out[0].a, out[0].b), (t.a, t.b), "{:?}", t.event);
+    }
+    // The floor's mesh is the one without the small square.
+    let alone = common::scene_of(vec![floor, big], light);
+    let faces = |s: &Scene| penumbra::mesh::mesh_receiver(s, 0).faces.len();
+    assert_eq!(faces(&scene), faces(&alone));
+}
+
+#[test]
+fn eee_of_three_edges_crossing_a_small_light_between_samples_is_traced() {
+    // On Big Scene's floor (light 0) the projections of a desk's top edge
+    // (367), a drawer's vertical edge (382) and a chair's rail (425) meet
+    // inside the light only along a run of the sweep shorter than its
+    // uniform step. Its trace must be found, and it must separate different
+    // structures: without it the faces beside it were only split by traces
+    // of hidden events, which are cut off now.
+    let scene = penumbra::scene::builtin::load("big-scene", 0).unwrap();
+    let r = Receiver::new(&scene, 0);
+    let event = Event::EdgeEdgeEdge {
+        edges: [367, 382, 425],
+    };
+    let pieces = events::trace(&scene, &r, &event).unwrap();
+    assert!(!pieces.is_empty(), "{event:?} has no trace");
+    let differ = pieces
+        .iter()
+        .filter(|t| {
+            let p = 0.5 * (t.a + t.b);
+            // Well beyond the curve tolerance (1e-7 of the 6 m floor's size).
+            let n = (t.b - t.a).perp().normalize() * 1e-5;
+            from_point(&scene, &r.query(p + n)).structure()
+                != from_point(&scene, &r.query(p - n)).structure()
+        })
+        .count();
+    assert!(
+        differ * 2 > pieces.len(),
+        "{differ} of {} pieces separate structures",
+        pieces.len()
+    );
+}
