@@ -97,11 +97,13 @@ fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
 
 #[test]
 fn hidden_parts_separate_equal_structures_on_builtin_scenes() {
+    // Big Scene's 259 is a drawer front, upright: the light's plane is not
+    // parallel to it.
     for (name, light, receivers) in [
-        ("simple-desk", 0, 0..12),
-        ("big-scene", 0, 0..4),
-        ("desk-drawers", 4, 0..8),
-        ("tables-8", 0, 0..1),
+        ("simple-desk", 0, (0..12).collect::<Vec<u32>>()),
+        ("big-scene", 0, vec![0, 1, 2, 3, 259]),
+        ("desk-drawers", 4, (0..8).collect()),
+        ("tables-8", 0, vec![0]),
     ] {
         let scene = penumbra::scene::builtin::load(name, light).unwrap();
         let mut total = 0;

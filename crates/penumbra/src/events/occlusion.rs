@@ -24,6 +24,9 @@
 //!   fill `Π` between `P` and
 //!   the section of the light by `Π`. Hidden where one polygon's section hides
 //!   both ends of the light's section from `P` (then it hides all of it).
+//!   A polygon seen edge-on or two parallel edges matter only where each
+//!   generator's projection from `P` meets the light's section (its 2D
+//!   penumbra on the trace); elsewhere the trace goes too.
 //! * **EEE** (a ruled quadric, not a plane): piece by piece of the traced
 //!   chain, see [`Ruled`].
 //!
@@ -49,10 +52,12 @@ enum Planar {
     Apex { apex: DVec3, beyond: bool },
     /// They fill `Π` up to the light's section `section` (`None`: the
     /// section of the effective source by `Π`); `through` spans `Π` with the
-    /// trace.
+    /// trace. Each of `generators` (point sets in `Π`) must project onto
+    /// the light's section for the event to happen there.
     Umbra {
         through: DVec3,
         section: Option<(DVec3, DVec3)>,
+        generators: Vec<Vec<DVec3>>,
     },
 }
 
@@ -81,7 +86,11 @@ fn planar(scene: &Scene, r: &Receiver, t: &Trace) -> Option<(Planar, Vec<Polygon
             .iter()
             .any(|&e| in_plane(dir(e), normal))
     };
-    let umbra = |through, section| Planar::Umbra { through, section };
+    let umbra = |through, section| Planar::Umbra {
+        through,
+        section,
+        generators: Vec::new(),
+    };
     let planar = match t.event {
         Event::SourceVertexEdge {
             source_vertex,
@@ -128,14 +137,24 @@ fn planar(scene: &Scene, r: &Receiver, t: &Trace) -> Option<(Planar, Vec<Polygon
         }
         Event::FacePlane { polygon } => {
             let vs = &scene.polygons()[polygon as usize].vertices;
-            (umbra(farthest_from(r, t, vs)?, None), vec![polygon])
+            let rule = Planar::Umbra {
+                through: farthest_from(r, t, vs)?,
+                section: None,
+                generators: vec![vs.clone()],
+            };
+            (rule, vec![polygon])
         }
         Event::ParallelEdges { edges } => {
             let ends: Vec<DVec3> = edges
                 .iter()
                 .flat_map(|&e| topo.edge(e).map(|v| topo.vertex(v)))
                 .collect();
-            (umbra(farthest_from(r, t, &ends)?, None), of_edges(&edges))
+            let rule = Planar::Umbra {
+                through: farthest_from(r, t, &ends)?,
+                section: None,
+                generators: vec![ends[..2].to_vec(), ends[2..].to_vec()],
+            };
+            (rule, of_edges(&edges))
         }
         _ => return None,
     };
@@ -188,7 +207,11 @@ pub fn visible_parts(
             let plane = EventPlane::new(scene, r, t, through)?;
             Some(match rule {
                 Planar::Apex { apex, beyond } => plane.hidden_ev(scene, r, t, apex, beyond, &own),
-                Planar::Umbra { section, .. } => plane.hidden_plane(scene, r, t, section, &own),
+                Planar::Umbra {
+                    section,
+                    generators,
+                    ..
+                } => plane.hidden_plane(scene, r, t, section, &generators, &own),
             })
         })
         .unwrap_or_default();
@@ -411,6 +434,7 @@ impl EventPlane {
         r: &Receiver,
         t: &Trace,
         section: Option<(DVec3, DVec3)>,
+        generators: &[Vec<DVec3>],
         own: &[PolygonId],
     ) -> Vec<(f64, f64)> {
         let Some(source) = &r.source else {
@@ -431,6 +455,28 @@ impl EventPlane {
             return Vec::new();
         };
         let mut out = Vec::new();
+        // Beyond where a generator's projection reaches the light's section
+        // (its 2D penumbra on the trace), the event does not happen. The
+        // lines from the section's ends through a generator point reach the
+        // trace beyond it only if the point is lower than both ends above
+        // the receiver's plane (which need not be parallel to the light's).
+        let eps = scene.tolerance().point_on_polygon;
+        let top = h(s0).min(h(s1)) - eps;
+        let light = &scene.light().plane;
+        let between = |x: DVec3| h(x) > eps && h(x) < top && light.signed_distance(x) > eps;
+        for g in generators.iter().filter(|g| g.iter().all(|&x| between(x))) {
+            let ts = g.iter().flat_map(|&x| {
+                let x = self.to2(x);
+                [self.param(f0.apex, x), self.param(f1.apex, x)]
+            });
+            let (lo, hi) = ts.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+                (lo.min(t), hi.max(t))
+            });
+            if lo.is_finite() && hi.is_finite() {
+                out.push((f64::NEG_INFINITY, lo));
+                out.push((hi, f64::INFINITY));
+            }
+        }
         self.sections(
             scene,
             &r.plane,
