@@ -39,8 +39,7 @@ use glam::{DVec2, DVec3};
 use super::{Event, Receiver, Trace};
 use crate::accel::Aabb;
 use crate::geometry::plane::{polygon_plane_section, section_by_heights};
-use crate::geometry::predicates::parallel;
-use crate::geometry::tolerance::PARALLEL_SINE;
+use crate::geometry::predicates::{in_plane, parallel};
 use crate::geometry::Plane;
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId};
@@ -170,12 +169,6 @@ fn farthest_from(r: &Receiver, t: &Trace, points: &[DVec3]) -> Option<DVec3> {
         .iter()
         .copied()
         .max_by(|x, y| off(x).total_cmp(&off(y)))
-}
-
-/// Whether direction `d` lies in the plane of normal `normal`, within the
-/// parallelism tolerance.
-fn in_plane(d: DVec3, normal: DVec3) -> bool {
-    d.dot(normal).abs() <= PARALLEL_SINE * d.length() * normal.length()
 }
 
 /// The parts of trace `t` not hidden behind other polygons, appended to
@@ -613,7 +606,7 @@ impl Ruled {
         ) else {
             return false;
         };
-        let Some((id, _)) = self.first_blocker(scene, a, 0.0) else {
+        let Some((id, _)) = self.first_blocker(scene, a) else {
             return false;
         };
         let (Some(xa), Some(xb)) = (crossing(scene, id, a), crossing(scene, id, b)) else {
@@ -625,13 +618,8 @@ impl Ruled {
     }
 
     /// The nearest polygon (not of the event's edges) whose interior the
-    /// open segment `a` crosses at least `margin` inside it.
-    fn first_blocker(
-        &self,
-        scene: &Scene,
-        (p, s): (DVec3, DVec3),
-        margin: f64,
-    ) -> Option<(PolygonId, f64)> {
+    /// open segment `(p, s)` crosses.
+    fn first_blocker(&self, scene: &Scene, (p, s): (DVec3, DVec3)) -> Option<(PolygonId, f64)> {
         let d = s - p;
         let len = d.length();
         if len == 0.0 {
@@ -643,7 +631,7 @@ impl Ruled {
                 return None;
             }
             let t = scene.intersect_polygon(id, p, d, eps, t_max)?;
-            (depth(scene, id, p + d * t) > margin).then_some(t)
+            (depth(scene, id, p + d * t) > 0.0).then_some(t)
         })
     }
 }

@@ -26,6 +26,20 @@ pub fn parallel(u: DVec3, v: DVec3) -> bool {
     u.cross(v).length() <= PARALLEL_SINE * u.length() * v.length()
 }
 
+/// Whether direction `d` lies in the plane of normal `normal`: the sine of
+/// the angle between `d` and the plane is below [`PARALLEL_SINE`].
+///
+/// ```
+/// use glam::DVec3;
+/// use penumbra::geometry::predicates::in_plane;
+/// assert!(in_plane(DVec3::new(1.0, 1.0, 1e-12), DVec3::Z));
+/// assert!(!in_plane(DVec3::new(1.0, 0.0, 1e-6), DVec3::Z));
+/// ```
+#[inline]
+pub fn in_plane(d: DVec3, normal: DVec3) -> bool {
+    d.dot(normal).abs() <= PARALLEL_SINE * d.length() * normal.length()
+}
+
 /// A signed distance from a plane, zero when within `tolerance`: the point
 /// lies in the plane (scene points within the weld distance of the light's
 /// plane lie in it: `crate::scene::Scene::light_height`).
