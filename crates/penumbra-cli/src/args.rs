@@ -62,13 +62,15 @@ pub struct SceneArgs {
     /// A built-in scene name (see `penumbra scenes`) or a .json / .obj file.
     #[arg(long)]
     pub scene: String,
-    /// Built-in scenes: the light position index (default 0). Files: the light's
-    /// vertices as "x,y,z;x,y,z;x,y,z;...", replacing the file's light.
+    /// Built-in scenes: a light position index (default 0). Files: a light's
+    /// vertices as "x,y,z;x,y,z;x,y,z;...", replacing the file's lights.
+    /// Repeat for several lights (built-in: several positions at once).
     #[arg(long, allow_hyphen_values = true)]
-    pub light: Option<String>,
-    /// Radiance of a light given with --light on a file scene (default 1).
+    pub light: Vec<String>,
+    /// Radiance of the lights given with --light on a file scene (default 1):
+    /// once for all of them, or once per --light, in order.
     #[arg(long)]
-    pub radiance: Option<f64>,
+    pub radiance: Vec<f64>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,24 +3,14 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use penumbra::scene::{builtin, json, obj, Scene};
+use penumbra::scene::{builtin, json, obj, Light, Scene};
 
 use crate::args::SceneArgs;
 
 /// Load the scene the arguments name.
 pub fn load(args: &SceneArgs) -> Result<Scene> {
-    let is_builtin = builtin::is_builtin(&args.scene);
-    if is_builtin {
-        if args.radiance.is_some() {
-            bail!("--radiance only applies with --light vertices on a scene file; built-in scenes have their own light");
-        }
-        let index = match &args.light {
-            None => 0,
-            Some(s) => s.trim().parse::<usize>().with_context(|| {
-                format!("--light '{s}': for the built-in scene '{}' give a light position index (0, 1, ...)", args.scene)
-            })?,
-        };
-        return Ok(builtin::load(&args.scene, index)?);
+    if builtin::is_builtin(&args.scene) {
+        return load_builtin(args);
     }
     let path = Path::new(&args.scene);
     let ext = path
@@ -30,36 +20,82 @@ pub fn load(args: &SceneArgs) -> Result<Scene> {
         // Let the built-in module word the "unknown scene" error.
         return Ok(builtin::load(&args.scene, 0)?);
     }
-    let light_override = match &args.light {
-        Some(spec) => Some(
-            penumbra::scene::parse_light_arg(spec, args.radiance.unwrap_or(1.0))
-                .map_err(|e| anyhow::anyhow!("--light: {e}"))?,
-        ),
-        None if args.radiance.is_some() => {
-            bail!("--radiance needs --light with the light's vertices")
-        }
-        None => None,
-    };
+    let lights = light_overrides(args)?;
     let origin = path.display().to_string();
     let desc = match ext.as_deref() {
         Some("json") => {
             let mut desc = json::read(path)?;
-            if let Some(light) = light_override {
-                desc.light = light;
+            if !lights.is_empty() {
+                desc.lights = lights;
             }
             desc
         }
-        Some("obj") => obj::read(
-            path,
-            &obj::ObjOptions {
-                light: light_override,
-            },
-        )?,
+        Some("obj") => obj::read(path, &obj::ObjOptions { lights })?,
         _ => bail!(
             "{origin}: unknown scene file type; use a .json or .obj file, or a built-in scene name"
         ),
     };
     Ok(Scene::build(desc, &origin)?)
+}
+
+/// A built-in scene lit from every light position `--light` names (0 if none).
+fn load_builtin(args: &SceneArgs) -> Result<Scene> {
+    if !args.radiance.is_empty() {
+        bail!("--radiance only applies with --light vertices on a scene file; built-in scenes have their own light");
+    }
+    let mut indices = Vec::new();
+    for s in &args.light {
+        indices.push(s.trim().parse::<usize>().with_context(|| {
+            format!(
+                "--light '{s}': for the built-in scene '{}' give a light position index (0, 1, ...)",
+                args.scene
+            )
+        })?);
+    }
+    if indices.len() <= 1 {
+        return Ok(builtin::load(
+            &args.scene,
+            indices.first().copied().unwrap_or(0),
+        )?);
+    }
+    let mut desc = builtin::description(&args.scene, indices[0])?;
+    for &k in &indices[1..] {
+        desc.lights
+            .extend(builtin::description(&args.scene, k)?.lights);
+    }
+    Ok(Scene::build(desc, &args.scene)?)
+}
+
+/// The lights given with `--light` (vertices) and `--radiance` on a file scene.
+fn light_overrides(args: &SceneArgs) -> Result<Vec<Light>> {
+    let radiance = |k: usize| {
+        match args.radiance.as_slice() {
+        [] => Ok(1.0),
+        [one] => Ok(*one),
+        many if many.len() == args.light.len() => Ok(many[k]),
+        many => bail!(
+            "--radiance is given {} times for {} --light; give it once for all lights or once per light",
+            many.len(),
+            args.light.len()
+        ),
+    }
+    };
+    if args.light.is_empty() && !args.radiance.is_empty() {
+        bail!("--radiance needs --light with the light's vertices");
+    }
+    args.light
+        .iter()
+        .enumerate()
+        .map(|(k, spec)| {
+            penumbra::scene::parse_light_arg(spec, radiance(k)?).map_err(|e| {
+                if args.light.len() == 1 {
+                    anyhow::anyhow!("--light: {e}")
+                } else {
+                    anyhow::anyhow!("--light {} ('{spec}'): {e}", k + 1)
+                }
+            })
+        })
+        .collect()
 }
 
 /// Parse "x,y,z" into a vector, naming the argument on error.

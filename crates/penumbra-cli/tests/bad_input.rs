@@ -168,8 +168,8 @@ fn invalid_lights() {
     fails_scene(&no_light, &[&no_light, "light", "no \"light\""]);
     let cases = [
         (
-            r#"{"vertices": [[0,0,1],[1,0,1],[1,1,1],[0.9,0.5,1]], "radiance": 1}"#,
-            "not convex",
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1],[1,1,1]], "radiance": 1}"#,
+            "self-intersecting",
         ),
         (
             r#"{"vertices": [[0,0,1],[1,0,1],[2,0,1]], "radiance": 1}"#,

@@ -65,6 +65,47 @@ pub fn irradiance(scene: &Scene, q: &Query, samples: usize, seed: u64) -> Estima
     }
 }
 
+/// Estimate irradiance from every light of the scene: an independent
+/// [`irradiance`] estimate per light (about `samples` rays each, seeds
+/// `seed + k`), summed; the standard errors add in quadrature.
+///
+/// ```
+/// use penumbra::{montecarlo, irradiance, scene::{builtin, Scene}};
+/// let mut desc = builtin::description("simple-desk", 0).unwrap();
+/// desc.lights.extend(builtin::description("simple-desk", 4).unwrap().lights);
+/// let scene = Scene::build(desc, "two lights").unwrap();
+/// // A lit point of the floor, away from the desk.
+/// let q = irradiance::Query::on_polygon(&scene, 0, glam::DVec3::new(2.0, 0.0, 1.0));
+/// let est = montecarlo::total_irradiance(&scene, &q, 2048, 7);
+/// let exact = irradiance::total_value_at_point(&scene, &q);
+/// assert!(exact > 0.0 && (est.mean - exact).abs() < 6.0 * est.stderr.max(1e-12 * exact));
+/// ```
+pub fn total_irradiance(scene: &Scene, q: &Query, samples: usize, seed: u64) -> Estimate {
+    Estimate::sum(&per_light(scene, q, samples, seed))
+}
+
+/// The independent estimates [`total_irradiance`] adds up, in light order.
+pub fn per_light(scene: &Scene, q: &Query, samples: usize, seed: u64) -> Vec<Estimate> {
+    scene
+        .each_light()
+        .enumerate()
+        .map(|(k, lit)| irradiance(&lit, q, samples, seed.wrapping_add(k as u64)))
+        .collect()
+}
+
+impl Estimate {
+    /// The estimate of the sum of independent estimates: means add, and
+    /// variances add.
+    pub fn sum(parts: &[Estimate]) -> Estimate {
+        let variance: f64 = parts.iter().map(|e| e.stderr * e.stderr).sum();
+        Estimate {
+            mean: parts.iter().map(|e| e.mean).sum(),
+            stderr: variance.sqrt(),
+            samples: parts.iter().map(|e| e.samples).sum(),
+        }
+    }
+}
+
 /// `L V cos(theta_p) cos(theta_l) / r^2` for one light point `w`.
 fn integrand(scene: &Scene, q: &Query, w: DVec3) -> f64 {
     let light = scene.light();

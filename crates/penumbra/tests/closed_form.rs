@@ -13,7 +13,7 @@ fn scene(polygons: Vec<Polygon>, light: Light) -> Scene {
     let desc = SceneDescription {
         name: "test".into(),
         polygons,
-        light,
+        lights: vec![light],
         views: vec![],
     };
     Scene::build(desc, "test").unwrap()

@@ -17,7 +17,10 @@ fn description(scene: &Scene) -> SceneDescription {
     SceneDescription {
         name: scene.name().into(),
         polygons: scene.polygons().to_vec(),
-        light: Light::new(scene.light().vertices.clone(), scene.light().radiance),
+        lights: vec![Light::new(
+            scene.light().vertices.clone(),
+            scene.light().radiance,
+        )],
         views: scene.views().to_vec(),
     }
 }
@@ -31,7 +34,7 @@ fn transformed(desc: &SceneDescription, scale: f64, offset: DVec3) -> Scene {
             *v = t(*v);
         }
     }
-    for v in &mut d.light.vertices {
+    for v in &mut d.lights[0].vertices {
         *v = t(*v);
     }
     d.views = d

@@ -20,7 +20,7 @@ fn every_seed_scene_passes_the_checker() {
             .iter()
             .zip(&desc.polygons)
             .flat_map(|(a, b)| a.vertices.iter().zip(&b.vertices));
-        for (a, b) in pairs.chain(read.light.vertices.iter().zip(&desc.light.vertices)) {
+        for (a, b) in pairs.chain(read.lights[0].vertices.iter().zip(&desc.lights[0].vertices)) {
             assert!(
                 (*a - *b).abs().max_element() <= 2.3e-16 * b.abs().max_element(),
                 "seed {k}: {a} vs {b}"

@@ -26,7 +26,7 @@ fn build(polygons: Vec<Polygon>, light: Light) -> Result<Scene, SceneError> {
         SceneDescription {
             name: "limits".into(),
             polygons,
-            light,
+            lights: vec![light],
             views: vec![],
         },
         "limits.json",

@@ -13,7 +13,7 @@ fn scene(polygons: Vec<Polygon>) -> Scene {
         SceneDescription {
             name: "sampler".into(),
             polygons,
-            light: square_light(1.0, 3.0),
+            lights: vec![square_light(1.0, 3.0)],
             views: vec![],
         },
         "sampler",

@@ -23,7 +23,7 @@ fn scene(polygons: Vec<Polygon>) -> Scene {
         SceneDescription {
             name: "study".into(),
             polygons,
-            light,
+            lights: vec![light],
             views: vec![],
         },
         "study",

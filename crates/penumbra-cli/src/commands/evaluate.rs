@@ -149,8 +149,8 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         (None, Some(name)) => {
             let scene = scene_arg::load(&SceneArgs {
                 scene: name.clone(),
-                light: args.light.clone(),
-                radiance: args.radiance,
+                light: args.light.clone().into_iter().collect(),
+                radiance: args.radiance.into_iter().collect(),
             })?;
             settings.keep_images = true;
             let run = evaluate(&scene, &options, &settings, &out)?;

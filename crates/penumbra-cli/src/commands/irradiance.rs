@@ -5,7 +5,7 @@ use anyhow::{bail, Context, Result};
 use glam::DVec3;
 use penumbra::backprojection::{Instance, Loop, Query};
 use penumbra::interpolation::Interpolant;
-use penumbra::mesh::SceneMesh;
+use penumbra::mesh::{LightsMesh, SceneMesh};
 use penumbra::scene::Scene;
 use penumbra::{irradiance, montecarlo};
 use rayon::prelude::*;
@@ -36,10 +36,29 @@ struct Evaluation {
     gradient: Option<[f64; 3]>,
     /// Standard error (Monte Carlo only).
     stderr: Option<f64>,
+    /// Each light's irradiance, in a scene with several lights.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    per_light: Option<Vec<f64>>,
+    /// Each light's backprojection (exact and mesh methods).
     #[serde(skip)]
-    instance: Option<Instance>,
+    instances: Vec<Instance>,
     #[serde(skip)]
     query: Option<Query>,
+}
+
+impl Evaluation {
+    /// An exact evaluation from its total.
+    fn exact(scene: &Scene, q: &Query, e: irradiance::TotalIrradiance) -> Evaluation {
+        Evaluation {
+            irradiance: e.irradiance,
+            gradient: Some(e.gradient.to_array()),
+            stderr: None,
+            per_light: (scene.lights().len() > 1)
+                .then(|| e.per_light.iter().map(|p| p.irradiance).collect()),
+            instances: e.per_light.into_iter().map(|p| p.instance).collect(),
+            query: Some(*q),
+        }
+    }
 }
 
 /// The query at a user's point (world coordinates) in the scene's local frame.
@@ -60,16 +79,28 @@ fn query_for(scene: &Scene, point: DVec3, normal: Option<DVec3>) -> Result<Query
 struct Through {
     mesh: Option<SceneMesh>,
     interpolant: Option<Interpolant>,
+    /// The meshes of every light, in a scene with several.
+    lights_mesh: Option<LightsMesh>,
 }
 
 impl Through {
     fn build(scene: &Scene, args: &IrradianceArgs) -> Result<Through> {
         let options = interpolating::options(&args.interpolant)?;
+        if scene.lights().len() > 1 {
+            if args.method == PointMethod::Interpolant || args.interpolant.area_tol.is_some() {
+                meshing::single_light(scene, "the interpolant (and --area-tol)")?;
+            }
+            return Ok(Through {
+                lights_mesh: (args.method == PointMethod::Mesh)
+                    .then(|| meshing::build_lights(scene)),
+                ..Through::default()
+            });
+        }
         Ok(match args.method {
             PointMethod::Exact | PointMethod::Montecarlo => Through::default(),
             PointMethod::Mesh => Through {
                 mesh: Some(interpolating::mesh_for(scene, &args.interpolant).0),
-                interpolant: None,
+                ..Through::default()
             },
             PointMethod::Interpolant => {
                 let mesh = interpolating::mesh_for(scene, &args.interpolant).0;
@@ -78,6 +109,7 @@ impl Through {
                 Through {
                     mesh: Some(mesh),
                     interpolant,
+                    lights_mesh: None,
                 }
             }
         })
@@ -85,6 +117,9 @@ impl Through {
 
     /// Fail (after the output is written) if the mesh failed somewhere.
     fn check(&self, scene: &Scene) -> Result<()> {
+        if let Some(m) = &self.lights_mesh {
+            meshing::check_lights(scene, m)?;
+        }
         match &self.mesh {
             Some(m) => meshing::check(scene, m),
             None => Ok(()),
@@ -99,31 +134,30 @@ fn evaluate(scene: &Scene, q: &Query, args: &IrradianceArgs, through: &Through) 
             irradiance: i.irradiance_value(scene, m, q),
             gradient: None,
             stderr: None,
-            instance: None,
+            per_light: None,
+            instances: Vec::new(),
             query: Some(*q),
         };
     }
     match args.method {
         PointMethod::Exact | PointMethod::Mesh | PointMethod::Interpolant => {
-            let e = match &through.mesh {
-                Some(m) => m.at_point(scene, q),
-                None => irradiance::at_point(scene, q),
+            let e = match (&through.mesh, &through.lights_mesh) {
+                (Some(m), _) => irradiance::TotalIrradiance::of(vec![m.at_point(scene, q)]),
+                (None, Some(m)) => m.at_point(scene, q),
+                (None, None) => irradiance::total_at_point(scene, q),
             };
-            Evaluation {
-                irradiance: e.irradiance,
-                gradient: Some(e.gradient.to_array()),
-                stderr: None,
-                instance: Some(e.instance),
-                query: Some(*q),
-            }
+            Evaluation::exact(scene, q, e)
         }
         PointMethod::Montecarlo => {
-            let est = montecarlo::irradiance(scene, q, args.spp, args.seed);
+            let per_light = montecarlo::per_light(scene, q, args.spp, args.seed);
+            let est = montecarlo::Estimate::sum(&per_light);
             Evaluation {
                 irradiance: est.mean,
                 gradient: None,
                 stderr: Some(est.stderr),
-                instance: None,
+                per_light: (per_light.len() > 1)
+                    .then(|| per_light.iter().map(|e| e.mean).collect()),
+                instances: Vec::new(),
                 query: Some(*q),
             }
         }
@@ -192,18 +226,47 @@ fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
         "normal": q.normal.to_array(),
         "receiver": q.receiver,
         "irradiance": eval.irradiance,
-        "form_factor": irradiance::form_factor(eval.irradiance, scene.light().radiance),
         "gradient": eval.gradient,
         "stderr": eval.stderr,
     });
-    if let Some(inst) = &eval.instance {
-        v["class"] = serde_json::to_value(inst.class).unwrap_or_default();
-        v["backprojection_type"] =
-            serde_json::to_value(inst.backprojection_type(scene)).unwrap_or_default();
-        v["backprojection"] =
-            serde_json::to_value(world_loops(scene, &inst.loops)).unwrap_or_default();
+    match &eval.per_light {
+        None => {
+            v["form_factor"] =
+                irradiance::form_factor(eval.irradiance, scene.light().radiance).into();
+            if let Some(inst) = eval.instances.first() {
+                describe_instance(scene, inst, &mut v);
+            }
+        }
+        Some(values) => {
+            let lights: Vec<serde_json::Value> = values
+                .iter()
+                .enumerate()
+                .map(|(k, &e)| {
+                    let light = &scene.lights()[k];
+                    let mut l = serde_json::json!({
+                        "light": k,
+                        "emitter": light.emitter,
+                        "irradiance": e,
+                        "form_factor": irradiance::form_factor(e, light.radiance),
+                    });
+                    if let Some(inst) = eval.instances.get(k) {
+                        describe_instance(&scene.lit_by(k), inst, &mut l);
+                    }
+                    l
+                })
+                .collect();
+            v["lights"] = lights.into();
+        }
     }
     v
+}
+
+/// The class, backprojection type and loops of one light's instance, into `v`.
+fn describe_instance(scene: &Scene, inst: &Instance, v: &mut serde_json::Value) {
+    v["class"] = serde_json::to_value(inst.class).unwrap_or_default();
+    v["backprojection_type"] =
+        serde_json::to_value(inst.backprojection_type(scene)).unwrap_or_default();
+    v["backprojection"] = serde_json::to_value(world_loops(scene, &inst.loops)).unwrap_or_default();
 }
 
 /// The loops of an instance with their positions in world coordinates.
@@ -230,21 +293,49 @@ fn text_report(scene: &Scene, eval: &Evaluation) -> String {
     if let Some(r) = q.receiver {
         lines.push(format!("receiver    {}", scene.polygon_label(r as usize)));
     }
-    let ff = irradiance::form_factor(eval.irradiance, scene.light().radiance);
+    let ff = match &eval.per_light {
+        None => format!(
+            "form factor {:.7}",
+            irradiance::form_factor(eval.irradiance, scene.light().radiance)
+        ),
+        Some(values) => format!("{} lights", values.len()),
+    };
     match eval.stderr {
         Some(se) => lines.push(format!(
-            "irradiance  {:.9} +- {:.3e} (Monte Carlo; form factor {ff:.7})",
+            "irradiance  {:.9} +- {:.3e} (Monte Carlo; {ff})",
             eval.irradiance, se
         )),
-        None => lines.push(format!(
-            "irradiance  {:.9} (form factor {ff:.7})",
-            eval.irradiance
-        )),
+        None => lines.push(format!("irradiance  {:.9} ({ff})", eval.irradiance)),
     }
     if let Some(g) = eval.gradient {
         lines.push(format!("gradient    {}", fmt3(DVec3::from(g))));
     }
-    if let Some(inst) = &eval.instance {
+    match &eval.per_light {
+        None => {
+            if let Some(inst) = eval.instances.first() {
+                instance_lines(scene, inst, &mut lines);
+            }
+        }
+        Some(values) => {
+            for (k, e) in values.iter().enumerate() {
+                let light = &scene.lights()[k];
+                lines.push(format!(
+                    "light {k}     {e:.9} (emitter {}, form factor {:.7})",
+                    light.emitter,
+                    irradiance::form_factor(*e, light.radiance)
+                ));
+                if let Some(inst) = eval.instances.get(k) {
+                    instance_lines(&scene.lit_by(k), inst, &mut lines);
+                }
+            }
+        }
+    }
+    lines.join("\n")
+}
+
+/// The class and backprojection of one light's instance, as report lines.
+fn instance_lines(scene: &Scene, inst: &Instance, lines: &mut Vec<String>) {
+    {
         let kind = inst.backprojection_type(scene).map(|t| {
             format!(
                 " ({})",
@@ -270,5 +361,4 @@ fn text_report(scene: &Scene, eval: &Evaluation) -> String {
             }
         }
     }
-    lines.join("\n")
 }

@@ -78,10 +78,17 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             None => anyhow!("{}: {e}", args.scene.scene),
         })?;
     let mesh_start = Instant::now();
-    let needs_mesh = matches!(args.method, PointMethod::Mesh | PointMethod::Interpolant);
+    let several = scene.lights().len() > 1;
+    if args.method == PointMethod::Interpolant || (several && args.interpolant.area_tol.is_some()) {
+        meshing::single_light(&scene, "the interpolant (and --area-tol)")?;
+    }
+    let lights_mesh =
+        (several && args.method == PointMethod::Mesh).then(|| meshing::build_lights(&scene));
+    let needs_mesh =
+        !several && matches!(args.method, PointMethod::Mesh | PointMethod::Interpolant);
     let mesh = needs_mesh.then(|| interpolating::mesh_for(&scene, &args.interpolant).0);
     let interpolation = interpolating::for_scene(&interpolation, &args.interpolant, &scene);
-    if mesh.is_some() {
+    if mesh.is_some() || lights_mesh.is_some() {
         eprintln!(
             "meshed {} in {:.3} s",
             scene.name(),
@@ -96,6 +103,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let method = match (args.method, &mesh, &interpolant) {
         (PointMethod::Montecarlo, _, _) => Method::MonteCarlo { spp: args.spp },
+        (PointMethod::Mesh, None, _) if lights_mesh.is_some() => {
+            Method::Meshes(lights_mesh.as_ref().expect("meshed"))
+        }
         (PointMethod::Mesh, Some(m), _) => Method::Mesh(m),
         (PointMethod::Interpolant, Some(m), Some(i)) => Method::Interpolant(m, i),
         _ => Method::Exact,
@@ -119,7 +129,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         args.height,
         match method {
             Method::Exact => "exact".to_string(),
-            Method::Mesh(_) => "mesh".to_string(),
+            Method::Mesh(_) | Method::Meshes(_) => "mesh".to_string(),
             Method::Interpolant(..) => "interpolant".to_string(),
             Method::MonteCarlo { spp } => format!("montecarlo {spp} spp"),
         },
@@ -129,6 +139,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     );
     if let Some(m) = &mesh {
         meshing::check(&scene, m)?;
+    }
+    if let Some(m) = &lights_mesh {
+        meshing::check_lights(&scene, m)?;
     }
     Ok(())
 }

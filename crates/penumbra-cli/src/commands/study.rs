@@ -49,8 +49,8 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         (None, Some(name)) => {
             let scene = scene_arg::load(&SceneArgs {
                 scene: name.clone(),
-                light: args.light.clone(),
-                radiance: args.radiance,
+                light: args.light.clone().into_iter().collect(),
+                radiance: args.radiance.into_iter().collect(),
             })?;
             rows.push((scene.name().to_string(), 1, study_of(&scene)?, None));
         }

@@ -55,6 +55,9 @@ pub fn run(args: &VerifyArgs) -> Result<()> {
         return run_all(args);
     }
     let scene = scene_arg::load(&args.scene)?;
+    if scene.lights().len() > 1 {
+        return run_lights(&scene, args);
+    }
     let start = Instant::now();
     let m = meshing::build(&scene);
     let t_build = start.elapsed().as_secs_f64();
@@ -83,6 +86,50 @@ pub fn run(args: &VerifyArgs) -> Result<()> {
     if !v.passed {
         bail!(
             "{}: the mesh fails its invariants (see above)",
+            scene.name()
+        );
+    }
+    Ok(())
+}
+
+/// A scene with several lights: every light's mesh and the overlays.
+fn run_lights(scene: &penumbra::scene::Scene, args: &VerifyArgs) -> Result<()> {
+    let start = Instant::now();
+    let m = meshing::build_lights(scene);
+    let t_build = start.elapsed().as_secs_f64();
+    let v = mesh::verify_lights(scene, &m, args.samples, args.seed)?;
+    if args.json {
+        output::print(&serde_json::to_string_pretty(&v)?)?;
+    } else {
+        let mut lines = vec![format!(
+            "{}: {} lights meshed in {t_build:.3} s",
+            scene.name(),
+            v.lights.len()
+        )];
+        for (k, l) in v.lights.iter().enumerate() {
+            lines.push(format!(
+                "  light {k:<3} {:>6} faces, purity {:.5} of {} points, spurious {}, coverage {:.12} .. {:.12}, exactness {:.3e}: {}",
+                l.faces,
+                l.purity,
+                l.samples - l.excluded_near_edges,
+                l.spurious_edges,
+                l.coverage_min,
+                l.coverage_max,
+                l.exactness_max_rel,
+                if l.passed { "passed" } else { "FAILED" }
+            ));
+        }
+        lines.push(format!(
+            "  overlay   {} faces on {} lit receiver sides ({} edges only from cuts of non-convex emitters), coverage {:.12} .. {:.12}, exactness {:.3e}",
+            v.overlay_faces, v.overlays, v.artefact_edges, v.overlay_coverage_min, v.overlay_coverage_max, v.overlay_exactness_max_rel
+        ));
+        lines.push(format!("  {}", if v.passed { "passed" } else { "FAILED" }));
+        output::print(&lines.join("\n"))?;
+    }
+    meshing::check_lights(scene, &m)?;
+    if !v.passed {
+        bail!(
+            "{}: the meshes fail their invariants (see above)",
             scene.name()
         );
     }

@@ -235,7 +235,27 @@ impl Receiver {
     /// The receiving side of polygon `id` that faces the light's centroid.
     pub fn new(scene: &Scene, id: PolygonId) -> Receiver {
         let g = scene.geometry(id as usize);
-        let q = Query::on_polygon(scene, id, g.frame.origin);
+        Receiver::on_side(
+            scene,
+            id,
+            Query::on_polygon(scene, id, g.frame.origin).normal,
+        )
+    }
+
+    /// The other side of this receiver: it receives light too where the
+    /// receiver's plane cuts the light (then its `source` is not `None`).
+    pub fn back(&self, scene: &Scene) -> Receiver {
+        Receiver::on_side(scene, self.polygon, -self.plane.normal)
+    }
+
+    /// The side of polygon `id` whose normal is `normal` (its plane's, or the opposite).
+    fn on_side(scene: &Scene, id: PolygonId, normal: glam::DVec3) -> Receiver {
+        let g = scene.geometry(id as usize);
+        let q = Query {
+            point: g.frame.origin,
+            normal,
+            receiver: Some(id),
+        };
         let plane = Plane::from_point_normal(g.frame.origin, q.normal);
         let frame = Frame::new(g.frame.origin, q.normal, g.frame.u);
         let local: Vec<DVec2> = scene.polygons()[id as usize]

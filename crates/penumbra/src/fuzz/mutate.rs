@@ -45,9 +45,17 @@ pub fn to_json(desc: &SceneDescription) -> String {
             Value::Object(o).to_string()
         })
         .collect();
-    let light = json!({"vertices": pts(&desc.light.vertices), "radiance": desc.light.radiance});
+    let lights: Vec<Value> = desc
+        .lights
+        .iter()
+        .map(|l| json!({"vertices": pts(&l.vertices), "radiance": l.radiance}))
+        .collect();
+    let (key, light) = match lights.as_slice() {
+        [one] => ("light", one.clone()),
+        _ => ("lights", Value::Array(lights)),
+    };
     let mut out = format!(
-        "{{\"name\": {},\n \"polygons\": [\n  {}\n ],\n \"light\": {}",
+        "{{\"name\": {},\n \"polygons\": [\n  {}\n ],\n \"{key}\": {}",
         json!(desc.name),
         polygons.join(",\n  "),
         light
@@ -115,7 +123,7 @@ pub fn scene_size(desc: &SceneDescription) -> f64 {
         .polygons
         .iter()
         .flat_map(|p| &p.vertices)
-        .chain(&desc.light.vertices)
+        .chain(desc.lights.iter().flat_map(|l| &l.vertices))
         .filter(|v| v.is_finite())
     {
         lo = lo.min(*v);
@@ -151,7 +159,7 @@ fn all_vertices(desc: &mut SceneDescription) -> impl Iterator<Item = &mut DVec3>
     desc.polygons
         .iter_mut()
         .flat_map(|p| p.vertices.iter_mut())
-        .chain(desc.light.vertices.iter_mut())
+        .chain(desc.lights.iter_mut().flat_map(|l| l.vertices.iter_mut()))
 }
 
 /// A random (polygon, vertex) pair, `None` without polygons or vertices.
@@ -204,7 +212,7 @@ fn snap_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String> 
         .enumerate()
         .filter(|(k, _)| *k != p)
         .flat_map(|(_, q)| q.vertices.iter().copied())
-        .chain(desc.light.vertices.iter().copied())
+        .chain(desc.lights.iter().flat_map(|l| l.vertices.iter().copied()))
         .collect();
     let target = others[r.random_range(0..others.len())];
     desc.polygons[p].vertices[v] = target;
@@ -328,7 +336,10 @@ fn into_light_plane(
     np: usize,
 ) -> Option<String> {
     let p = r.random_range(0..np);
-    let (c, n) = light_plane(&desc.light);
+    let (c, n) = light_plane(
+        desc.lights
+            .get(r.random_range(0..desc.lights.len().max(1)))?,
+    );
     let off = [0.0, 1e-16, 1e-13, 1e-10][r.random_range(0..4)] * size;
     for v in &mut desc.polygons[p].vertices {
         *v -= n * ((*v - c).dot(n) - off);
@@ -346,7 +357,10 @@ fn vertex_in_light_plane(
     np: usize,
 ) -> Option<String> {
     let p = r.random_range(0..np);
-    let (c, n) = light_plane(&desc.light);
+    let (c, n) = light_plane(
+        desc.lights
+            .get(r.random_range(0..desc.lights.len().max(1)))?,
+    );
     let vs = &desc.polygons[p].vertices;
     if vs.is_empty() {
         return None;

@@ -158,7 +158,7 @@ pub fn random_description(seed: u64) -> SceneDescription {
     SceneDescription {
         name: format!("random-{seed}"),
         polygons,
-        light,
+        lights: vec![light],
         views: vec![],
     }
 }
@@ -196,7 +196,7 @@ fn described(name: &str, polygons: Vec<Polygon>, light: Light) -> SceneDescripti
     SceneDescription {
         name: name.into(),
         polygons,
-        light,
+        lights: vec![light],
         views: vec![],
     }
 }

@@ -4,9 +4,11 @@
 //! * [`Plane`], [`Frame`]: planes of polygons and 2D coordinate frames on them.
 //! * [`polygon2d`]: area, containment, convexity and simplicity of 2D polygons,
 //!   with orientation decided by the adaptive exact predicates of `robust`.
+//! * [`convex_split`]: convex pieces of a simple polygon (non-convex emitters).
 
 pub mod box_index;
 pub mod clip;
+pub mod convex_split;
 pub mod plane;
 pub mod polygon2d;
 pub mod predicates;

@@ -160,6 +160,61 @@ pub fn value_at_point(scene: &Scene, q: &Query) -> f64 {
     )
 }
 
+/// Irradiance at a point from every light of the scene: the sum of
+/// [`at_point`] over [`Scene::lit_by`] each light (irradiance is additive over
+/// lights, and over the convex pieces of an emitter).
+#[derive(Clone, Debug)]
+pub struct TotalIrradiance {
+    /// Total irradiance.
+    pub irradiance: f64,
+    /// Gradient of the total.
+    pub gradient: DVec3,
+    /// Each light's share, in [`Scene::lights`] order.
+    pub per_light: Vec<PointIrradiance>,
+}
+
+impl TotalIrradiance {
+    /// The total of per-light values (their sum, in light order).
+    pub fn of(per_light: Vec<PointIrradiance>) -> TotalIrradiance {
+        let irradiance = per_light.iter().map(|e| e.irradiance).sum();
+        let gradient = per_light.iter().map(|e| e.gradient).sum();
+        TotalIrradiance {
+            irradiance,
+            gradient,
+            per_light,
+        }
+    }
+}
+
+/// Exact irradiance and gradient at a point from every light, with each
+/// light's share and backprojection.
+///
+/// ```
+/// use penumbra::{irradiance, scene::{builtin, Scene}};
+/// // The simple desk lit from two light positions at once.
+/// let mut desc = builtin::description("simple-desk", 0).unwrap();
+/// desc.lights.extend(builtin::description("simple-desk", 4).unwrap().lights);
+/// let scene = Scene::build(desc, "two lights").unwrap();
+/// // A lit point of the floor, away from the desk.
+/// let q = irradiance::Query::on_polygon(&scene, 0, glam::DVec3::new(2.0, 0.0, 1.0));
+/// let total = irradiance::total_at_point(&scene, &q);
+/// let each: f64 = scene.each_light().map(|s| irradiance::value_at_point(&s, &q)).sum();
+/// assert!(each > 0.0 && (total.irradiance - each).abs() <= 1e-12 * each);
+/// ```
+pub fn total_at_point(scene: &Scene, q: &Query) -> TotalIrradiance {
+    TotalIrradiance::of(scene.each_light().map(|s| at_point(&s, q)).collect())
+}
+
+/// Exact irradiance at a point from every light, without the gradient.
+pub fn total_value_at_point(scene: &Scene, q: &Query) -> f64 {
+    scene.each_light().map(|s| value_at_point(&s, q)).sum()
+}
+
+/// Irradiance at a point from every light if nothing occluded them.
+pub fn total_unoccluded(scene: &Scene, q: &Query) -> f64 {
+    scene.each_light().map(|s| unoccluded(&s, q)).sum()
+}
+
 /// Irradiance at a point if nothing occluded the light (the effective source
 /// only: the part of the light above the receiver's horizon).
 pub fn unoccluded(scene: &Scene, q: &Query) -> f64 {

@@ -31,7 +31,6 @@ use crate::irradiance::{
     real::{Dual3, Real},
 };
 use crate::scene::Scene;
-use crate::topology::PolygonId;
 
 /// A face of a receiver's mesh.
 #[derive(Clone, Debug)]
@@ -455,9 +454,9 @@ pub(crate) fn compact_nodes(
 
 impl ReceiverMesh {
     /// The mesh of a receiver that could not be meshed: no faces.
-    pub(super) fn empty(scene: &Scene, id: PolygonId) -> ReceiverMesh {
+    pub(super) fn empty(receiver: Receiver) -> ReceiverMesh {
         ReceiverMesh {
-            receiver: Receiver::new(scene, id),
+            receiver,
             nodes: Vec::new(),
             edges: Vec::new(),
             faces: Vec::new(),

@@ -25,6 +25,7 @@
 //! separates equal structures and is merged away.
 
 mod discovery;
+mod lights;
 mod map;
 mod verify;
 
@@ -36,10 +37,11 @@ use rustc_hash::FxHashSet as HashSet;
 use serde::Serialize;
 
 use self::discovery::discover;
+pub use self::lights::{mesh_lights, LightsMesh, Overlay, OverlayEdge, OverlayFace};
 use self::map::FaceData;
 pub(crate) use self::map::{closed_cycle, compact_nodes, containment_rings, merge_collinear_edges};
 pub use self::map::{FacePart, HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
-pub use self::verify::{verify, FailureEntry, Verification};
+pub use self::verify::{verify, verify_lights, FailureEntry, LightsVerification, Verification};
 use crate::arrangement::Arrangement;
 use crate::backprojection::{Instance, Structure};
 use crate::events::{self, Event, Receiver};
@@ -151,7 +153,13 @@ pub fn mesh_scene_with_progress(scene: &Scene, receiver_done: &(dyn Fn() + Sync)
 
 /// Mesh one receiver and check that its faces cover it.
 fn mesh_receiver_checked(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
-    let (timed, mut failures) = mesh_receiver_timed(scene, id);
+    mesh_side_checked(scene, Receiver::new(scene, id))
+}
+
+/// Mesh one side of a receiver and check that its faces cover it.
+fn mesh_side_checked(scene: &Scene, receiver: Receiver) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+    let id = receiver.polygon;
+    let (timed, mut failures) = mesh_side_timed(scene, receiver);
     let area = scene.geometry(id as usize).area;
     let covered: f64 = timed.value.faces.iter().map(|f| f.area).sum();
     if !((covered / area - 1.0).abs() <= COVERAGE_CHECK) {
@@ -233,12 +241,23 @@ pub fn mesh_receiver_reporting(scene: &Scene, id: PolygonId) -> (ReceiverMesh, V
 }
 
 fn mesh_receiver_timed(scene: &Scene, id: PolygonId) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
+    mesh_side_timed(scene, Receiver::new(scene, id))
+}
+
+/// Mesh one side of a receiver (the side [`Receiver::new`] chooses, or its
+/// [`Receiver::back`]) and check that its faces cover it, with the
+/// numerical failures met on the way.
+pub(crate) fn mesh_side(scene: &Scene, receiver: Receiver) -> (ReceiverMesh, Vec<MeshFailure>) {
+    let (t, f) = mesh_side_checked(scene, receiver);
+    (t.value, f)
+}
+
+fn mesh_side_timed(scene: &Scene, receiver: Receiver) -> (Timed<ReceiverMesh>, Vec<MeshFailure>) {
     let start = Instant::now();
-    let receiver = Receiver::new(scene, id);
     let (traces, counts) = events::source_traces(scene, &receiver);
     let mut d = discover(scene, &receiver, traces, counts, start);
     let Some((arr, instances)) = d.found.take() else {
-        let value = ReceiverMesh::empty(scene, id);
+        let value = ReceiverMesh::empty(receiver.clone());
         let (t_mesh, t_bp) = (d.t_mesh, d.t_bp);
         return (
             Timed {

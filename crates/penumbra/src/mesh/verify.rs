@@ -202,3 +202,96 @@ fn coverage(scene: &Scene, mesh: &SceneMesh) -> (f64, f64) {
             (lo.min(c), hi.max(c))
         })
 }
+
+/// The invariants of the meshes of a scene with several lights: each
+/// light's mesh verified alone ([`verify`] of the scene lit by it), and
+/// every overlay checked for coverage and for its faces' total irradiance
+/// (at each face's sample) against the from-point total.
+#[derive(Clone, Debug, Serialize)]
+pub struct LightsVerification {
+    /// Per light, in light order.
+    pub lights: Vec<Verification>,
+    /// Overlays checked (one per lit side of each receiver).
+    pub overlays: usize,
+    /// Faces over all overlays.
+    pub overlay_faces: usize,
+    /// Edges marked as artefacts of splitting non-convex emitters.
+    pub artefact_edges: usize,
+    /// Smallest sum of overlay face areas over receiver area.
+    pub overlay_coverage_min: f64,
+    /// Largest sum of overlay face areas over receiver area.
+    pub overlay_coverage_max: f64,
+    /// Largest relative difference of an overlay face's total and the
+    /// from-point total at the face's sample (relative to the unoccluded total).
+    pub overlay_exactness_max_rel: f64,
+    /// (Overlay face, light) pairs whose light's from-point structure at the
+    /// face's sample is not that of the light's mesh face there: back sides
+    /// are checked here, and every face once.
+    pub overlay_impure: usize,
+    /// Whether every light's mesh and every overlay passed.
+    pub passed: bool,
+}
+
+/// Verify the meshes of every light and their overlays, with `samples`
+/// random points per light.
+///
+/// ```
+/// use penumbra::{mesh, scene::{builtin, Scene}};
+/// let mut desc = builtin::description("simple-desk", 0).unwrap();
+/// desc.lights.extend(builtin::description("simple-desk", 4).unwrap().lights);
+/// let scene = Scene::build(desc, "two lights").unwrap();
+/// let m = mesh::mesh_lights(&scene, &|| {});
+/// let v = mesh::verify_lights(&scene, &m, 2000, 1).unwrap();
+/// assert!(v.passed, "{v:?}");
+/// assert_eq!(v.lights.len(), 2);
+/// ```
+pub fn verify_lights(
+    scene: &Scene,
+    meshes: &super::LightsMesh,
+    samples: usize,
+    seed: u64,
+) -> Result<LightsVerification, crate::scene::SceneError> {
+    let lights = scene
+        .each_light()
+        .zip(&meshes.lights)
+        .map(|(lit, m)| verify(&lit, m, samples, seed))
+        .collect::<Result<Vec<_>, _>>()?;
+    let overlays = meshes.overlays(scene);
+    let (mut lo, mut hi, mut worst) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    let mut impure = 0;
+    for o in &overlays {
+        let area: f64 = o.faces.iter().map(|f| f.area).sum();
+        let c = area / scene.geometry(o.polygon as usize).area;
+        (lo, hi) = (lo.min(c), hi.max(c));
+        for (f, face) in o.faces.iter().enumerate() {
+            let q = o.receiver.query(face.sample);
+            let through = o.face_irradiance(scene, meshes, f, face.sample);
+            let exact = irradiance::total_value_at_point(scene, &q);
+            let scale = irradiance::total_unoccluded(scene, &q).max(TINY);
+            worst = worst.max((through - exact).abs() / scale);
+            impure += o.impure_lights(scene, meshes, f);
+        }
+    }
+    if overlays.is_empty() {
+        (lo, hi) = (1.0, 1.0);
+    }
+    let passed = lights.iter().all(|v| v.passed)
+        && (lo - 1.0).abs() <= VERIFY
+        && (hi - 1.0).abs() <= VERIFY
+        && worst <= VERIFY
+        && impure == 0;
+    Ok(LightsVerification {
+        lights,
+        overlays: overlays.len(),
+        overlay_faces: overlays.iter().map(|o| o.faces.len()).sum(),
+        artefact_edges: overlays
+            .iter()
+            .map(|o| o.edges.iter().filter(|e| e.artefact).count())
+            .sum(),
+        overlay_coverage_min: lo,
+        overlay_coverage_max: hi,
+        overlay_exactness_max_rel: worst,
+        overlay_impure: impure,
+        passed,
+    })
+}

@@ -29,23 +29,27 @@ use rayon::prelude::*;
 
 use crate::backprojection::Query;
 use crate::geometry::polygon2d;
-use crate::scene::Scene;
+use crate::scene::{LightGeometry, Scene};
 use crate::{irradiance, montecarlo};
 
 /// How irradiance is computed at each visible point.
 #[derive(Clone, Copy, Debug)]
 pub enum Method<'a> {
-    /// Exact, from the from-point backprojection.
+    /// Exact, from the from-point backprojection of every light.
     Exact,
-    /// Exact, from the backprojections stored in a discontinuity mesh (no visibility query).
+    /// Exact, from the backprojections stored in the discontinuity mesh of
+    /// the scene's light [`Scene::light`] (no visibility query): one light only.
     Mesh(&'a crate::mesh::SceneMesh),
+    /// Exact, from the backprojections stored in the meshes of every light.
+    Meshes(&'a crate::mesh::LightsMesh),
     /// Through an interpolant of the mesh (Secs. V-VI): what a lightmap or
     /// a baked renderer would show.
     Interpolant(
         &'a crate::mesh::SceneMesh,
         &'a crate::interpolation::Interpolant,
     ),
-    /// The Monte Carlo oracle with this many shadow rays per shading point.
+    /// The Monte Carlo oracle with this many shadow rays per shading point
+    /// and light.
     MonteCarlo {
         /// Shadow rays per shading point.
         spp: usize,
@@ -162,13 +166,16 @@ pub(crate) fn auto_exposure(mut values: Vec<f64>, fallback: f64) -> f64 {
 fn shade(scene: &Scene, o: DVec3, d: DVec3, method: Method, seed: u64) -> Shade {
     let eps = scene.tolerance().ray_epsilon;
     let hit = scene.first_hit(o, d, eps, f64::INFINITY, None);
-    let light_t = light_hit(scene, o, d);
+    let light_t = scene
+        .lights()
+        .iter()
+        .filter_map(|light| light_hit(scene, light, o, d))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
     // The light wins ties: it may lie in a ceiling's plane (the Cornell box).
-    if let Some((t_light, front)) = light_t {
+    if let Some((t_light, emitted)) = light_t {
         if hit.is_none_or(|(_, t)| t_light <= t + eps) {
-            let l = if front { scene.light().radiance } else { 0.0 };
             return Shade {
-                radiance: [l; 3],
+                radiance: [emitted; 3],
                 unshadowed: None,
             };
         }
@@ -188,23 +195,24 @@ fn shade(scene: &Scene, o: DVec3, d: DVec3, method: Method, seed: u64) -> Shade 
         receiver: Some(id),
     };
     let e = match method {
-        Method::Exact => irradiance::value_at_point(scene, &q),
+        Method::Exact => irradiance::total_value_at_point(scene, &q),
         Method::Mesh(mesh) => mesh.irradiance_value(scene, &q),
+        Method::Meshes(meshes) => meshes.irradiance_value(scene, &q),
         Method::Interpolant(mesh, i) => i.irradiance_value(scene, mesh, &q),
-        Method::MonteCarlo { spp } => montecarlo::irradiance(scene, &q, spp, seed).mean,
+        Method::MonteCarlo { spp } => montecarlo::total_irradiance(scene, &q, spp, seed).mean,
     };
     let rho = scene.polygons()[id as usize].reflectance;
     let k = std::f64::consts::FRAC_1_PI;
     let luminance = 0.2126 * rho[0] + 0.7152 * rho[1] + 0.0722 * rho[2];
     Shade {
         radiance: [rho[0] * e * k, rho[1] * e * k, rho[2] * e * k],
-        unshadowed: Some(luminance * irradiance::unoccluded(scene, &q) * k),
+        unshadowed: Some(luminance * irradiance::total_unoccluded(scene, &q) * k),
     }
 }
 
-/// Where the ray meets the light, and whether on its emitting side.
-fn light_hit(scene: &Scene, o: DVec3, d: DVec3) -> Option<(f64, bool)> {
-    let light = scene.light();
+/// Where the ray meets `light`, and the radiance it sees there (none from
+/// the back).
+fn light_hit(scene: &Scene, light: &LightGeometry, o: DVec3, d: DVec3) -> Option<(f64, f64)> {
     let denom = light.plane.normal.dot(d);
     if denom == 0.0 {
         return None;
@@ -219,7 +227,8 @@ fn light_hit(scene: &Scene, o: DVec3, d: DVec3) -> Option<(f64, bool)> {
         .iter()
         .map(|&v| light.frame.to_local(v))
         .collect();
-    (polygon2d::winding_number(&pts, local) != 0).then_some((t, denom < 0.0))
+    let emitted = if denom < 0.0 { light.radiance } else { 0.0 };
+    (polygon2d::winding_number(&pts, local) != 0).then_some((t, emitted))
 }
 
 impl RenderedImage {

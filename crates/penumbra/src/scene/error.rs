@@ -22,11 +22,13 @@ pub enum SceneError {
         /// What is wrong with it.
         problem: String,
     },
-    /// The light is missing or invalid.
-    #[error("{origin}: light: {problem}")]
+    /// A light is missing or invalid.
+    #[error("{origin}: {light}: {problem}")]
     Light {
         /// File or scene name.
         origin: String,
+        /// `light`, or `light 2` in a scene with several.
+        light: String,
         /// What is wrong with it.
         problem: String,
     },
@@ -47,9 +49,10 @@ impl SceneError {
             problem: problem.into(),
         }
     }
-    pub(crate) fn light(origin: &str, problem: impl Into<String>) -> Self {
+    pub(crate) fn light(origin: &str, light: &str, problem: impl Into<String>) -> Self {
         SceneError::Light {
             origin: origin.to_string(),
+            light: light.to_string(),
             problem: problem.into(),
         }
     }

@@ -5,6 +5,8 @@
 //!   "light": {"vertices": [[x,y,z], ...], "radiance": 1.0}}`.
 //! Optional fields beyond it:
 //!
+//! * `"lights": [{"vertices": ..., "radiance": ...}, ...]` instead of `"light"`:
+//!   several emitters (each a planar simple polygon, convex or not);
 //! * polygon `"reflectance"` may also be `[r, g, b]` (default 0.7);
 //! * polygon `"object"`: an integer object id (default: connected component);
 //! * top-level `"name"`: the scene's name (default: the file name);
@@ -22,6 +24,7 @@ struct FileScene {
     name: Option<String>,
     polygons: Vec<FilePolygon>,
     light: Option<FileLight>,
+    lights: Option<Vec<FileLight>>,
     #[serde(default)]
     views: Vec<View>,
 }
@@ -56,15 +59,35 @@ struct FileLight {
 ///               "light": {"vertices": [[0,0,1],[0,1,1],[1,0,1]], "radiance": 2.0}}"#;
 /// let desc = penumbra::scene::json::parse(text, "tri.json").unwrap();
 /// assert_eq!(desc.polygons.len(), 1);
-/// assert_eq!(desc.light.radiance, 2.0);
+/// assert_eq!(desc.lights[0].radiance, 2.0);
+///
+/// let two = r#"{"polygons": [{"vertices": [[0,0,0],[1,0,0],[0,1,0]]}],
+///              "lights": [{"vertices": [[0,0,1],[0,1,1],[1,0,1]], "radiance": 2.0},
+///                         {"vertices": [[0,0,2],[0,1,2],[1,0,2]], "radiance": 1.0}]}"#;
+/// assert_eq!(penumbra::scene::json::parse(two, "two.json").unwrap().lights.len(), 2);
 /// ```
 pub fn parse(text: &str, file: &str) -> Result<SceneDescription, SceneError> {
     let scene: FileScene = serde_json::from_str(text).map_err(|e| SceneError::Read {
         file: file.to_string(),
         message: format!("invalid scene JSON: {e}"),
     })?;
-    let Some(light) = scene.light else {
-        return Err(SceneError::light(file, "the scene has no \"light\" object"));
+    let lights = match (scene.light, scene.lights) {
+        (Some(_), Some(_)) => {
+            return Err(SceneError::light(
+                file,
+                "light",
+                "the scene has both \"light\" and \"lights\"; give one of them",
+            ))
+        }
+        (Some(light), None) => vec![light],
+        (None, Some(lights)) if !lights.is_empty() => lights,
+        _ => {
+            return Err(SceneError::light(
+                file,
+                "light",
+                "the scene has no \"light\" object (or \"lights\" list)",
+            ))
+        }
     };
     let polygons = scene
         .polygons
@@ -88,10 +111,15 @@ pub fn parse(text: &str, file: &str) -> Result<SceneDescription, SceneError> {
     Ok(SceneDescription {
         name,
         polygons,
-        light: Light::new(
-            light.vertices.into_iter().map(glam::DVec3::from).collect(),
-            light.radiance,
-        ),
+        lights: lights
+            .into_iter()
+            .map(|l| {
+                Light::new(
+                    l.vertices.into_iter().map(glam::DVec3::from).collect(),
+                    l.radiance,
+                )
+            })
+            .collect(),
         views: scene.views,
     })
 }

@@ -1,10 +1,19 @@
-//! The scene: planar simple polygons (occluders and receivers alike) lit by one
-//! convex polygonal light (`docs/ARCHITECTURE.md`, *Scene and topology*).
+//! The scene: planar simple polygons (occluders and receivers alike) lit by
+//! one or more planar polygonal lights (`docs/ARCHITECTURE.md`, *Scene and
+//! topology*, *Several lights*).
 //!
 //! A [`SceneDescription`] is what a file or a built-in generator produces: plain
 //! data, not yet checked. [`Scene::build`] validates it (every problem is a
 //! [`SceneError`] naming the polygon and what is wrong), welds its topology and
 //! builds the acceleration structure used by visibility queries.
+//!
+//! **Lights.** The paper's method needs one convex source. A scene's emitters
+//! may be several and need not be convex: each is split into convex pieces
+//! ([`crate::geometry::convex_split`]), and every piece is one *light*
+//! ([`Scene::lights`]). Irradiance adds up over lights, so every single-light
+//! stage (events, backprojection, mesh) works on the scene *as lit by* one of
+//! them ([`Scene::lit_by`], a cheap view sharing the geometry), and the
+//! totals sum over [`Scene::lights`]. Lights do not occlude one another.
 //!
 //! ```
 //! use penumbra::scene::{Scene, SceneDescription, Polygon, Light};
@@ -15,14 +24,15 @@
 //!         DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, -1.0, 0.0),
 //!         DVec3::new(1.0, 1.0, 0.0), DVec3::new(-1.0, 1.0, 0.0),
 //!     ])],
-//!     light: Light::new(vec![
+//!     lights: vec![Light::new(vec![
 //!         DVec3::new(-0.5, -0.5, 1.0), DVec3::new(-0.5, 0.5, 1.0),
 //!         DVec3::new(0.5, 0.5, 1.0), DVec3::new(0.5, -0.5, 1.0),
-//!     ], 1.0),
+//!     ], 1.0)],
 //!     views: vec![],
 //! };
 //! let scene = Scene::build(desc, "example").unwrap();
 //! assert_eq!(scene.polygons().len(), 1);
+//! assert_eq!(scene.lights().len(), 1);
 //! assert_eq!(scene.topology().edge_count(), 4);
 //! ```
 //!
@@ -72,10 +82,10 @@
 //!         far + DVec3::new(-1.0, -1.0, 0.0), far + DVec3::new(1.0, -1.0, 0.0),
 //!         far + DVec3::new(1.0, 1.0, 0.0), far + DVec3::new(-1.0, 1.0, 0.0),
 //!     ])],
-//!     light: Light::new(vec![
+//!     lights: vec![Light::new(vec![
 //!         far + DVec3::new(-0.5, -0.5, 1.0), far + DVec3::new(-0.5, 0.5, 1.0),
 //!         far + DVec3::new(0.5, 0.5, 1.0), far + DVec3::new(0.5, -0.5, 1.0),
-//!     ], 1.0),
+//!     ], 1.0)],
 //!     views: vec![],
 //! };
 //! let scene = Scene::build(desc, "example").unwrap();
@@ -96,6 +106,8 @@ mod validate;
 pub use error::SceneError;
 pub use light_arg::parse_light_arg;
 pub use sample::SurfaceSampler;
+
+use std::sync::Arc;
 
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
@@ -144,8 +156,9 @@ impl Polygon {
     }
 }
 
-/// The light ("source"): one planar convex polygon, one-sided Lambertian with
-/// constant radiance, emitting on the side from which its vertices are counter-clockwise.
+/// An emitter: one planar simple polygon (convex or not), one-sided Lambertian
+/// with constant radiance, emitting on the side from which its vertices are
+/// counter-clockwise. A non-convex emitter is lit as its convex pieces.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Light {
     /// Vertices, counter-clockwise seen from the lit side.
@@ -194,8 +207,8 @@ pub struct SceneDescription {
     pub name: String,
     /// All polygons; each is an occluder and a receiver.
     pub polygons: Vec<Polygon>,
-    /// The light.
-    pub light: Light,
+    /// The emitters (at least one).
+    pub lights: Vec<Light>,
     /// Named camera views (may be empty: a default view is derived).
     pub views: Vec<View>,
 }
@@ -215,7 +228,8 @@ pub struct PolygonGeometry {
     pub bounds: Aabb,
 }
 
-/// The validated light with its plane and frame.
+/// One light of a built scene: a validated convex emitter, or one convex
+/// piece of a non-convex one, with its plane and frame.
 #[derive(Clone, Debug)]
 pub struct LightGeometry {
     /// Vertices (collinear vertices removed), counter-clockwise seen from the lit side.
@@ -230,6 +244,13 @@ pub struct LightGeometry {
     pub area: f64,
     /// Centroid (of the area).
     pub centroid: DVec3,
+    /// Index of the emitter ([`SceneDescription::lights`]) this light is (a piece of).
+    pub emitter: usize,
+    /// Per edge (edge `i` joins vertex `i` to `i + 1`): whether it lies inside
+    /// its emitter, a cut of the convex split rather than part of the
+    /// emitter's outline. Discontinuities caused by such an edge cancel
+    /// between the two pieces it separates.
+    pub split_edges: Vec<bool>,
 }
 
 impl LightGeometry {
@@ -240,18 +261,28 @@ impl LightGeometry {
     }
 }
 
-/// A validated scene, ready for visibility and irradiance queries.
+/// A validated scene, ready for visibility and irradiance queries, as lit by
+/// one of its lights ([`Scene::light`]; module documentation, *Lights*).
+/// Cloning is cheap: the geometry is shared.
 #[derive(Clone, Debug)]
 pub struct Scene {
+    shared: Arc<Shared>,
+    lights: Arc<[LightGeometry]>,
+    active: usize,
+}
+
+/// What every view [`Scene::lit_by`] shares.
+#[derive(Debug)]
+struct Shared {
     name: String,
     polygons: Vec<Polygon>,
     geometry: Vec<PolygonGeometry>,
-    light: LightGeometry,
     topology: Topology,
     bvh: Bvh,
     tolerance: Tolerance,
     views: Vec<View>,
     origin: DVec3,
+    emitters: usize,
 }
 
 impl Scene {
@@ -273,7 +304,7 @@ impl Scene {
                 .polygons
                 .iter_mut()
                 .flat_map(|p| p.vertices.iter_mut())
-                .chain(desc.light.vertices.iter_mut());
+                .chain(desc.lights.iter_mut().flat_map(|l| l.vertices.iter_mut()));
             for v in vertices {
                 *v -= frame_origin;
             }
@@ -282,7 +313,16 @@ impl Scene {
                 view.target -= frame_origin;
             }
         }
-        let light = validate::light(&desc.light, &tolerance, origin)?;
+        let mut lights = Vec::new();
+        for (index, light) in desc.lights.iter().enumerate() {
+            lights.extend(validate::emitter(
+                light,
+                index,
+                desc.lights.len(),
+                &tolerance,
+                origin,
+            )?);
+        }
         let mut polygons = desc.polygons;
         for (index, polygon) in polygons.iter_mut().enumerate() {
             validate::polygon(polygon, index, &tolerance, origin)?;
@@ -300,100 +340,140 @@ impl Scene {
         let bvh = Bvh::build(&geometry.iter().map(|g| g.bounds).collect::<Vec<_>>());
         let mut views = desc.views;
         if views.is_empty() {
-            views.push(default_view(&geometry, &light));
+            views.push(default_view(&geometry, &lights[0]));
         }
         Ok(Scene {
-            name: desc.name,
-            polygons,
-            geometry,
-            light,
-            topology,
-            bvh,
-            tolerance,
-            views,
-            origin: frame_origin,
+            shared: Arc::new(Shared {
+                name: desc.name,
+                polygons,
+                geometry,
+                topology,
+                bvh,
+                tolerance,
+                views,
+                origin: frame_origin,
+                emitters: desc.lights.len(),
+            }),
+            lights: lights.into(),
+            active: 0,
         })
+    }
+
+    /// The same scene as lit by light `k` of [`Scene::lights`] alone: what
+    /// every single-light stage (events, backprojection, mesh, irradiance at
+    /// a point) then sees as [`Scene::light`]. Shares the geometry.
+    ///
+    /// # Panics
+    /// If `k` is not below `lights().len()`.
+    pub fn lit_by(&self, k: usize) -> Scene {
+        assert!(k < self.lights.len(), "light {k} of {}", self.lights.len());
+        Scene {
+            shared: Arc::clone(&self.shared),
+            lights: Arc::clone(&self.lights),
+            active: k,
+        }
+    }
+
+    /// The scene lit by each of its lights in turn ([`Scene::lit_by`]).
+    pub fn each_light(&self) -> impl Iterator<Item = Scene> + '_ {
+        (0..self.lights.len()).map(|k| self.lit_by(k))
     }
 
     /// The world position of the local frame's origin (module documentation,
     /// "World and local coordinates"): exactly 0 for a scene near the world origin.
     pub fn origin(&self) -> DVec3 {
-        self.origin
+        self.shared.origin
     }
     /// A world point in this scene's local frame (`world - origin`).
     pub fn to_local(&self, world: DVec3) -> DVec3 {
-        world - self.origin
+        world - self.shared.origin
     }
     /// A local point in world coordinates (`local + origin`; bitwise the point
     /// itself, signed zeros included, when the origin is 0).
     pub fn to_world(&self, local: DVec3) -> DVec3 {
-        if self.origin == DVec3::ZERO {
+        if self.shared.origin == DVec3::ZERO {
             local
         } else {
-            local + self.origin
+            local + self.shared.origin
         }
     }
 
     /// Scene name.
     pub fn name(&self) -> &str {
-        &self.name
+        &self.shared.name
     }
     /// The polygons, in local coordinates (vertices welded: shared vertices are bitwise equal).
     pub fn polygons(&self) -> &[Polygon] {
-        &self.polygons
+        &self.shared.polygons
     }
     /// Derived geometry of polygon `i`.
     pub fn geometry(&self, i: usize) -> &PolygonGeometry {
-        &self.geometry[i]
+        &self.shared.geometry[i]
     }
     /// Derived geometry of every polygon, in polygon order.
     pub fn geometries(&self) -> &[PolygonGeometry] {
-        &self.geometry
+        &self.shared.geometry
     }
-    /// The light, in local coordinates.
+    /// The light this view of the scene is lit by ([`Scene::lit_by`]; light
+    /// 0 for a scene as built), in local coordinates.
     pub fn light(&self) -> &LightGeometry {
-        &self.light
+        &self.lights[self.active]
+    }
+    /// Which of [`Scene::lights`] [`Scene::light`] is.
+    pub fn light_index(&self) -> usize {
+        self.active
+    }
+    /// Every light: the convex emitters and the convex pieces of the others,
+    /// in emitter order.
+    pub fn lights(&self) -> &[LightGeometry] {
+        &self.lights
+    }
+    /// The number of emitters the scene was built from (at most the number
+    /// of lights).
+    pub fn emitter_count(&self) -> usize {
+        self.shared.emitters
     }
     /// Signed height of scene point `x` in front of the light's plane, zero
     /// within the weld distance: such a point lies *in* the light's plane
     /// (the light-plane rule of [`Tolerance`]). Event tracing and the
     /// from-point backprojection both decide with it.
     pub fn light_height(&self, x: DVec3) -> f64 {
-        self.light.height(x, &self.tolerance)
+        self.light().height(x, &self.shared.tolerance)
     }
     /// Whether polygon `id` lies in the light's plane: every vertex within
     /// the weld distance of it ([`Self::light_height`]). Such a polygon
     /// touches the light from the side: it hides nothing, and as a receiver
     /// it sees the light edge-on and gets none.
     pub fn lies_in_light_plane(&self, id: u32) -> bool {
-        self.polygons[id as usize]
+        self.shared.polygons[id as usize]
             .vertices
             .iter()
             .all(|&v| self.light_height(v) == 0.0)
     }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
-        &self.topology
+        &self.shared.topology
     }
     /// Bounding volume hierarchy over the polygons.
     pub fn bvh(&self) -> &Bvh {
-        &self.bvh
+        &self.shared.bvh
     }
     /// The tolerance policy of this scene.
     pub fn tolerance(&self) -> &Tolerance {
-        &self.tolerance
+        &self.shared.tolerance
     }
     /// Camera views (at least one), eye and target in local coordinates.
     pub fn views(&self) -> &[View] {
-        &self.views
+        &self.shared.views
     }
 
     /// A view by name, or an error listing the available ones.
     pub fn view(&self, name: &str) -> Result<&View, SceneError> {
-        self.views.iter().find(|v| v.name == name).ok_or_else(|| {
-            let names: Vec<&str> = self.views.iter().map(|v| v.name.as_str()).collect();
+        let views = self.views();
+        views.iter().find(|v| v.name == name).ok_or_else(|| {
+            let names: Vec<&str> = views.iter().map(|v| v.name.as_str()).collect();
             SceneError::invalid(
-                &self.name,
+                self.name(),
                 format!(
                     "no view named '{name}'; this scene has: {}",
                     names.join(", ")
@@ -404,7 +484,7 @@ impl Scene {
 
     /// A readable name of polygon `i` for messages: `polygon 12 ("desk top")`.
     pub fn polygon_label(&self, i: usize) -> String {
-        match &self.polygons[i].name {
+        match &self.shared.polygons[i].name {
             Some(n) => format!("polygon {i} (\"{n}\")"),
             None => format!("polygon {i}"),
         }

@@ -25,7 +25,10 @@ pub(super) fn coordinates(desc: &SceneDescription, origin: &str) -> Result<(), S
         }
         Ok(())
     };
-    check(&desc.light.vertices).map_err(|p| SceneError::light(origin, p))?;
+    for (k, light) in desc.lights.iter().enumerate() {
+        check(&light.vertices)
+            .map_err(|p| SceneError::light(origin, &light_label(k, desc.lights.len()), p))?;
+    }
     for (index, polygon) in desc.polygons.iter().enumerate() {
         check(&polygon.vertices).map_err(|problem| SceneError::Polygon {
             origin: origin.to_string(),
@@ -44,7 +47,7 @@ pub(super) fn bounds(desc: &SceneDescription) -> Option<(DVec3, DVec3)> {
         .polygons
         .iter()
         .flat_map(|p| p.vertices.iter())
-        .chain(desc.light.vertices.iter());
+        .chain(desc.lights.iter().flat_map(|l| l.vertices.iter()));
     for v in all {
         lo = lo.min(*v);
         hi = hi.max(*v);
@@ -56,8 +59,18 @@ pub(super) fn bounds(desc: &SceneDescription) -> Option<(DVec3, DVec3)> {
 pub(super) fn no_light(origin: &str) -> SceneError {
     SceneError::light(
         origin,
-        "the scene has no light; give one (JSON \"light\", an OBJ material with Ke, or --light)",
+        "light",
+        "the scene has no light; give one (JSON \"light\" or \"lights\", an OBJ material with Ke, or --light)",
     )
+}
+
+/// How messages name emitter `k` of `count`: "light" alone, "light 2" among several.
+pub(super) fn light_label(k: usize, count: usize) -> String {
+    if count == 1 {
+        "light".into()
+    } else {
+        format!("light {k}")
+    }
 }
 
 fn describe(index: usize, polygon: &Polygon) -> String {
@@ -165,13 +178,18 @@ pub(super) fn polygon(
     Ok(())
 }
 
-/// Validate the light: a shape as above, convex, with positive finite radiance.
-pub(super) fn light(
+/// Validate emitter `index` of `count`: a shape as above with positive
+/// finite radiance; a convex emitter is one light, any other is split into
+/// convex lights ([`crate::geometry::convex_split`]).
+pub(super) fn emitter(
     light: &super::Light,
+    index: usize,
+    count: usize,
     tol: &Tolerance,
     origin: &str,
-) -> Result<LightGeometry, SceneError> {
-    let err = |problem: String| SceneError::light(origin, problem);
+) -> Result<Vec<LightGeometry>, SceneError> {
+    let label = light_label(index, count);
+    let err = |problem: String| SceneError::light(origin, &label, problem);
     if light.vertices.is_empty() {
         return Err(no_light(origin));
     }
@@ -189,32 +207,73 @@ pub(super) fn light(
         vertices[1] - vertices[0],
     );
     let mut local: Vec<DVec2> = vertices.iter().map(|&p| frame.to_local(p)).collect();
-    if !polygon2d::is_convex(&local) {
-        return Err(err(
-            "is not convex; split it into convex lights or use its convex hull".into(),
-        ));
-    }
     // Collinear vertices add nothing but zero-angle labels: drop them.
+    let mut outline = vec![false; vertices.len()];
+    drop_collinear(&mut vertices, &mut local, &mut outline);
+    let pieces = crate::geometry::convex_split::convex_pieces(&local);
+    let n = vertices.len();
+    Ok(pieces
+        .into_iter()
+        .map(|piece| {
+            let m = piece.len();
+            let mut split: Vec<bool> = (0..m)
+                .map(|i| (piece[i] + 1) % n != piece[(i + 1) % m])
+                .collect();
+            let mut pv: Vec<DVec3> = piece.iter().map(|&i| vertices[i]).collect();
+            let mut pl: Vec<DVec2> = piece.iter().map(|&i| local[i]).collect();
+            drop_collinear(&mut pv, &mut pl, &mut split);
+            convex_light(pv, &pl, split, &frame, normal, light.radiance, index)
+        })
+        .collect())
+}
+
+/// Remove vertices where the polygon goes straight on, if the two edges
+/// they join agree in `flag` (the merged edge keeps it).
+fn drop_collinear(vertices: &mut Vec<DVec3>, local: &mut Vec<DVec2>, flag: &mut Vec<bool>) {
     let mut k = 0;
     while k < vertices.len() && vertices.len() > 3 {
         let n = vertices.len();
-        if polygon2d::orient(local[(k + n - 1) % n], local[k], local[(k + 1) % n]) == 0.0 {
+        let before = (k + n - 1) % n;
+        if flag[before] == flag[k]
+            && polygon2d::orient(local[before], local[k], local[(k + 1) % n]) == 0.0
+        {
             vertices.remove(k);
             local.remove(k);
+            flag.remove(k);
+            k = 0;
         } else {
             k += 1;
         }
     }
-    let area = polygon2d::signed_area(&local);
-    let centroid_local = area_centroid(&local);
-    Ok(LightGeometry {
+}
+
+/// The light of one convex piece (`local`: its vertices in the emitter's frame).
+fn convex_light(
+    vertices: Vec<DVec3>,
+    local: &[DVec2],
+    split_edges: Vec<bool>,
+    frame: &Frame,
+    normal: DVec3,
+    radiance: f64,
+    emitter: usize,
+) -> LightGeometry {
+    let area = polygon2d::signed_area(local);
+    let centroid = frame.to_world(area_centroid(local));
+    let frame = Frame::new(
+        vertex_centroid(&vertices),
+        normal,
+        vertices[1] - vertices[0],
+    );
+    LightGeometry {
         plane: Plane::from_point_normal(frame.origin, normal),
-        centroid: frame.to_world(centroid_local),
+        centroid,
         frame,
         area,
-        radiance: light.radiance,
+        radiance,
         vertices,
-    })
+        emitter,
+        split_edges,
+    }
 }
 
 fn area_centroid(points: &[DVec2]) -> DVec2 {

@@ -32,7 +32,7 @@ pub fn scene_of(polygons: Vec<Polygon>, light: Light) -> Scene {
         SceneDescription {
             name: "test".into(),
             polygons,
-            light,
+            lights: vec![light],
             views: vec![],
         },
         "test",

@@ -82,7 +82,7 @@ fn snapped_scene(seed: u64) -> Scene {
     let desc = SceneDescription {
         name: format!("snapped-{seed}"),
         polygons,
-        light: Light::new(vertices, 1.0),
+        lights: vec![Light::new(vertices, 1.0)],
         views: vec![],
     };
     Scene::build(desc, "snapped").expect("a valid snapped scene")

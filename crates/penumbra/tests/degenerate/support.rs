@@ -49,7 +49,7 @@ pub fn build_scaled(polygons: &[Polygon], light: &Light, scale: f64) -> Scene {
     let desc = SceneDescription {
         name: "degenerate".into(),
         polygons,
-        light,
+        lights: vec![light],
         views: vec![],
     };
     Scene::build(desc, "degenerate").expect("a valid scene")

@@ -185,7 +185,7 @@ pub(super) fn cornell_box() -> SceneDescription {
     SceneDescription {
         name: "cornell-box".into(),
         polygons: parts.polygons,
-        light: Light::new(light, 1.0),
+        lights: vec![Light::new(light, 1.0)],
         views: vec![
             // The published camera: 35 mm focal length, 25 mm film: 2 atan(12.5 / 35).
             view("front", [278.0, 273.0, -800.0], [278.0, 273.0, 0.0], 39.3),

@@ -119,7 +119,7 @@ fn tables(k: usize) -> SceneDescription {
     SceneDescription {
         name: format!("tables-{k}"),
         polygons: parts.polygons,
-        light: light_at(1.2 + 0.1 * size),
+        lights: vec![light_at(1.2 + 0.1 * size)],
         views: vec![
             view(
                 "overview",
@@ -189,7 +189,7 @@ fn clutter(n: usize) -> SceneDescription {
     SceneDescription {
         name: format!("clutter-{n}"),
         polygons: parts.polygons,
-        light: light_at(2.0),
+        lights: vec![light_at(2.0)],
         views: vec![
             view("overview", [0.0, 3.5, 4.0], [0.0, 0.0, 0.0], 55.0),
             view("detail", [0.8, 0.7, 1.2], [0.0, 0.1, 0.0], 55.0),
@@ -267,7 +267,7 @@ fn sphere(n: usize) -> SceneDescription {
     SceneDescription {
         name: format!("sphere-{n}"),
         polygons: parts.polygons,
-        light: light_at(1.5),
+        lights: vec![light_at(1.5)],
         views: vec![
             view("overview", [0.0, 1.6, 2.2], [0.0, 0.2, 0.0], 55.0),
             view("detail", [0.9, 0.3, 1.0], [0.1, 0.05, 0.0], 55.0),
@@ -360,7 +360,7 @@ mod tests {
             .polygons
             .iter()
             .flat_map(|p| p.vertices.iter().map(|v| v.y));
-        assert!(highest.fold(0.0, f64::max) < d.light.vertices[0].y);
+        assert!(highest.fold(0.0, f64::max) < d.lights[0].vertices[0].y);
     }
 
     #[test]

@@ -277,7 +277,7 @@ fn single_desk(name: &str, drawers: bool, source: Source, light: usize) -> Scene
     SceneDescription {
         name: name.into(),
         polygons: parts.polygons,
-        light: grid_light(source, light, DESK_GRID.0, DESK_GRID.1),
+        lights: vec![grid_light(source, light, DESK_GRID.0, DESK_GRID.1)],
         views: vec![
             view("overview", [1.7, 1.9, 2.2], [0.0, 0.45, 0.1], 55.0),
             view("detail", [1.5, 0.8, 1.9], [0.4, 0.15, 0.5], 55.0),
@@ -317,7 +317,12 @@ fn big_scene(light: usize) -> SceneDescription {
     SceneDescription {
         name: "big-scene".into(),
         polygons: parts.polygons,
-        light: grid_light(Source::Normal, light, [-1.1, 0.0, 1.1], [-0.25, 0.15, 0.55]),
+        lights: vec![grid_light(
+            Source::Normal,
+            light,
+            [-1.1, 0.0, 1.1],
+            [-0.25, 0.15, 0.55],
+        )],
         views: vec![
             view("overview", [2.4, 2.0, 2.9], [0.0, 0.4, 0.3], 60.0),
             view("detail", [-0.1, 0.8, 2.1], [-0.9, 0.15, 0.6], 55.0),
@@ -426,13 +431,13 @@ mod tests {
         for s in list() {
             for light in 0..s.light_positions {
                 let d = desc(s.name, light);
-                let n = newell_normal(&d.light.vertices).normalize();
+                let n = newell_normal(&d.lights[0].vertices).normalize();
                 assert!(
                     (n - DVec3::NEG_Y).length() < 1e-12,
                     "{} light {light}: normal {n}",
                     s.name
                 );
-                assert_eq!(d.light.radiance, 1.0);
+                assert_eq!(d.lights[0].radiance, 1.0);
                 let scene = load(s.name, light).unwrap();
                 assert!((scene.light().plane.normal - DVec3::NEG_Y).length() < 1e-12);
             }
@@ -444,7 +449,7 @@ mod tests {
         let size = |name: &str| {
             let d = desc(name, 0);
             let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-            for v in &d.light.vertices {
+            for v in &d.lights[0].vertices {
                 lo = lo.min(*v);
                 hi = hi.max(*v);
             }
@@ -473,9 +478,9 @@ mod tests {
                     .find(|p| p.name.as_deref() == Some("ceiling"))
                     .unwrap();
                 let ceiling_y = ceiling.vertices[0].y;
-                let light_y = d.light.vertices[0].y;
+                let light_y = d.lights[0].vertices[0].y;
                 assert!(
-                    d.light.vertices.iter().all(|v| v.y == light_y),
+                    d.lights[0].vertices.iter().all(|v| v.y == light_y),
                     "{}: light not horizontal",
                     s.name
                 );
@@ -504,12 +509,12 @@ mod tests {
                 assert!(light_y > desk::TOP_Y || s.name == "cornell-box");
                 // The whole light is inside the room.
                 let (lo, hi) = room_bounds(&d);
-                assert!(d
-                    .light
+                assert!(d.lights[0]
                     .vertices
                     .iter()
                     .all(|v| v.cmpgt(lo).all() && v.cmple(hi).all()));
-                let c = d.light.vertices.iter().sum::<DVec3>() / d.light.vertices.len() as f64;
+                let c =
+                    d.lights[0].vertices.iter().sum::<DVec3>() / d.lights[0].vertices.len() as f64;
                 centres.push(c);
             }
             // Distinct positions.
@@ -534,7 +539,7 @@ mod tests {
             };
             for light in 0..s.light_positions {
                 let d = desc(s.name, light);
-                let c = d.light.vertices.iter().sum::<DVec3>() / 4.0;
+                let c = d.lights[0].vertices.iter().sum::<DVec3>() / 4.0;
                 assert!(
                     c.x.abs() <= x && (z[0]..=z[1]).contains(&c.z),
                     "{} light {light} at {c}",
@@ -544,8 +549,7 @@ mod tests {
         }
         // Position 4 is the centre of the grid, 0 back-left, 8 front-right.
         let centre = |light| {
-            desc("simple-desk", light)
-                .light
+            desc("simple-desk", light).lights[0]
                 .vertices
                 .iter()
                 .sum::<DVec3>()
@@ -954,11 +958,11 @@ mod tests {
             .count();
         assert_eq!((red, green), (2, 1));
         // The light: the published rectangle, in the ceiling's plane.
-        let xs: Vec<f64> = d.light.vertices.iter().map(|v| v.x).collect();
-        let zs: Vec<f64> = d.light.vertices.iter().map(|v| v.z).collect();
+        let xs: Vec<f64> = d.lights[0].vertices.iter().map(|v| v.x).collect();
+        let zs: Vec<f64> = d.lights[0].vertices.iter().map(|v| v.z).collect();
         assert_eq!(xs, [343.0, 343.0, 213.0, 213.0]);
         assert_eq!(zs, [227.0, 332.0, 332.0, 227.0]);
-        assert_eq!(d.light.vertices[0].y, 548.8);
+        assert_eq!(d.lights[0].vertices[0].y, 548.8);
         // The block tops are where they were published.
         let top = |name: &str| {
             d.polygons

@@ -21,13 +21,16 @@
 //! In MTL files `newmtl`, `Kd r [g b]` and `Ke r [g b]` are read, everything else
 //! is ignored.
 //!
-//! **The light.** If [`ObjOptions::light`] is given, it is the light and every
-//! face is an ordinary polygon. Otherwise the light is made of the faces whose
-//! material has a non-zero `Ke`; they are removed from the polygons. Its radiance
-//! is the mean of the `Ke` components. Several emissive faces must have the same
-//! radiance, face the same way, be coplanar (within `1e-6` of the scene diameter)
-//! and together form one convex polygon: the light is then the convex hull of
-//! their vertices, counter-clockwise seen from the side their normals point to.
+//! **The lights.** If [`ObjOptions::lights`] is not empty, those are the lights
+//! and every face is an ordinary polygon. Otherwise the lights are made of the
+//! faces whose material has a non-zero `Ke`; they are removed from the
+//! polygons. A face's radiance is the mean of its `Ke` components. Emissive
+//! faces that share a vertex, have the same radiance, face the same way and
+//! are coplanar (within `1e-6` of the scene diameter) form one emitter: the
+//! convex hull of their vertices if they tile it, otherwise the outline of
+//! their union (a non-convex emitter, split into convex lights by
+//! [`crate::scene::Scene::build`]), counter-clockwise seen from the side their
+//! normals point to. Every other emissive face is an emitter of its own.
 //!
 //! We parse OBJ ourselves rather than with `tobj` because `tobj` reports no line
 //! numbers, and every error here names the file and the line
@@ -43,15 +46,15 @@ use std::path::Path;
 use glam::DVec3;
 
 use super::{Light, Polygon, Rgb, SceneDescription, SceneError};
-use light::{merge_light, Emitter};
+use light::{emitters_of, Emitter};
 use reader::Reader;
 
 /// Options of the OBJ reader.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ObjOptions {
-    /// The light, if given explicitly (e.g. with `--light`): then faces with an
-    /// emissive material are ordinary polygons.
-    pub light: Option<Light>,
+    /// The lights, if given explicitly (e.g. with `--light`): then faces with
+    /// an emissive material are ordinary polygons.
+    pub lights: Vec<Light>,
 }
 
 /// Reflectance of faces without a material or whose material has no `Kd`.
@@ -86,8 +89,9 @@ const DEFAULT_REFLECTANCE: Rgb = [0.7; 3];
 /// let desc = parse(obj, "room.obj", &mtl, &ObjOptions::default()).unwrap();
 /// assert_eq!(desc.name, "room");
 /// assert_eq!(desc.polygons.len(), 1);
-/// assert_eq!(desc.light.vertices.len(), 4);
-/// assert_eq!(desc.light.radiance, 2.0);
+/// assert_eq!(desc.lights.len(), 1);
+/// assert_eq!(desc.lights[0].vertices.len(), 4);
+/// assert_eq!(desc.lights[0].radiance, 2.0);
 ///
 /// // Errors name the file and the line.
 /// let err = parse("v 0 0 0\nf 1 2 3\n", "bad.obj", &mtl, &ObjOptions::default()).unwrap_err();
@@ -118,16 +122,17 @@ pub fn parse(
         return Err(read_error(line, message));
     }
     let (polygons, emitters, diameter) = split_emitters(&reader, options);
-    let light = match &options.light {
-        Some(light) => light.clone(),
-        None if emitters.is_empty() => {
-            return Err(SceneError::light(
-                file,
-                "no light: the OBJ has no material with a non-zero Ke; give one with \
-                 --light \"x,y,z;x,y,z;...\" --radiance L",
-            ));
-        }
-        None => merge_light(&emitters, diameter, file)?,
+    let lights = if !options.lights.is_empty() {
+        options.lights.clone()
+    } else if emitters.is_empty() {
+        return Err(SceneError::light(
+            file,
+            "light",
+            "no light: the OBJ has no material with a non-zero Ke; give one with \
+             --light \"x,y,z;x,y,z;...\" --radiance L",
+        ));
+    } else {
+        emitters_of(&emitters, diameter, file)?
     };
     let name = Path::new(file)
         .file_stem()
@@ -135,7 +140,7 @@ pub fn parse(
     Ok(SceneDescription {
         name,
         polygons,
-        light,
+        lights,
         views: Vec::new(),
     })
 }
@@ -155,7 +160,7 @@ fn split_emitters(reader: &Reader, options: &ObjOptions) -> (Vec<Polygon>, Vec<E
         }
         let material = reader.material_of(face);
         match material.filter(|m| m.ke.iter().any(|&c| c != 0.0)) {
-            Some(m) if options.light.is_none() => emitters.push(Emitter {
+            Some(m) if options.lights.is_empty() => emitters.push(Emitter {
                 vertices,
                 line: face.line,
                 radiance: m.ke.iter().sum::<f64>() / 3.0,
@@ -229,7 +234,9 @@ mod tests {
 
     fn light_message(err: SceneError) -> String {
         match err {
-            SceneError::Light { origin, problem } => {
+            SceneError::Light {
+                origin, problem, ..
+            } => {
                 assert_eq!(origin, "dir/test.obj");
                 problem
             }
@@ -292,9 +299,9 @@ f 9 10 11 12
             let n = newell_normal(&p.vertices);
             assert!(n.dot(vertex_centroid(&p.vertices) - DVec3::splat(0.5)) > 0.0);
         }
-        assert_eq!(desc.light.radiance, 6.0);
+        assert_eq!(desc.lights[0].radiance, 6.0);
         assert_eq!(
-            desc.light.vertices,
+            desc.lights[0].vertices,
             vec![
                 DVec3::new(0.25, 2.0, 0.25),
                 DVec3::new(0.75, 2.0, 0.25),
@@ -303,7 +310,7 @@ f 9 10 11 12
             ]
         );
         // The light emits where the face's normal points: down, towards the cube.
-        let n = unit(newell_normal(&desc.light.vertices));
+        let n = unit(newell_normal(&desc.lights[0].vertices));
         assert!(n.distance(DVec3::NEG_Y) < 1e-12, "{n}");
     }
 
@@ -311,11 +318,11 @@ f 9 10 11 12
     fn explicit_light_keeps_emissive_faces_as_polygons() {
         let light = parse_light_arg("0,5,0;0,5,1;1,5,1", 2.5).unwrap();
         let options = ObjOptions {
-            light: Some(light.clone()),
+            lights: vec![light.clone()],
         };
         let desc = parse(CUBE, "dir/test.obj", &loader(MTL), &options).unwrap();
         assert_eq!(desc.polygons.len(), 7);
-        assert_eq!(desc.light, light);
+        assert_eq!(desc.lights, vec![light]);
         let lamp = &desc.polygons[6];
         assert_eq!(lamp.reflectance, [0.5; 3]);
         assert_eq!(lamp.object, Some(1));
@@ -343,8 +350,8 @@ f 1 4 3 2
         assert_eq!(desc.polygons[0].reflectance, DEFAULT_REFLECTANCE);
         assert_eq!(desc.polygons[0].name, None);
         assert_eq!(desc.polygons[0].object, None);
-        assert_eq!(desc.light.radiance, 1.0);
-        let light = &desc.light.vertices;
+        assert_eq!(desc.lights[0].radiance, 1.0);
+        let light = &desc.lights[0].vertices;
         assert_eq!(light.len(), 4);
         for corner in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
             assert!(
@@ -377,7 +384,7 @@ f 1 4 3 2
             "v 0 3 0\nv 0.5 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 9 6\nf 6 9 8\nf 6 8 7\n",
         );
         let desc = parse_default(&text, MTL).unwrap();
-        let light = &desc.light.vertices;
+        let light = &desc.lights[0].vertices;
         assert_eq!(light.len(), 4, "{light:?}");
         assert!(!light.contains(&DVec3::new(0.5, 3.0, 0.0)));
         let n = newell_normal(light);
@@ -386,31 +393,47 @@ f 1 4 3 2
     }
 
     #[test]
-    fn l_shaped_emissive_faces_are_rejected() {
+    fn l_shaped_emissive_faces_make_one_non_convex_emitter() {
         // A 2x1 rectangle and a 1x1 square on top of its left half, at y = 3.
         let text = with_floor(
             "v 0 3 0\nv 2 3 0\nv 2 3 1\nv 0 3 1\nv 1 3 1\nv 1 3 2\nv 0 3 2\n\
              usemtl dim\nf 5 6 7 8\nf 8 9 10 11\n",
         );
-        // Lines: 1 mtllib, 2-6 floor, 7-13 vertices, 14 usemtl, 15-16 faces.
-        let problem = light_message(parse_default(&text, MTL).unwrap_err());
+        let desc = parse_default(&text, MTL).unwrap();
+        assert_eq!(desc.lights.len(), 1);
+        let outline = &desc.lights[0].vertices;
+        // The outline of the union: six corners, and the corner (0, 3, 1)
+        // the two faces share, in the middle of the outline's straight edge
+        // from (0, 3, 0) to (0, 3, 2).
+        assert_eq!(outline.len(), 7, "{outline:?}");
+        let n = newell_normal(outline);
+        assert!((n.length() - 2.0 * 3.0).abs() < 1e-12, "area 3: {n}");
+        let scene = crate::scene::Scene::build(desc, "dir/test.obj").unwrap();
+        assert_eq!(scene.emitter_count(), 1);
+        assert_eq!(scene.lights().len(), 2);
+        let area: f64 = scene.lights().iter().map(|l| l.area).sum();
+        assert!((area - 3.0).abs() < 1e-12);
         assert_eq!(
-            problem,
-            "the emissive faces (lines 15, 16) do not form one convex polygon; give the light with --light"
+            scene
+                .lights()
+                .iter()
+                .flat_map(|l| &l.split_edges)
+                .filter(|s| **s)
+                .count(),
+            2,
+            "one cut, seen from both pieces"
         );
     }
 
     #[test]
-    fn separated_emissive_faces_are_rejected() {
+    fn separated_emissive_faces_are_two_emitters() {
         let text = with_floor(
             "v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nv 2 3 0\nv 3 3 0\nv 3 3 1\nv 2 3 1\n\
              usemtl dim\nf 5 6 7 8\nf 9 10 11 12\n",
         );
-        let problem = light_message(parse_default(&text, MTL).unwrap_err());
-        assert!(
-            problem.contains("(lines 16, 17) do not form one convex polygon"),
-            "{problem}"
-        );
+        let desc = parse_default(&text, MTL).unwrap();
+        assert_eq!(desc.lights.len(), 2);
+        assert_eq!(desc.lights[1].vertices[0], DVec3::new(2.0, 3.0, 0.0));
     }
 
     #[test]
@@ -418,51 +441,39 @@ f 1 4 3 2
         let text = with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nusemtl dim\nf 5 6 7\nf 5 6 7\n");
         let problem = light_message(parse_default(&text, MTL).unwrap_err());
         assert!(
-            problem.contains("(lines 11, 12) do not form one convex polygon"),
+            problem.contains("the emissive faces at lines 11 and 12 overlap"),
             "{problem}"
         );
     }
 
     #[test]
-    fn non_coplanar_emissive_faces_are_rejected() {
+    fn non_coplanar_opposite_or_differently_bright_faces_are_separate_emitters() {
         // A square folded along its diagonal.
-        let text =
+        let folded =
             with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3.5 1\nusemtl dim\nf 5 6 7\nf 5 7 8\n");
-        let problem = light_message(parse_default(&text, MTL).unwrap_err());
-        assert!(problem.contains("are not coplanar"), "{problem}");
-        assert!(problem.contains("lines 12, 13"), "{problem}");
-    }
-
-    #[test]
-    fn opposite_emissive_faces_are_rejected() {
-        let text = with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nf 5 8 7\n");
-        let problem = light_message(parse_default(&text, MTL).unwrap_err());
-        assert!(
-            problem.contains(
-                "emissive face at line 13 faces the other way from the emissive face at line 12"
-            ),
-            "{problem}"
-        );
-    }
-
-    #[test]
-    fn emissive_faces_with_different_radiance_are_rejected() {
-        let text = with_floor(
+        let opposite =
+            with_floor("v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nf 5 8 7\n");
+        let two_radiances = with_floor(
             "v 0 3 0\nv 1 3 0\nv 1 3 1\nv 0 3 1\nusemtl dim\nf 5 6 7\nusemtl lamp\nf 5 7 8\n",
         );
-        let problem = light_message(parse_default(&text, MTL).unwrap_err());
-        assert!(problem.contains("different radiances"), "{problem}");
-        assert!(
-            problem.contains("line 12") && problem.contains("line 14"),
-            "{problem}"
-        );
+        for text in [folded, opposite] {
+            let desc = parse_default(&text, MTL).unwrap();
+            assert_eq!(desc.lights.len(), 2);
+            assert!(desc
+                .lights
+                .iter()
+                .all(|l| l.vertices.len() == 3 && l.radiance == 1.0));
+        }
+        let desc = parse_default(&two_radiances, MTL).unwrap();
+        let radiances: Vec<f64> = desc.lights.iter().map(|l| l.radiance).collect();
+        assert_eq!(radiances, vec![1.0, 6.0]);
     }
 
     #[test]
     fn negative_indices_are_relative() {
         let text = "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf -3 -2 -1\nv 0 1 0\nf -4 -2 -1\n";
         let options = ObjOptions {
-            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+            lights: vec![parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()],
         };
         let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
         assert_eq!(desc.polygons.len(), 2);
@@ -482,7 +493,7 @@ f 1 4 3 2
         let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\n\
                     f 1//1 2//1 3//1\nf 1/1 3/3 4/2\nf 1/1/1 2/2/-1 3/-1/1 4/1/1\n";
         let options = ObjOptions {
-            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+            lights: vec![parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()],
         };
         let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
         assert_eq!(desc.polygons.len(), 3);
@@ -502,7 +513,7 @@ f 1 4 3 2
         let text = "# header\n\nv 0 0 0 1.0\nv 1 \\\n  0 0 # continued\nv 1 1 0\n\
                     vp 0.5\ns off\ncstype bezier\nl 1 2\np 1\nf 1 2 \\\n 3\n";
         let options = ObjOptions {
-            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+            lights: vec![parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()],
         };
         let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
         assert_eq!(desc.polygons.len(), 1);
@@ -525,7 +536,7 @@ f 1 4 3 2
             "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\no table\nf 1 2 3\ng top\nf 1 2 3\nf 1 2 3\n\
                     g legs\nf 1 2 3\ng top\nf 1 2 3\no chair\nf 1 2 3\n";
         let options = ObjOptions {
-            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+            lights: vec![parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()],
         };
         let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
         let names: Vec<Option<&str>> = desc.polygons.iter().map(|p| p.name.as_deref()).collect();
@@ -610,7 +621,7 @@ f 1 4 3 2
     fn forward_positive_references_are_allowed() {
         let text = "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 1 1 0\n";
         let options = ObjOptions {
-            light: Some(parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()),
+            lights: vec![parse_light_arg("0,0,1;0,1,1;1,0,1", 1.0).unwrap()],
         };
         let desc = parse(text, "dir/test.obj", &no_mtl, &options).unwrap();
         assert_eq!(
@@ -682,7 +693,7 @@ f 1 4 3 2
         let desc = desc.unwrap();
         assert_eq!(desc.name, "room");
         assert_eq!(desc.polygons.len(), 6);
-        assert_eq!(desc.light.radiance, 6.0);
+        assert_eq!(desc.lights[0].radiance, 6.0);
         assert!(
             matches!(missing, Err(SceneError::Read { file, .. }) if file.ends_with("absent.obj"))
         );
