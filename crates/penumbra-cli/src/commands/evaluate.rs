@@ -152,6 +152,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
                 light: args.light.clone().into_iter().collect(),
                 radiance: args.radiance.into_iter().collect(),
             })?;
+            crate::meshing::single_light(&scene, "evaluate")?;
             settings.keep_images = true;
             let run = evaluate(&scene, &options, &settings, &out)?;
             evaluated.push((scene.name().to_string(), vec![run], None));

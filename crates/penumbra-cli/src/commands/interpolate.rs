@@ -26,6 +26,7 @@ fn owned(rel: &Path) -> bool {
 pub fn run(args: &InterpolateArgs) -> Result<()> {
     let options = interpolating::options(&args.interpolant)?;
     let scene = scene_arg::load(&args.scene)?;
+    meshing::single_light(&scene, "interpolate")?;
     let out = output::AtomicDir::create(&args.output, &owned)?;
     let start = Instant::now();
     let (m, reduction) = interpolating::mesh_for(&scene, &args.interpolant);

@@ -14,12 +14,22 @@ use crate::args::MeshArgs;
 use crate::{meshing, output, scene_arg};
 
 /// Directories of receiver drawings: the exact mesh, its detail window, the
-/// reduced mesh and its detail window.
-const DIRS: [&str; 4] = ["receivers", "detail", "reduced", "reduced-detail"];
+/// reduced mesh and its detail window; the overlays of several lights.
+const DIRS: [&str; 5] = [
+    "receivers",
+    "detail",
+    "reduced",
+    "reduced-detail",
+    "overlay",
+];
 
 /// Whether `rel` (relative to the output directory) is a file `mesh` writes.
 fn owned(rel: &Path) -> bool {
-    output::is_receivers_output(rel, &["mesh.glb", "mesh.json", "stats.json"], &DIRS)
+    output::is_receivers_output(
+        rel,
+        &["mesh.glb", "mesh.json", "stats.json", "overlay.json"],
+        &DIRS,
+    )
 }
 
 /// Parse `--detail x0,y0,x1,y1` into the window's lower and upper corners.
@@ -70,6 +80,9 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     }
     let window = args.detail.as_deref().map(parse_window).transpose()?;
     let scene = scene_arg::load(&args.scene)?;
+    if scene.lights().len() > 1 {
+        return run_lights(&scene, args);
+    }
     // Everything is written into a temporary directory, moved into place at the end.
     let out = output::AtomicDir::create(&args.output, &owned)?;
     let dir = &args.output;
@@ -175,7 +188,7 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     )?;
     out.commit()?;
     let dirs = if args.area_tol.is_some() {
-        &DIRS[..]
+        &DIRS[..4]
     } else {
         &DIRS[..2]
     };
@@ -192,4 +205,68 @@ pub fn run(args: &MeshArgs) -> Result<()> {
         dirs.iter().map(|d| format!("{d}/")).collect::<Vec<_>>().join(", ")
     );
     meshing::check(&scene, &m)
+}
+
+/// A scene with several lights: one mesh per light, and the overlays of
+/// every lit receiver side drawn (`overlay/`) and written (`overlay.json`),
+/// with each light's statistics in `stats.json`.
+fn run_lights(scene: &penumbra::scene::Scene, args: &MeshArgs) -> Result<()> {
+    if args.area_tol.is_some() || args.detail.is_some() || args.detail_receiver.is_some() {
+        meshing::single_light(
+            scene,
+            "mesh reduction and detail views (--area-tol, --detail)",
+        )?;
+    }
+    let out = output::AtomicDir::create(&args.output, &owned)?;
+    let start = Instant::now();
+    let m = meshing::build_lights(scene);
+    let overlays = m.overlays(scene);
+    let t_total = start.elapsed().as_secs_f64();
+    let drawings: Vec<(String, Drawing)> = overlays
+        .iter()
+        .map(|o| {
+            (
+                format!("overlay/{}", export::overlay::overlay_name(&m, o)),
+                export::overlay::overlay_drawing(scene, &m, o),
+            )
+        })
+        .collect();
+    output::write_drawings(&out, &drawings, args.png)?;
+    out.write(
+        "overlay.json",
+        serde_json::to_string(&export::overlay::overlays_json(scene, &m, &overlays))?.as_bytes(),
+    )?;
+    let faces: usize = overlays.iter().map(|o| o.faces.len()).sum();
+    let artefacts: usize = overlays
+        .iter()
+        .map(|o| o.edges.iter().filter(|e| e.artefact).count())
+        .sum();
+    let per_light: Vec<serde_json::Value> = scene
+        .each_light()
+        .zip(&m.lights)
+        .map(|(lit, lm)| serde_json::to_value(export::mesh_stats(&lit, lm)))
+        .collect::<Result<_, _>>()?;
+    let stats = serde_json::json!({
+        "scene": scene.name(),
+        "lights": per_light,
+        "overlays": overlays.len(),
+        "overlay_faces": faces,
+        "overlay_edges": overlays.iter().map(|o| o.edges.len()).sum::<usize>(),
+        "artefact_edges": artefacts,
+        "t_total_s": t_total,
+    });
+    out.write(
+        "stats.json",
+        serde_json::to_string_pretty(&stats)?.as_bytes(),
+    )?;
+    out.commit()?;
+    eprintln!(
+        "{}: {} lights, overlays of {} lit receiver sides with {faces} faces ({artefacts} edges only from cuts of non-convex emitters) in {t_total:.3} s; wrote {}/{{overlay.json, stats.json}} and {} drawings in overlay/",
+        scene.name(),
+        scene.lights().len(),
+        overlays.len(),
+        args.output.display(),
+        if args.png { "SVG and PNG" } else { "SVG" },
+    );
+    meshing::check_lights(scene, &m)
 }

@@ -36,6 +36,7 @@ pub fn run(args: &PlotLineArgs) -> Result<()> {
         output::check_writable(path)?;
     }
     let scene = scene_arg::load(&args.scene)?;
+    crate::meshing::single_light(&scene, "plot-line")?;
     // Resolve the view and its camera before any output is written.
     let view = match &args.view {
         Some(v) => scene.view(v)?,

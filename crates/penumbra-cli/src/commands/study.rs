@@ -52,6 +52,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
                 light: args.light.clone().into_iter().collect(),
                 radiance: args.radiance.into_iter().collect(),
             })?;
+            crate::meshing::single_light(&scene, "study")?;
             rows.push((scene.name().to_string(), 1, study_of(&scene)?, None));
         }
         (None, None) => bail!("give --suite paper or --scene NAME"),

@@ -90,6 +90,7 @@ fn settings(args: &TradeoffArgs) -> Result<Settings> {
 pub fn run(args: &TradeoffArgs) -> Result<()> {
     let settings = settings(args)?;
     let scene = scene_arg::load(&args.scene)?;
+    meshing::single_light(&scene, "tradeoff")?;
     let out = output::AtomicDir::create(&args.output, &owned)?;
     let m = meshing::build(&scene);
     meshing::check(&scene, &m)?;

@@ -5,13 +5,15 @@
 //! vertex colours, the mesh as JSON, and statistics (counts and timings split
 //! like the paper's Table VIII).
 //!
-//! The files of an interpolant are in [`interpolant`].
+//! The files of an interpolant are in [`interpolant`], those of the
+//! overlays of several lights' meshes in [`overlay`].
 //!
 //! Every function returns the file's bytes; writing them (atomically) is the
 //! caller's business.
 
 pub mod drawing;
 pub mod interpolant;
+pub mod overlay;
 
 use std::collections::BTreeMap;
 
@@ -38,7 +40,7 @@ fn face_colour(f: &MeshFace) -> Rgb {
 }
 
 /// Stroke colour of an edge by the kind of its events (D0 over EEE over EV).
-fn edge_colour(events: &[Event]) -> Rgb {
+pub(crate) fn edge_colour(events: &[Event]) -> Rgb {
     let has = |k: &str| events.iter().any(|e| e.kind() == k);
     if has("D0") {
         Rgb([0x00, 0x00, 0x00])
@@ -247,7 +249,7 @@ struct Overlay {
 }
 
 /// Font size of legend lines.
-const LEGEND_SIZE: f64 = 14.0;
+pub(crate) const LEGEND_SIZE: f64 = 14.0;
 
 /// The drawing of a receiver's faces, `overlay` and edges (in that order)
 /// and the legend under them, of the whole receiver or a detail.

@@ -205,7 +205,7 @@ impl LightsMesh {
     }
 
     /// Light `k`'s mesh of the side of receiver `id` whose normal is `normal`.
-    fn side_mesh(&self, k: usize, id: PolygonId, normal: DVec3) -> Option<&ReceiverMesh> {
+    pub fn side_mesh(&self, k: usize, id: PolygonId, normal: DVec3) -> Option<&ReceiverMesh> {
         let front = &self.lights[k].receivers[id as usize];
         std::iter::once(front)
             .chain(self.backs[k][id as usize].as_ref())

@@ -21,6 +21,7 @@ pub fn interpolate(args: &BenchInterpolateArgs) -> Result<()> {
     }
     let options = interpolating::options(&args.interpolant)?;
     let scene = scene_arg::load(&args.scene)?;
+    crate::meshing::single_light(&scene, "bench interpolate")?;
     let mut runs: Vec<[f64; 6]> = Vec::new();
     let mut last = None;
     for _ in 0..args.runs {

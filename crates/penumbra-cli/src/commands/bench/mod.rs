@@ -63,6 +63,7 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
         bail!("--points and --runs must be positive");
     }
     let scene = scene_arg::load(&args.scene)?;
+    crate::meshing::single_light(&scene, "bench irradiance")?;
     let points = penumbra_points(&scene, args.points)?;
     if points.is_empty() {
         bail!(
@@ -125,6 +126,7 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
         bail!("--runs and --points must be positive");
     }
     let scene = scene_arg::load(&args.scene)?;
+    crate::meshing::single_light(&scene, "bench mesh")?;
     let (mut walls, mut t_m, mut t_bp) = (Vec::new(), Vec::new(), Vec::new());
     let mut cpu = Vec::new();
     let mut mesh = None;

@@ -1,0 +1,184 @@
+//! Files of the meshes of a scene with several lights: a drawing and the JSON
+//! of every overlay ([`crate::mesh::Overlay`]; `docs/ARCHITECTURE.md`,
+//! *Several lights*).
+
+use glam::DVec2;
+use serde_json::json;
+
+use super::drawing::{Drawing, Item, Rgb, Stroke, TEXT_LINE};
+use super::{edge_colour, LEGEND_SIZE};
+use crate::events::Event;
+use crate::geometry::tolerance::TINY;
+use crate::mesh::{LightsMesh, Overlay};
+use crate::scene::Scene;
+
+/// The events of the light-mesh edges an overlay edge lies on.
+fn edge_events(meshes: &LightsMesh, o: &Overlay, e: usize) -> Vec<Event> {
+    o.edges[e]
+        .sources
+        .iter()
+        .filter_map(|&(k, edge)| {
+            let m = meshes.side_mesh(k, o.polygon, o.receiver.plane.normal)?;
+            Some(m.edges[edge as usize].events.clone())
+        })
+        .flatten()
+        .collect()
+}
+
+/// The file stem of an overlay: `receiver-0012`, `-back` for the side
+/// facing away from the first light's centroid.
+pub fn overlay_name(meshes: &LightsMesh, o: &Overlay) -> String {
+    let front = &meshes.lights[0].receivers[o.polygon as usize].receiver;
+    let back = front.plane.normal.dot(o.receiver.plane.normal) < 0.0;
+    format!(
+        "receiver-{:04}{}",
+        o.polygon,
+        if back { "-back" } else { "" }
+    )
+}
+
+/// A drawing of an overlay: faces in grey by total irradiance at their
+/// samples (white at the overlay's largest), edges coloured by event type as
+/// in the single-light drawings (EV blue, EEE red, D0 black, boundary grey),
+/// and the edges only a cut of a non-convex emitter causes dashed grey.
+///
+/// ```
+/// use penumbra::{export, mesh, scene::{builtin, Scene}};
+/// let mut desc = builtin::description("simple-desk", 0).unwrap();
+/// desc.lights.extend(builtin::description("simple-desk", 4).unwrap().lights);
+/// let scene = Scene::build(desc, "two lights").unwrap();
+/// let m = mesh::mesh_lights(&scene, &|| {});
+/// let floor = &m.receiver_overlays(&scene, 0)[0];
+/// let svg = export::overlay::overlay_drawing(&scene, &m, floor).svg();
+/// assert_eq!(svg.matches("class=\"face\"").count(), floor.faces.len());
+/// ```
+pub fn overlay_drawing(scene: &Scene, meshes: &LightsMesh, o: &Overlay) -> Drawing {
+    let (lo, hi) = o
+        .receiver
+        .local
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), &p| {
+            (a.min(p), b.max(p))
+        });
+    let size = (hi - lo).max(DVec2::splat(TINY));
+    let scale = 1000.0 / size.max_element();
+    let map = |p: DVec2| [(p.x - lo.x) * scale, (hi.y - p.y) * scale];
+    let (w, h) = (size.x * scale, size.y * scale);
+    let artefacts = o.edges.iter().filter(|e| e.artefact).count();
+    let legend = [
+        format!(
+            "overlay of {} lights: {} faces, {} edges",
+            o.lights.len(),
+            o.faces.len(),
+            o.edges.len()
+        ),
+        format!("{artefacts} edges only from cuts of non-convex emitters (dashed grey)"),
+    ];
+    let mut d = Drawing::new(
+        [
+            -10.0,
+            -10.0,
+            w + 20.0,
+            h + 20.0 + 8.0 + TEXT_LINE * legend.len() as f64,
+        ],
+        format!(
+            "{} {}: overlay of {} lights",
+            scene.name(),
+            scene.polygon_label(o.polygon as usize),
+            o.lights.len()
+        ),
+    );
+    let values: Vec<f64> = (0..o.faces.len())
+        .map(|f| o.sample_irradiance(scene, meshes, f))
+        .collect();
+    let top = values.iter().copied().fold(TINY, f64::max);
+    for (face, value) in o.faces.iter().zip(&values) {
+        let g = (40.0 + 215.0 * (value / top).clamp(0.0, 1.0)) as u8;
+        d.items.push(Item::Fill {
+            class: "face",
+            rings: face
+                .rings
+                .iter()
+                .map(|r| r.iter().map(|&n| map(o.nodes[n as usize])).collect())
+                .collect(),
+            colour: Rgb([g, g, g]),
+        });
+    }
+    for (k, e) in o.edges.iter().enumerate() {
+        let [a, b] = e.nodes.map(|n| map(o.nodes[n as usize]));
+        let (class, stroke) = if e.artefact {
+            (
+                "artefact-edge",
+                Stroke::dashed(Rgb([0x9a, 0x9a, 0x9a]), 1.0, [4.0, 3.0]),
+            )
+        } else {
+            (
+                "edge",
+                Stroke::solid(edge_colour(&edge_events(meshes, o, k)), 1.2),
+            )
+        };
+        d.items.push(Item::Line {
+            class,
+            from: a,
+            to: b,
+            stroke,
+        });
+    }
+    for (k, line) in legend.iter().enumerate() {
+        d.items.push(Item::Text {
+            at: [4.0, h + 16.0 + TEXT_LINE * k as f64],
+            size: LEGEND_SIZE,
+            text: line.clone(),
+        });
+    }
+    d
+}
+
+/// The overlays as JSON (world coordinates): per overlay its receiver,
+/// side, lights and nodes; edges with their faces, order, artefact flag and
+/// the light-mesh edges they lie on; faces with their rings (node ids),
+/// area, total irradiance at their sample and, per light, the face of that
+/// light's mesh.
+pub fn overlays_json(
+    scene: &Scene,
+    meshes: &LightsMesh,
+    overlays: &[Overlay],
+) -> serde_json::Value {
+    let items: Vec<serde_json::Value> = overlays
+        .iter()
+        .map(|o| {
+            let world = |p: DVec2| scene.to_world(o.to_world(p)).to_array();
+            json!({
+                "polygon": o.polygon,
+                "name": overlay_name(meshes, o),
+                "normal": o.receiver.plane.normal.to_array(),
+                "lights": o.lights,
+                "vertices": o.nodes.iter().map(|&p| world(p)).collect::<Vec<_>>(),
+                "edges": o.edges.iter().map(|e| json!({
+                    "nodes": e.nodes,
+                    "faces": e.faces,
+                    "order": e.order.map(|x| format!("D{x}")),
+                    "artefact": e.artefact,
+                    "light_edges": e.sources,
+                })).collect::<Vec<_>>(),
+                "faces": o.faces.iter().enumerate().map(|(f, face)| json!({
+                    "rings": face.rings,
+                    "area": face.area,
+                    "sample": world(face.sample),
+                    "irradiance": o.sample_irradiance(scene, meshes, f),
+                    "light_faces": face.light_faces,
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "scene": scene.name(),
+        "lights": scene.lights().iter().map(|l| json!({
+            "emitter": l.emitter,
+            "vertices": l.vertices.iter().map(|&v| scene.to_world(v).to_array()).collect::<Vec<_>>(),
+            "radiance": l.radiance,
+            "split_edges": l.split_edges,
+        })).collect::<Vec<_>>(),
+        "overlays": items,
+    })
+}
