@@ -71,6 +71,11 @@ pub struct SceneArgs {
     /// once for all of them, or once per --light, in order.
     #[arg(long)]
     pub radiance: Vec<f64>,
+    /// Refuse a scene file with degenerate, non-planar or out-of-range
+    /// polygons instead of dropping, splitting or clamping them (with a
+    /// warning).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

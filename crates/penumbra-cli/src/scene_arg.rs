@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use penumbra::scene::{builtin, json, obj, Light, Scene};
+use penumbra::scene::{builtin, json, obj, Light, Repair, Scene};
 
 use crate::args::SceneArgs;
 
@@ -35,7 +35,16 @@ pub fn load(args: &SceneArgs) -> Result<Scene> {
             "{origin}: unknown scene file type; use a .json or .obj file, or a built-in scene name"
         ),
     };
-    Ok(Scene::build(desc, &origin)?)
+    let repair = if args.strict {
+        Repair::Strict
+    } else {
+        Repair::Forgive
+    };
+    let (scene, warnings) = Scene::build_with(desc, &origin, repair)?;
+    for w in warnings {
+        eprintln!("warning: {w} (--strict refuses this)");
+    }
+    Ok(scene)
 }
 
 /// A built-in scene lit from every light position `--light` names (0 if none).

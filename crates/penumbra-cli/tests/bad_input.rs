@@ -148,14 +148,98 @@ fn invalid_polygons_are_named() {
             "vertex 2 has z = 1e308, beyond the limit |coordinate| <= 1e30",
         ),
     ];
+    // Degenerate, non-planar and too bright polygons are repaired by
+    // default (`repaired_polygons_warn`) and refused with --strict.
+    let repairable = [
+        "distinct vertices",
+        "zero area",
+        "not planar",
+        "reflectance",
+    ];
     for (k, (polygon, problem)) in cases.iter().enumerate() {
         let scene = scene_with_polygon(&format!("polygon-{k}"), polygon);
+        let mut args = irradiance_at_origin(&scene);
+        if repairable.iter().any(|r| problem.contains(r)) {
+            args.push("--strict".into());
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
         if problem.starts_with("invalid") {
-            fails_scene(&scene, &[&scene, problem]);
+            fails_with(&args, &[&scene, problem]);
         } else {
-            fails_scene(&scene, &[&scene, "polygon 1 (\"thin\")", problem]);
+            fails_with(&args, &[&scene, "polygon 1 (\"thin\")", problem]);
         }
     }
+}
+
+#[test]
+fn repaired_polygons_warn() {
+    // Without --strict: one warning line per kind of repair, naming the
+    // polygons (JSON) or the lines (OBJ), and the command runs.
+    let cases = [
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[1,0,1]], "name": "thin"}"#,
+            "dropped 1 degenerate polygon (fewer than three distinct vertices, or zero area): polygon 1",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[1,1,1.1],[0,1,1]], "name": "bent"}"#,
+            "split 1 non-planar polygon into triangles: polygon 1",
+        ),
+        (
+            r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1]], "name": "bright", "reflectance": 1.5}"#,
+            "clamped the reflectance of 1 polygon into [0, 1]: polygon 1",
+        ),
+    ];
+    for (k, (polygon, warning)) in cases.iter().enumerate() {
+        let scene = scene_with_polygon(&format!("repair-{k}"), polygon);
+        let (code, stdout, stderr) = penumbra(&["irradiance", "--scene", &scene, "--at", "2,2,0"]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(stdout.contains("irradiance"), "{stdout}");
+        let lines: Vec<&str> = stderr
+            .lines()
+            .filter(|l| l.starts_with("warning:"))
+            .collect();
+        assert_eq!(lines.len(), 1, "{stderr}");
+        assert!(
+            lines[0].contains(&scene) && lines[0].contains(warning),
+            "{stderr}"
+        );
+    }
+    // An OBJ with many degenerate faces names the first lines and counts the rest.
+    let mut obj = String::from("v -5 -5 0\nv 5 -5 0\nv 5 5 0\nv -5 5 0\nf 1 2 3 4\n");
+    for _ in 0..7 {
+        obj.push_str("f 1 2 2\n");
+    }
+    let path = write("repair-obj", "scene.obj", &obj);
+    let (code, _, stderr) = penumbra(&[
+        "irradiance",
+        "--scene",
+        &path,
+        "--at",
+        "0,0,0",
+        "--light",
+        "-1,-1,2;-1,1,2;1,1,2;1,-1,2",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr.contains("dropped 7 degenerate polygons")
+            && stderr.contains("line 6, line 7, line 8, line 9, line 10 and 2 more"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = penumbra(&[
+        "irradiance",
+        "--scene",
+        &path,
+        "--at",
+        "0,0,0",
+        "--light",
+        "-1,-1,2;-1,1,2;1,1,2;1,-1,2",
+        "--strict",
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("line 6") && stderr.contains("distinct vertices"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -151,6 +151,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
                 scene: name.clone(),
                 light: args.light.clone().into_iter().collect(),
                 radiance: args.radiance.into_iter().collect(),
+                strict: false,
             })?;
             crate::meshing::single_light(&scene, "evaluate")?;
             settings.keep_images = true;

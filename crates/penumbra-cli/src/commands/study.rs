@@ -51,6 +51,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
                 scene: name.clone(),
                 light: args.light.clone().into_iter().collect(),
                 radiance: args.radiance.into_iter().collect(),
+                strict: false,
             })?;
             crate::meshing::single_light(&scene, "study")?;
             rows.push((scene.name().to_string(), 1, study_of(&scene)?, None));

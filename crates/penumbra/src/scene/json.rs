@@ -101,6 +101,7 @@ pub fn parse(text: &str, file: &str) -> Result<SceneDescription, SceneError> {
                 Some(Reflectance::Rgb(c)) => c,
             },
             object: p.object,
+            line: None,
         })
         .collect();
     let name = scene.name.unwrap_or_else(|| {

@@ -100,11 +100,13 @@ pub mod json;
 mod light_arg;
 pub mod obj;
 mod ray;
+mod repair;
 mod sample;
 mod validate;
 
 pub use error::SceneError;
 pub use light_arg::parse_light_arg;
+pub use repair::Repair;
 pub use sample::SurfaceSampler;
 
 use std::sync::Arc;
@@ -130,6 +132,9 @@ pub struct Polygon {
     pub reflectance: Rgb,
     /// Object id; `None` means "the connected component of welded polygons".
     pub object: Option<u32>,
+    /// The line of the file it was read from, if known (OBJ faces), for messages.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<usize>,
 }
 
 impl Polygon {
@@ -140,6 +145,7 @@ impl Polygon {
             name: None,
             reflectance: [0.7; 3],
             object: None,
+            line: None,
         }
     }
 
@@ -288,8 +294,43 @@ struct Shared {
 impl Scene {
     /// Validate a description (world coordinates) and build the scene in its
     /// local frame (module documentation). `origin` (a file name or a built-in
-    /// scene name) prefixes every error message.
+    /// scene name) prefixes every error message. Every invalid polygon is an
+    /// error ([`Repair::Strict`]).
     pub fn build(desc: SceneDescription, origin: &str) -> Result<Scene, SceneError> {
+        Scene::build_with(desc, origin, Repair::Strict).map(|(scene, _)| scene)
+    }
+
+    /// [`Scene::build`], repairing what `repair` allows instead of refusing
+    /// it, with one warning line per kind of repair made ([`Repair`]).
+    ///
+    /// ```
+    /// use penumbra::scene::{Scene, SceneDescription, Polygon, Light, Repair};
+    /// use glam::DVec3;
+    /// let quad = |z: f64| Polygon::new(vec![
+    ///     DVec3::new(-1.0, -1.0, z), DVec3::new(1.0, -1.0, z),
+    ///     DVec3::new(1.0, 1.0, z), DVec3::new(-1.0, 1.0, z),
+    /// ]);
+    /// let sliver = Polygon::new(vec![DVec3::ZERO, DVec3::X, DVec3::ZERO]);
+    /// let desc = SceneDescription {
+    ///     name: "with a sliver".into(),
+    ///     polygons: vec![quad(0.0), sliver, quad(0.5).with_reflectance([1.5, 0.5, 0.5])],
+    ///     lights: vec![Light::new(vec![
+    ///         DVec3::new(-0.5, -0.5, 1.0), DVec3::new(-0.5, 0.5, 1.0),
+    ///         DVec3::new(0.5, 0.5, 1.0), DVec3::new(0.5, -0.5, 1.0),
+    ///     ], 1.0)],
+    ///     views: vec![],
+    /// };
+    /// assert!(Scene::build(desc.clone(), "example").is_err());
+    /// let (scene, warnings) = Scene::build_with(desc, "example", Repair::Forgive).unwrap();
+    /// assert_eq!(scene.polygons().len(), 2);
+    /// assert_eq!(scene.polygons()[1].reflectance, [1.0, 0.5, 0.5]);
+    /// assert_eq!(warnings.len(), 2);
+    /// ```
+    pub fn build_with(
+        desc: SceneDescription,
+        origin: &str,
+        repair: Repair,
+    ) -> Result<(Scene, Vec<String>), SceneError> {
         validate::coordinates(&desc, origin)?;
         let Some((lo, hi)) = validate::bounds(&desc) else {
             return Err(validate::no_light(origin));
@@ -323,10 +364,7 @@ impl Scene {
                 origin,
             )?);
         }
-        let mut polygons = desc.polygons;
-        for (index, polygon) in polygons.iter_mut().enumerate() {
-            validate::polygon(polygon, index, &tolerance, origin)?;
-        }
+        let (mut polygons, warnings) = repair::polygons(desc.polygons, &tolerance, origin, repair)?;
         if polygons.is_empty() {
             return Err(SceneError::invalid(origin, "the scene has no polygons"));
         }
@@ -342,7 +380,7 @@ impl Scene {
         if views.is_empty() {
             views.push(default_view(&geometry, &lights[0]));
         }
-        Ok(Scene {
+        let scene = Scene {
             shared: Arc::new(Shared {
                 name: desc.name,
                 polygons,
@@ -356,7 +394,8 @@ impl Scene {
             }),
             lights: lights.into(),
             active: 0,
-        })
+        };
+        Ok((scene, warnings))
     }
 
     /// The same scene as lit by light `k` of [`Scene::lights`] alone: what

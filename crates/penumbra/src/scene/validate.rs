@@ -73,10 +73,14 @@ pub(super) fn light_label(k: usize, count: usize) -> String {
     }
 }
 
-fn describe(index: usize, polygon: &Polygon) -> String {
-    match &polygon.name {
-        Some(n) => format!("polygon {index} (\"{n}\")"),
-        None => format!("polygon {index}"),
+/// `polygon 3`, with its name and its line in the file where known:
+/// `polygon 3 ("lamp", line 17)`.
+pub(super) fn describe(index: usize, polygon: &Polygon) -> String {
+    match (&polygon.name, polygon.line) {
+        (Some(n), Some(l)) => format!("polygon {index} (\"{n}\", line {l})"),
+        (Some(n), None) => format!("polygon {index} (\"{n}\")"),
+        (None, Some(l)) => format!("polygon {index} (line {l})"),
+        (None, None) => format!("polygon {index}"),
     }
 }
 
@@ -88,16 +92,46 @@ fn dedup_cyclic(vertices: &mut Vec<DVec3>, weld: f64) {
     }
 }
 
+/// What is wrong with a polygon, by what could be done about it
+/// ([`super::repair`]).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum Problem {
+    /// Fewer than three distinct vertices, or zero area: it can only be dropped.
+    Degenerate(String),
+    /// Farther from planar than the tolerance: it can be split into triangles.
+    NonPlanar(String),
+    /// A reflectance channel outside `[0, 1]`: it can be clamped.
+    Reflectance(String),
+    /// Anything else (self-intersecting): no repair.
+    Other(String),
+}
+
+impl Problem {
+    /// The message.
+    pub(super) fn message(&self) -> &str {
+        match self {
+            Problem::Degenerate(m)
+            | Problem::NonPlanar(m)
+            | Problem::Reflectance(m)
+            | Problem::Other(m) => m,
+        }
+    }
+}
+
 /// Shape checks common to polygons and the light (coordinates already checked
 /// by [`coordinates`]): >= 3 distinct
 /// vertices, non-zero area, planar, simple. Returns the unit normal.
 fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, String> {
+    check_shape_typed(vertices, tol).map_err(|p| p.message().to_string())
+}
+
+fn check_shape_typed(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Problem> {
     dedup_cyclic(vertices, tol.weld);
     if vertices.len() < 3 {
-        return Err(format!(
+        return Err(Problem::Degenerate(format!(
             "has {} distinct vertices; at least 3 are needed",
             vertices.len()
-        ));
+        )));
     }
     let newell = newell_normal(vertices);
     let extent = vertices
@@ -114,7 +148,9 @@ fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Stri
         Some(newell)
     };
     let Some(normal) = normal else {
-        return Err("has zero area (its vertices are collinear)".into());
+        return Err(Problem::Degenerate(
+            "has zero area (its vertices are collinear)".into(),
+        ));
     };
     let plane = Plane::from_point_normal(vertex_centroid(vertices), normal);
     let (worst, dist) = vertices
@@ -123,17 +159,17 @@ fn check_shape(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3, Stri
         .map(|(k, v)| (k, plane.signed_distance(*v).abs()))
         .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
     if dist > tol.planarity {
-        return Err(format!(
+        return Err(Problem::NonPlanar(format!(
             "is not planar: vertex {worst} is {dist:.3e} from the polygon's plane (tolerance {:.1e}); split it into planar pieces",
             tol.planarity
-        ));
+        )));
     }
     let frame = Frame::new(vertices[0], plane.normal, vertices[1] - vertices[0]);
     let local: Vec<DVec2> = vertices.iter().map(|&p| frame.to_local(p)).collect();
     if let Some((i, j)) = polygon2d::first_self_intersection(&local) {
-        return Err(format!(
+        return Err(Problem::Other(format!(
             "is self-intersecting: edges {i} and {j} cross or overlap"
-        ));
+        )));
     }
     Ok(plane.normal)
 }
@@ -153,29 +189,38 @@ fn widest_triangle_normal(vertices: &[DVec3], tol: f64) -> Option<DVec3> {
     (off_line(&c) > tol).then(|| (b - a).cross(c - a))
 }
 
-/// Validate polygon `index` in place (duplicate consecutive vertices are removed).
-pub(super) fn polygon(
-    polygon: &mut Polygon,
-    index: usize,
-    tol: &Tolerance,
-    origin: &str,
-) -> Result<(), SceneError> {
-    let err = |problem: String| SceneError::Polygon {
-        origin: origin.to_string(),
-        polygon: describe(index, polygon),
-        problem,
-    };
+/// Validate a polygon in place (duplicate consecutive vertices are removed).
+pub(super) fn polygon(polygon: &mut Polygon, tol: &Tolerance) -> Result<(), Problem> {
     let mut vertices = polygon.vertices.clone();
-    check_shape(&mut vertices, tol).map_err(err)?;
+    check_shape_typed(&mut vertices, tol)?;
     if let Some(c) = polygon
         .reflectance
         .iter()
         .find(|c| !(0.0..=1.0).contains(*c))
     {
-        return Err(err(format!("reflectance {c} is outside [0, 1]")));
+        let problem = format!("reflectance {c} is outside [0, 1]");
+        return Err(if c.is_nan() {
+            Problem::Other(problem)
+        } else {
+            Problem::Reflectance(problem)
+        });
     }
     polygon.vertices = vertices;
     Ok(())
+}
+
+/// The error of polygon `index`'s problem.
+pub(super) fn polygon_error(
+    origin: &str,
+    index: usize,
+    polygon: &Polygon,
+    problem: &Problem,
+) -> SceneError {
+    SceneError::Polygon {
+        origin: origin.to_string(),
+        polygon: describe(index, polygon),
+        problem: problem.message().to_string(),
+    }
 }
 
 /// Validate emitter `index` of `count`: a shape as above with positive

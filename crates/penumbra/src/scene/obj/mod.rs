@@ -170,6 +170,7 @@ fn split_emitters(reader: &Reader, options: &ObjOptions) -> (Vec<Polygon>, Vec<E
                 name: face.name.clone(),
                 reflectance: material.and_then(|m| m.kd).unwrap_or(DEFAULT_REFLECTANCE),
                 object: face.object,
+                line: Some(face.line),
             }),
         }
     }
