@@ -23,7 +23,8 @@
 //! # Modules, by stage
 //!
 //! * Input
-//!   * [`scene`]: polygons and one convex light in a local frame; JSON
+//!   * [`scene`]: polygons and any number of lights (non-convex emitters
+//!     split into convex lights) in a local frame; JSON
 //!     ([`scene::json`]), OBJ ([`scene::obj`]) and built-in scenes
 //!     ([`scene::builtin`]: the paper's desks, the Cornell box, the generated
 //!     families `tables-K`, `clutter-N`, `sphere-N`).
@@ -42,7 +43,8 @@
 //!   traces, built incrementally by an [`arrangement::Builder`].
 //! * Mesh: [`mesh`], the discovery loop (`mesh::discovery`) and the merging of equal structures;
 //!   [`mesh::ReceiverMesh`] is the planar map (half-edges, faces, point
-//!   location), [`mesh::verify`] checks its invariants.
+//!   location), [`mesh::verify`] checks its invariants; [`mesh::mesh_lights`]
+//!   meshes every light and overlays their meshes ([`mesh::Overlay`]).
 //! * Reduction: [`reduction`], area-based edge elimination on a receiver's
 //!   planar map (Sec. V-B.1): small faces merged into neighbours, merged
 //!   faces keeping their exact faces as parts so that evaluation stays exact.
