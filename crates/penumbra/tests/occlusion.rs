@@ -151,11 +151,13 @@ fn square(x: f64, y: f64, side: f64, h: f64) -> Polygon {
 }
 
 #[test]
-fn an_occluder_in_anothers_umbra_casts_no_visible_trace() {
+fn an_occluder_in_anothers_umbra_leaves_the_mesh_unchanged() {
     // A small square 0.2 m under a big one, inside the big one's umbra seen
     // from the whole light: from the floor, every critical line of the small
-    // square's events passes through the big square. Its EV traces with the
-    // source are hidden whole, and the mesh is the big square's alone.
+    // square's events passes through the big square. EV traces are left
+    // whole (cutting them by blockers made meshes miss events, see
+    // `events::visible_parts`), and merging equal structures removes them:
+    // the mesh is the big square's alone.
     let floor = Polygon::new(vec![
         DVec3::new(-3.0, -3.0, 0.0),
         DVec3::new(3.0, -3.0, 0.0),
@@ -168,24 +170,14 @@ fn an_occluder_in_anothers_umbra_casts_no_visible_trace() {
     let scene = common::scene_of(vec![floor.clone(), big.clone(), small], light.clone());
     let r = Receiver::new(&scene, 0);
     let (traces, _) = events::source_traces(&scene, &r);
-    let topo = scene.topology();
-    let of_small = |e: &Event| match *e {
-        Event::SourceVertexEdge { edge, .. } => topo.edge_polygons(edge).contains(&2),
-        Event::SourceEdgeVertex { vertex, .. } => topo
-            .vertex_edges(vertex)
-            .iter()
-            .any(|&e| topo.edge_polygons(e).contains(&2)),
-        _ => false,
+    let ev = |e: &Event| {
+        matches!(
+            e,
+            Event::SourceVertexEdge { .. } | Event::SourceEdgeVertex { .. }
+        )
     };
-    let small_traces: Vec<&Trace> = traces.iter().filter(|t| of_small(&t.event)).collect();
-    assert!(!small_traces.is_empty(), "the small square casts EV traces");
-    for t in small_traces {
-        let mut out = Vec::new();
-        events::visible_parts(&scene, &r, t, 1e-10, &mut out);
-        assert!(out.is_empty(), "{:?} keeps {out:?}", t.event);
-    }
-    // The big square's own traces are seen whole.
-    for t in traces.iter().filter(|t| !of_small(&t.event)) {
+    assert!(traces.iter().any(|t| ev(&t.event)));
+    for t in traces.iter().filter(|t| ev(&t.event)) {
         let mut out = Vec::new();
         assert_eq!(events::visible_parts(&scene, &r, t, 1e-10, &mut out), 1);
         assert_eq!((out[0].a, out[0].b), (t.a, t.b), "{:?}", t.event);

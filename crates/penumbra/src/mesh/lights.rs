@@ -370,7 +370,9 @@ impl Overlay {
 
     /// How many of this side's lights have, at face `f`'s sample, a
     /// from-point structure other than their mesh face's (0 for a correct
-    /// overlay).
+    /// overlay). A sample within the point-on-polygon tolerance of a light
+    /// mesh's edges is not compared for that light (as [`super::verify`]
+    /// leaves out such points): a sliver's sample may lie on an edge.
     pub fn impure_lights(&self, scene: &Scene, meshes: &LightsMesh, f: usize) -> usize {
         let face = &self.faces[f];
         let world = self.receiver.frame.to_world(face.sample);
