@@ -21,7 +21,7 @@ use glam::{DVec2, DVec3};
 
 use rayon::prelude::*;
 
-use super::{mesh_scene_with_progress, mesh_side, MeshFailure, ReceiverMesh, SceneMesh};
+use super::{assemble, mesh_receiver_checked, mesh_side, MeshFailure, ReceiverMesh, SceneMesh};
 use crate::arrangement::{Arrangement, Segment};
 use crate::backprojection::{from_point, EffectiveSource, Query, SourceVertex};
 use crate::events::{Event, Receiver};
@@ -59,49 +59,63 @@ pub struct LightsMesh {
 /// assert!(exact > 0.0 && (through_mesh - exact).abs() <= 1e-9 * exact);
 /// ```
 pub fn mesh_lights(scene: &Scene, receiver_done: &(dyn Fn() + Sync)) -> LightsMesh {
+    // One pool of (light, receiver) jobs, so that no light's last receivers
+    // leave a core idle; the same meshes in the same order on any number
+    // of threads.
+    let n = scene.polygons().len();
+    let jobs: Vec<(usize, PolygonId)> = (0..scene.lights().len())
+        .flat_map(|k| (0..n as PolygonId).map(move |id| (k, id)))
+        .collect();
+    let mut done: Vec<Job> = jobs
+        .par_iter()
+        .map(|&(k, id)| {
+            let lit = scene.lit_by(k);
+            let front = mesh_receiver_checked(&lit, id);
+            let back = back_side(&lit, &front.0.value);
+            receiver_done();
+            (front, back)
+        })
+        .collect();
     let mut lights = Vec::new();
     let mut backs = Vec::new();
-    for lit in scene.each_light() {
-        let mut front = mesh_scene_with_progress(&lit, receiver_done);
-        let (back, failures) = back_sides(&lit, &front);
-        front.failures.extend(failures);
+    for _ in 0..scene.lights().len() {
+        let rest = done.split_off(n);
+        let (fronts, light_backs): (Vec<_>, Vec<_>) = done.into_iter().unzip();
+        let mut front = assemble(fronts);
+        let mut meshes = Vec::with_capacity(n);
+        for (m, failures) in light_backs {
+            front.failures.extend(failures);
+            meshes.push(m);
+        }
         lights.push(front);
-        backs.push(back);
+        backs.push(meshes);
+        done = rest;
     }
     LightsMesh { lights, backs }
 }
 
-/// The meshes of the back sides that the light reaches (their failures
-/// prefixed "back side").
-fn back_sides(lit: &Scene, front: &SceneMesh) -> (Vec<Option<ReceiverMesh>>, Vec<MeshFailure>) {
-    let meshed: Vec<(Option<ReceiverMesh>, Vec<MeshFailure>)> = front
-        .receivers
-        .par_iter()
-        .map(|rm| {
-            let back = rm.receiver.back(lit);
-            if back.source.is_none() {
-                return (None, Vec::new());
-            }
-            let (m, failures) = mesh_side(lit, back);
-            let failures = failures
-                .into_iter()
-                .map(|f| MeshFailure {
-                    message: format!("back side: {}", f.message),
-                    ..f
-                })
-                .collect();
-            (Some(m), failures)
-        })
-        .collect();
-    let mut failures = Vec::new();
-    let backs = meshed
+/// One job's result: the front side (timed, with failures) and the back side.
+type Job = (
+    (super::Timed<ReceiverMesh>, Vec<MeshFailure>),
+    (Option<ReceiverMesh>, Vec<MeshFailure>),
+);
+
+/// The mesh of the back side of `front`'s receiver if the light reaches it
+/// (its failures prefixed "back side").
+fn back_side(lit: &Scene, front: &ReceiverMesh) -> (Option<ReceiverMesh>, Vec<MeshFailure>) {
+    let back = front.receiver.back(lit);
+    if back.source.is_none() {
+        return (None, Vec::new());
+    }
+    let (m, failures) = mesh_side(lit, back);
+    let failures = failures
         .into_iter()
-        .map(|(m, f)| {
-            failures.extend(f);
-            m
+        .map(|f| MeshFailure {
+            message: format!("back side: {}", f.message),
+            ..f
         })
         .collect();
-    (backs, failures)
+    (Some(m), failures)
 }
 
 impl LightsMesh {

@@ -134,6 +134,11 @@ pub fn mesh_scene_with_progress(scene: &Scene, receiver_done: &(dyn Fn() + Sync)
             meshed
         })
         .collect();
+    assemble(timed)
+}
+
+/// The scene mesh of every receiver's timed mesh and failures, in polygon order.
+fn assemble(timed: Vec<(Timed<ReceiverMesh>, Vec<MeshFailure>)>) -> SceneMesh {
     let (t_mesh, t_bp) = timed
         .iter()
         .fold((0.0, 0.0), |acc, t| (acc.0 + t.0.t_mesh, acc.1 + t.0.t_bp));
