@@ -95,6 +95,8 @@ fn mesh_writes_overlays_and_verify_passes() {
         "the L's cut casts artefact edges"
     );
     assert!(out.join("overlay/receiver-0000.svg").exists());
+    let glb = std::fs::read(out.join("mesh.glb")).unwrap();
+    assert_eq!(&glb[..4], b"glTF");
     let stats: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
     assert_eq!(stats["lights"].as_array().unwrap().len(), 3);

@@ -319,3 +319,38 @@ fn random_scenes_with_several_and_non_convex_lights_verify() {
     }
     assert!(artefact_edges > 0);
 }
+
+#[test]
+fn the_overlays_glb_reads_back_and_covers_every_lit_side() {
+    let scene = lit_from("simple-desk", &[0, 4]);
+    let m = mesh::mesh_lights(&scene, &|| {});
+    let overlays = m.overlays(&scene);
+    let glb = penumbra::export::overlay::overlays_glb(&scene, &m, &overlays);
+    let gltf = gltf::Gltf::from_slice(&glb).expect("a valid GLB");
+    let blob = gltf.blob.as_deref().expect("binary chunk");
+    let prim = gltf.meshes().next().unwrap().primitives().next().unwrap();
+    let reader = prim.reader(|_| Some(blob));
+    let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+    let colours: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
+    assert_eq!(positions.len(), colours.len());
+    assert_eq!(positions.len() % 3, 0);
+    assert!(colours.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
+    assert!(colours.iter().flatten().any(|&c| c > 0.5), "lit somewhere");
+    // The triangles cover every overlay once: their areas add up to the
+    // lit sides' areas (single precision positions).
+    let area: f64 = positions
+        .chunks_exact(3)
+        .map(|t| {
+            let p: Vec<DVec3> = t
+                .iter()
+                .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+                .collect();
+            0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length()
+        })
+        .sum();
+    let sides: f64 = overlays
+        .iter()
+        .map(|o| scene.geometry(o.polygon as usize).area)
+        .sum();
+    assert!((area - sides).abs() <= 1e-5 * sides, "{area} vs {sides}");
+}

@@ -236,6 +236,10 @@ fn run_lights(scene: &penumbra::scene::Scene, args: &MeshArgs) -> Result<()> {
         "overlay.json",
         serde_json::to_string(&export::overlay::overlays_json(scene, &m, &overlays))?.as_bytes(),
     )?;
+    out.write(
+        "mesh.glb",
+        &export::overlay::overlays_glb(scene, &m, &overlays),
+    )?;
     let faces: usize = overlays.iter().map(|o| o.faces.len()).sum();
     let artefacts: usize = overlays
         .iter()
@@ -261,7 +265,7 @@ fn run_lights(scene: &penumbra::scene::Scene, args: &MeshArgs) -> Result<()> {
     )?;
     out.commit()?;
     eprintln!(
-        "{}: {} lights, overlays of {} lit receiver sides with {faces} faces ({artefacts} edges only from cuts of non-convex emitters) in {t_total:.3} s; wrote {}/{{overlay.json, stats.json}} and {} drawings in overlay/",
+        "{}: {} lights, overlays of {} lit receiver sides with {faces} faces ({artefacts} edges only from cuts of non-convex emitters) in {t_total:.3} s; wrote {}/{{mesh.glb, overlay.json, stats.json}} and {} drawings in overlay/",
         scene.name(),
         scene.lights().len(),
         overlays.len(),

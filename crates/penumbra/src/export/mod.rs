@@ -423,7 +423,12 @@ pub fn scene_glb(scene: &Scene, mesh: &SceneMesh) -> Vec<u8> {
 
 /// A glTF binary of unlit triangles (three vertices each, local frame)
 /// coloured by the radiance at each vertex, auto-exposed as [`scene_glb`] says.
-fn shaded_glb(scene: &Scene, name: &str, positions: &[[f32; 3]], radiance: &[[f64; 3]]) -> Vec<u8> {
+pub(crate) fn shaded_glb(
+    scene: &Scene,
+    name: &str,
+    positions: &[[f32; 3]],
+    radiance: &[[f64; 3]],
+) -> Vec<u8> {
     let peaks: Vec<f64> = radiance
         .iter()
         .map(|c| c.iter().copied().fold(0.0, f64::max))

@@ -1,6 +1,6 @@
 //! Files of the meshes of a scene with several lights: a drawing and the JSON
-//! of every overlay ([`crate::mesh::Overlay`]; `docs/ARCHITECTURE.md`,
-//! *Several lights*).
+//! of every overlay, and a glTF binary of them all ([`crate::mesh::Overlay`];
+//! `docs/ARCHITECTURE.md`, *Several lights*).
 
 use glam::DVec2;
 use serde_json::json;
@@ -8,7 +8,7 @@ use serde_json::json;
 use super::drawing::{Drawing, Item, Rgb, Stroke, TEXT_LINE};
 use super::{edge_colour, LEGEND_SIZE};
 use crate::events::Event;
-use crate::geometry::tolerance::TINY;
+use crate::geometry::tolerance::{EXPORT_LIFT, TINY};
 use crate::mesh::{LightsMesh, Overlay};
 use crate::scene::Scene;
 
@@ -181,4 +181,68 @@ pub fn overlays_json(
         })).collect::<Vec<_>>(),
         "overlays": items,
     })
+}
+
+/// A glTF 2.0 binary of every overlay's faces (ear-clipped), coloured by the
+/// total irradiance from every light at each vertex, evaluated from the
+/// face's per-light backprojections (vertices are not shared between faces,
+/// so discontinuities stay sharp), as [`super::scene_glb`] does for one light.
+///
+/// ```
+/// use penumbra::{export, mesh, scene::{builtin, Scene}};
+/// let mut desc = builtin::description("cornell-box", 0).unwrap();
+/// desc.lights.push(desc.lights[0].clone());
+/// let scene = Scene::build(desc, "twice").unwrap();
+/// let m = mesh::mesh_lights(&scene, &|| {});
+/// let glb = export::overlay::overlays_glb(&scene, &m, &m.overlays(&scene));
+/// assert_eq!(&glb[..4], b"glTF");
+/// ```
+pub fn overlays_glb(scene: &Scene, meshes: &LightsMesh, overlays: &[Overlay]) -> Vec<u8> {
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut radiance: Vec<[f64; 3]> = Vec::new();
+    for o in overlays {
+        let rho = scene.polygons()[o.polygon as usize].reflectance;
+        // Off the surface a hair towards the side's lights, so that a
+        // receiver's two sides do not fight in a viewer.
+        let lift = o.receiver.plane.normal * (EXPORT_LIFT * scene.tolerance().diameter);
+        for (f, face) in o.faces.iter().enumerate() {
+            let rings: Vec<Vec<DVec2>> = face
+                .rings
+                .iter()
+                .map(|r| r.iter().map(|&n| o.nodes[n as usize]).collect())
+                .collect();
+            for p in ear_clipped(&rings) {
+                let e = o.face_irradiance(scene, meshes, f, p).max(0.0);
+                let w = o.to_world(p) + lift;
+                positions.push([w.x as f32, w.y as f32, w.z as f32]);
+                let k = std::f64::consts::FRAC_1_PI * e;
+                radiance.push([rho[0] * k, rho[1] * k, rho[2] * k]);
+            }
+        }
+    }
+    super::shaded_glb(
+        scene,
+        "overlay of the lights' meshes",
+        &positions,
+        &radiance,
+    )
+}
+
+/// The triangle corners of an ear clipping of a face's rings (outer first,
+/// then holes).
+fn ear_clipped(rings: &[Vec<DVec2>]) -> Vec<DVec2> {
+    let mut points: Vec<[f64; 2]> = Vec::new();
+    let mut holes = Vec::new();
+    for (k, r) in rings.iter().enumerate() {
+        if k > 0 {
+            holes.push(points.len());
+        }
+        points.extend(r.iter().map(|p| [p.x, p.y]));
+    }
+    let mut indices: Vec<usize> = Vec::new();
+    earcut::Earcut::new().earcut(points.iter().copied(), &holes, &mut indices);
+    indices
+        .iter()
+        .map(|&i| DVec2::new(points[i][0], points[i][1]))
+        .collect()
 }
