@@ -26,7 +26,7 @@ pub(super) struct Extracted {
     pub carriers: Vec<crate::topology::EdgeId>,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum NodeKey {
     Source(u32),
     End(EndKey),
@@ -35,7 +35,9 @@ enum NodeKey {
 struct Nodes {
     pos: Vec<DVec2>,
     parent: Vec<u32>,
-    keyed: Vec<(NodeKey, u32)>,
+    /// The node of each key met so far (a hash: a sphere's shadow projects
+    /// hundreds of occluder vertices onto the light).
+    keyed: rustc_hash::FxHashMap<NodeKey, u32>,
 }
 
 impl Nodes {
@@ -45,13 +47,14 @@ impl Nodes {
         self.pos.len() as u32 - 1
     }
     fn keyed(&mut self, key: NodeKey, p: DVec2) -> u32 {
-        if !matches!(key, NodeKey::End(EndKey::Unique)) {
-            if let Some(&(_, id)) = self.keyed.iter().find(|(k, _)| *k == key) {
-                return id;
-            }
+        if matches!(key, NodeKey::End(EndKey::Unique)) {
+            return self.add(p);
+        }
+        if let Some(&id) = self.keyed.get(&key) {
+            return id;
         }
         let id = self.add(p);
-        self.keyed.push((key, id));
+        self.keyed.insert(key, id);
         id
     }
     fn find(&mut self, mut i: u32) -> u32 {
@@ -140,7 +143,7 @@ pub(super) fn visible_loops(
     let mut nodes = Nodes {
         pos: Vec::new(),
         parent: Vec::new(),
-        keyed: Vec::new(),
+        keyed: Default::default(),
     };
     let mut segments = carrier_segments(source, occluders, &edges, merge, &mut nodes);
     split_segments(&mut segments, &mut nodes, merge);
@@ -225,6 +228,11 @@ fn carrier_segments(
             splits: Vec::new(),
         })
         .collect();
+    // Each carrier segment once, by its carrier and end nodes.
+    let mut seen: rustc_hash::FxHashSet<(Carrier, u32, u32)> = segments
+        .iter()
+        .map(|s| (s.carrier, s.na.min(s.nb), s.na.max(s.nb)))
+        .collect();
     for occ in occluders {
         let m = occ.points.len();
         let ids: Vec<u32> = (0..m)
@@ -240,10 +248,7 @@ fn carrier_segments(
             if na == nb || a == b || edges.segment_outside(a, b, margin) {
                 continue;
             }
-            let duplicate = segments.iter().any(|s| {
-                s.carrier == carrier && ((s.na == na && s.nb == nb) || (s.na == nb && s.nb == na))
-            });
-            if !duplicate {
+            if seen.insert((carrier, na.min(nb), na.max(nb))) {
                 segments.push(Segment {
                     a,
                     b,
