@@ -354,3 +354,34 @@ fn the_overlays_glb_reads_back_and_covers_every_lit_side() {
         .sum();
     assert!((area - sides).abs() <= 1e-5 * sides, "{area} vs {sides}");
 }
+
+#[test]
+fn meshes_of_several_lights_are_the_same_on_one_thread_and_on_all() {
+    let scene = lit_from("simple-desk", &[0, 4, 8]);
+    let summary = |m: &mesh::LightsMesh| -> Vec<(usize, usize, usize)> {
+        m.overlays(&scene)
+            .iter()
+            .map(|o| (o.polygon as usize, o.faces.len(), o.edges.len()))
+            .chain(m.lights.iter().flat_map(|l| {
+                l.receivers
+                    .iter()
+                    .map(|r| (r.receiver.polygon as usize, r.faces.len(), r.edges.len()))
+            }))
+            .collect()
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| mesh::mesh_lights(&scene, &|| {}));
+    let all = mesh::mesh_lights(&scene, &|| {});
+    assert_eq!(summary(&one), summary(&all));
+    // The same faces in the same order: their structures agree one by one.
+    for (a, b) in one.lights.iter().zip(&all.lights) {
+        for (ra, rb) in a.receivers.iter().zip(&b.receivers) {
+            let sa: Vec<_> = ra.faces.iter().map(|f| &f.structure).collect();
+            let sb: Vec<_> = rb.faces.iter().map(|f| &f.structure).collect();
+            assert_eq!(sa, sb);
+        }
+    }
+}
