@@ -141,21 +141,12 @@ impl LightsMesh {
         scene
             .each_light()
             .enumerate()
-            .map(|(k, lit)| match self.back_at(k, q) {
-                Some((rm, p)) => rm
-                    .irradiance_value(&lit, p)
-                    .unwrap_or_else(|| irradiance::value_at_point(&lit, q)),
-                None => self.lights[k].irradiance_value(&lit, q),
+            .map(|(k, lit)| {
+                self.facing(k, q)
+                    .and_then(|(rm, p)| rm.irradiance_value(&lit, p))
+                    .unwrap_or_else(|| irradiance::value_at_point(&lit, q))
             })
             .sum()
-    }
-
-    /// Light `k`'s back-side mesh of the query's receiver and the local
-    /// point, if the query looks at that side.
-    fn back_at(&self, k: usize, q: &Query) -> Option<(&ReceiverMesh, DVec2)> {
-        let rm = self.backs[k][q.receiver? as usize].as_ref()?;
-        (rm.receiver.plane.normal.dot(q.normal) > 0.0)
-            .then(|| (rm, rm.receiver.frame.to_local(q.point)))
     }
 
     /// Total irradiance and gradient at a query through the meshes, with
@@ -165,22 +156,22 @@ impl LightsMesh {
             scene
                 .each_light()
                 .enumerate()
-                .map(|(k, lit)| match self.back_at(k, q) {
-                    Some((rm, p)) => match rm.locate(p) {
-                        Some(f) => {
-                            let e: crate::geometry::real::Dual3 = rm.face_irradiance(&lit, f, p);
-                            irradiance::PointIrradiance {
-                                irradiance: e.v,
-                                gradient: e.d,
-                                instance: rm.face_instance(&lit, f, p),
-                            }
-                        }
-                        None => irradiance::at_point(&lit, q),
-                    },
-                    None => self.lights[k].at_point(&lit, q),
+                .map(|(k, lit)| {
+                    self.facing(k, q)
+                        .and_then(|(rm, p)| rm.point_irradiance(&lit, p))
+                        .unwrap_or_else(|| irradiance::at_point(&lit, q))
                 })
                 .collect(),
         )
+    }
+
+    /// Light `k`'s mesh of the side the query looks at (front or back) and
+    /// the local point, if that side is meshed.
+    fn facing(&self, k: usize, q: &Query) -> Option<(&ReceiverMesh, DVec2)> {
+        let id = q.receiver? as usize;
+        std::iter::once(&self.lights[k].receivers[id])
+            .chain(self.backs[k][id].as_ref())
+            .find_map(|rm| rm.facing(q).map(|p| (rm, p)))
     }
 
     /// The overlays of every receiver side that some light reaches, in

@@ -649,6 +649,26 @@ impl ReceiverMesh {
         }
     }
 
+    /// Irradiance, gradient and instance at local point `p` from its face
+    /// (no visibility query); `None` off the receiver.
+    pub fn point_irradiance(&self, scene: &Scene, p: DVec2) -> Option<irradiance::PointIrradiance> {
+        let f = self.locate(p)?;
+        let e: Dual3 = self.face_irradiance(scene, f, p);
+        Some(irradiance::PointIrradiance {
+            irradiance: e.v,
+            gradient: e.d,
+            instance: self.face_instance(scene, f, p),
+        })
+    }
+
+    /// The query's point in this mesh's frame, if the query looks at the
+    /// side this mesh is of.
+    pub fn facing(&self, q: &crate::backprojection::Query) -> Option<DVec2> {
+        (q.receiver == Some(self.receiver.polygon)
+            && self.receiver.plane.normal.dot(q.normal) > 0.0)
+            .then(|| self.receiver.frame.to_local(q.point))
+    }
+
     /// Irradiance only (the fast path for images).
     pub fn irradiance_value(&self, scene: &Scene, p: DVec2) -> Option<f64> {
         Some(self.face_irradiance(scene, self.locate(p)?, p))

@@ -211,25 +211,16 @@ impl SceneMesh {
         scene: &Scene,
         q: &crate::backprojection::Query,
     ) -> irradiance::PointIrradiance {
-        if let Some((rm, p)) = self.lit_receiver(q) {
-            if let Some(f) = rm.locate(p) {
-                let e: crate::geometry::real::Dual3 = rm.face_irradiance(scene, f, p);
-                return irradiance::PointIrradiance {
-                    irradiance: e.v,
-                    gradient: e.d,
-                    instance: rm.face_instance(scene, f, p),
-                };
-            }
-        }
-        irradiance::at_point(scene, q)
+        self.lit_receiver(q)
+            .and_then(|(rm, p)| rm.point_irradiance(scene, p))
+            .unwrap_or_else(|| irradiance::at_point(scene, q))
     }
 
     /// The query's receiver mesh and its local point, if the query looks at
     /// the receiver's lit side (the side the mesh is of).
     pub fn lit_receiver(&self, q: &crate::backprojection::Query) -> Option<(&ReceiverMesh, DVec2)> {
         let rm = &self.receivers[q.receiver? as usize];
-        (rm.receiver.plane.normal.dot(q.normal) > 0.0)
-            .then(|| (rm, rm.receiver.frame.to_local(q.point)))
+        rm.facing(q).map(|p| (rm, p))
     }
 }
 

@@ -150,31 +150,29 @@ fn warnings(origin: &str, log: &Log) -> Vec<String> {
         }
         text
     };
-    let mut out = Vec::new();
-    let plural = |n: usize| if n == 1 { "" } else { "s" };
-    if !log.dropped.is_empty() {
-        let n = log.dropped.len();
-        out.push(format!(
-            "{origin}: dropped {n} degenerate polygon{} (fewer than three distinct vertices, or zero area): {}",
-            plural(n),
-            list(&log.dropped)
-        ));
-    }
-    if !log.split.is_empty() {
-        let n = log.split.len();
-        out.push(format!(
-            "{origin}: split {n} non-planar polygon{} into triangles: {}",
-            plural(n),
-            list(&log.split)
-        ));
-    }
-    if !log.clamped.is_empty() {
-        let n = log.clamped.len();
-        out.push(format!(
-            "{origin}: clamped the reflectance of {n} polygon{} into [0, 1]: {}",
-            plural(n),
-            list(&log.clamped)
-        ));
-    }
-    out
+    // (polygons, what was done, to what, how).
+    let kinds: [(&[String], &str, &str, &str); 3] = [
+        (
+            &log.dropped,
+            "dropped",
+            "degenerate polygon",
+            " (fewer than three distinct vertices, or zero area)",
+        ),
+        (&log.split, "split", "non-planar polygon", " into triangles"),
+        (
+            &log.clamped,
+            "clamped the reflectance of",
+            "polygon",
+            " into [0, 1]",
+        ),
+    ];
+    kinds
+        .iter()
+        .filter(|(items, ..)| !items.is_empty())
+        .map(|(items, verb, what, how)| {
+            let n = items.len();
+            let s = if n == 1 { "" } else { "s" };
+            format!("{origin}: {verb} {n} {what}{s}{how}: {}", list(items))
+        })
+        .collect()
 }
