@@ -33,6 +33,8 @@ pub struct Topology {
     polygon_object: Vec<u32>,
     /// Edges incident to each vertex.
     vertex_edges: Vec<Vec<EdgeId>>,
+    /// The two polygons of each edge that is a fold ([`Topology::fold`]).
+    folds: Vec<Option<[PolygonId; 2]>>,
 }
 
 impl Topology {
@@ -118,7 +120,80 @@ impl Topology {
             topo.vertex_edges[*a as usize].push(e as EdgeId);
             topo.vertex_edges[*b as usize].push(e as EdgeId);
         }
+        topo.folds = (0..topo.edges.len() as EdgeId)
+            .map(|e| topo.find_fold(e))
+            .collect();
         topo
+    }
+
+    /// The two polygons of edge `e` if it is a *fold*: an edge of exactly two
+    /// polygons that run along it in opposite directions (consistently
+    /// oriented), so their right-hand normals point to the same side of the
+    /// surface they form. `None` for a boundary, non-manifold or
+    /// inconsistently oriented edge.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    /// let mut tris = [vec![o, y, x], vec![o, x, z]]; // share o-x, opposite ways
+    /// let tol = Tolerance::for_diameter(2.0).unwrap();
+    /// let topo = Topology::weld(tris.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// let shared = topo.polygon_edges(0)[2]; // x back to o
+    /// assert_eq!(topo.fold(shared), Some([0, 1]));
+    /// assert_eq!(topo.fold(topo.polygon_edges(0)[0]), None); // a boundary edge
+    /// ```
+    pub fn fold(&self, e: EdgeId) -> Option<[PolygonId; 2]> {
+        self.folds[e as usize]
+    }
+
+    fn find_fold(&self, e: EdgeId) -> Option<[PolygonId; 2]> {
+        let &[p, q] = self.edge_polygons[e as usize].as_slice() else {
+            return None;
+        };
+        let [a, b] = self.edges[e as usize];
+        (self.runs_forward(p, a, b)? != self.runs_forward(q, a, b)?).then_some([p, q])
+    }
+
+    /// Whether polygon `p` runs along its edge from `a` to `b` (`None` if
+    /// `a`-`b` is not one of its edges).
+    fn runs_forward(&self, p: PolygonId, a: VertexId, b: VertexId) -> Option<bool> {
+        let vs = &self.polygon_vertices[p as usize];
+        let n = vs.len();
+        (0..n).find_map(|k| match (vs[k], vs[(k + 1) % n]) {
+            (x, y) if x == a && y == b => Some(true),
+            (x, y) if x == b && y == a => Some(false),
+            _ => None,
+        })
+    }
+
+    /// The polygons around vertex `v` if they form a *disc*: every edge at
+    /// `v` is a [`fold`](Self::fold), and going from polygon to polygon
+    /// across them visits each once and comes back (one closed fan, not two
+    /// cones touching at `v`). `None` otherwise.
+    pub fn disc(&self, v: VertexId) -> Option<Vec<PolygonId>> {
+        let edges = &self.vertex_edges[v as usize];
+        let folds: Vec<[PolygonId; 2]> =
+            edges.iter().map(|&e| self.fold(e)).collect::<Option<_>>()?;
+        if folds.len() < 3 {
+            return None;
+        }
+        let mut fan = vec![folds[0][0]];
+        let (mut at, mut via) = (folds[0][1], 0);
+        while at != fan[0] {
+            if fan.len() > folds.len() {
+                return None;
+            }
+            fan.push(at);
+            // The other fold of polygon `at` at `v`.
+            via = (0..folds.len()).find(|&k| k != via && folds[k].contains(&at))?;
+            at = if folds[via][0] == at {
+                folds[via][1]
+            } else {
+                folds[via][0]
+            };
+        }
+        (fan.len() == folds.len()).then_some(fan)
     }
 
     /// Object ids: explicit ones kept, the others numbered by connected component
@@ -236,5 +311,72 @@ mod tests {
         assert_eq!(topo.object(0), topo.object(1));
         assert_ne!(topo.object(0), topo.object(2));
         assert_eq!(topo.object_count(), 2);
+    }
+
+    /// The six faces of the unit cube, counter-clockwise seen from outside.
+    fn cube() -> Vec<Vec<DVec3>> {
+        let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+        vec![
+            vec![p(0., 0., 0.), p(0., 1., 0.), p(1., 1., 0.), p(1., 0., 0.)],
+            vec![p(0., 0., 1.), p(1., 0., 1.), p(1., 1., 1.), p(0., 1., 1.)],
+            vec![p(0., 0., 0.), p(1., 0., 0.), p(1., 0., 1.), p(0., 0., 1.)],
+            vec![p(0., 1., 0.), p(0., 1., 1.), p(1., 1., 1.), p(1., 1., 0.)],
+            vec![p(0., 0., 0.), p(0., 0., 1.), p(0., 1., 1.), p(0., 1., 0.)],
+            vec![p(1., 0., 0.), p(1., 1., 0.), p(1., 1., 1.), p(1., 0., 1.)],
+        ]
+    }
+
+    fn welded(mut polygons: Vec<Vec<DVec3>>) -> Topology {
+        let tol = Tolerance::for_diameter(4.0).unwrap();
+        Topology::weld(polygons.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol)
+    }
+
+    fn vertex_at(t: &Topology, x: DVec3) -> VertexId {
+        (0..t.vertex_count() as VertexId)
+            .find(|&v| t.vertex(v) == x)
+            .unwrap()
+    }
+
+    #[test]
+    fn a_closed_cube_is_folds_and_discs() {
+        let t = welded(cube());
+        assert!((0..t.edge_count() as EdgeId).all(|e| t.fold(e).is_some()));
+        for v in 0..t.vertex_count() as VertexId {
+            let mut fan = t.disc(v).expect("every corner is a disc");
+            fan.sort_unstable();
+            fan.dedup();
+            assert_eq!(fan.len(), 3);
+        }
+    }
+
+    #[test]
+    fn open_flipped_and_pinched_corners_are_not_discs() {
+        // Without its top face the cube's top corners are open.
+        let mut open = cube();
+        open.remove(1);
+        let t = welded(open);
+        assert!(t.disc(vertex_at(&t, DVec3::ONE)).is_none());
+        assert!(t.disc(vertex_at(&t, DVec3::ZERO)).is_some());
+        // One face turned inside out: its four edges are no folds, and no
+        // corner of it is a disc.
+        let mut flipped = cube();
+        flipped[0].reverse();
+        let t = welded(flipped);
+        let folds = (0..t.edge_count() as EdgeId)
+            .filter(|&e| t.fold(e).is_some())
+            .count();
+        assert_eq!(folds, 12 - 4);
+        assert!(t.disc(vertex_at(&t, DVec3::ZERO)).is_none());
+        // Two cubes touching at one corner: six polygons around it in two
+        // separate fans.
+        let mut two = cube();
+        two.extend(
+            cube()
+                .into_iter()
+                .map(|f| f.into_iter().map(|x| x + DVec3::ONE).collect()),
+        );
+        let t = welded(two);
+        assert!(t.disc(vertex_at(&t, DVec3::ONE)).is_none());
+        assert!(t.disc(vertex_at(&t, DVec3::ZERO)).is_some());
     }
 }

@@ -32,7 +32,10 @@ fn all_traces(scene: &Scene, r: &Receiver, id: u32) -> Vec<Trace> {
 }
 
 /// Whether `p` lies within `tol` of a visible piece of another event's
-/// trace or of the receiver's boundary (a change there is that trace's).
+/// trace or of the receiver's boundary (a change there is that trace's:
+/// `tol` is twice the offset at which the two sides are compared, since on
+/// a tessellated smooth object the traces of two real events with
+/// neighbouring generators run within a micrometre of each other).
 fn on_other(p: DVec2, event: Event, visible: &[Trace], r: &Receiver, tol: f64) -> bool {
     let near = |a: DVec2, b: DVec2| {
         let l = (b - a).length();
@@ -86,7 +89,7 @@ fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
             if across(p)
                 && across(p + along)
                 && across(p - along)
-                && !on_other(p, t.event, &visible, &r, 1e-9 * size)
+                && !on_other(p, t.event, &visible, &r, 2.0 * d)
             {
                 changes.push(format!("{:?} at {p}", t.event));
             }
@@ -137,6 +140,32 @@ fn hidden_parts_separate_equal_structures_on_random_scenes() {
         total += checked;
     }
     assert!(total > 100, "only {total} hidden points checked");
+}
+
+#[test]
+fn hidden_parts_separate_equal_structures_on_smooth_objects() {
+    // Tessellated smooth objects: most traces are cut where one of their
+    // generators is no silhouette seen from the trace point.
+    let mut total = 0;
+    for (name, receivers) in [
+        ("ball-200", vec![0, 5, 60, 150]),
+        ("figure-200", vec![0, 40, 120]),
+        ("vase-float-200", vec![0, 30, 90]),
+        ("torus-200", vec![0, 100]),
+    ] {
+        let scene = penumbra::scene::builtin::load(name, 0).unwrap();
+        for id in receivers {
+            let (checked, changes) = hidden_changes(&scene, id);
+            assert!(
+                changes.is_empty(),
+                "{name} receiver {id}: {} hidden points see a change, e.g. {}",
+                changes.len(),
+                changes[0]
+            );
+            total += checked;
+        }
+    }
+    assert!(total > 2000, "only {total} hidden points checked");
 }
 
 /// A square occluder of side `side` at height `h`, centred above (x, y).

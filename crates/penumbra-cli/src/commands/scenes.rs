@@ -56,7 +56,7 @@ pub fn run(json: bool) -> Result<()> {
             r.description
         ))?;
     }
-    output::print("\ngenerated families (any size; one light position):")?;
+    output::print("\ngenerated families (any size; light position 0 unless listed):")?;
     for f in &families {
         output::print(&format!(
             "  {}",

@@ -145,15 +145,10 @@ pub(super) fn visible_loops(
         parent: Vec::new(),
         keyed: Default::default(),
     };
-    let mut segments = carrier_segments(source, occluders, &edges, merge, &mut nodes);
+    let mut carriers = Vec::new();
+    let mut segments =
+        carrier_segments(source, occluders, &edges, merge, &mut nodes, &mut carriers);
     split_segments(&mut segments, &mut nodes, merge);
-    let mut carriers: Vec<crate::topology::EdgeId> = segments
-        .iter()
-        .filter_map(|s| match s.carrier {
-            Carrier::Edge(e) => Some(e),
-            _ => None,
-        })
-        .collect();
     carriers.sort_unstable();
     carriers.dedup();
 
@@ -206,13 +201,15 @@ pub(super) fn visible_loops(
 }
 
 /// The source's edges and the projected occluder edges that may touch the
-/// source, each once.
+/// source and bound the visible part, each once; the scene edges of all
+/// occluder edges that may touch it, inner ones too, go to `touching`.
 fn carrier_segments(
     source: &EffectiveSource,
     occluders: &[ProjectedOccluder],
     edges: &SourceEdges,
     margin: f64,
     nodes: &mut Nodes,
+    touching: &mut Vec<crate::topology::EdgeId>,
 ) -> Vec<Segment> {
     let n = source.local.len();
     let src: Vec<u32> = (0..n)
@@ -247,6 +244,12 @@ fn carrier_segments(
             let (na, nb) = (ids[k], ids[(k + 1) % m]);
             if na == nb || a == b || edges.segment_outside(a, b, margin) {
                 continue;
+            }
+            if let Carrier::Edge(e) = carrier {
+                touching.push(e);
+            }
+            if occ.inner[k] {
+                continue; // covered on both sides: never boundary
             }
             if seen.insert((carrier, na.min(nb), na.max(nb))) {
                 segments.push(Segment {

@@ -43,6 +43,13 @@ pub(super) struct ProjectedOccluder {
     pub carriers: Vec<Carrier>,
     /// Identity of vertex `k`.
     pub keys: Vec<EndKey>,
+    /// Whether edge `k` is seen from the query point as no silhouette: a
+    /// fold whose two polygons are both occluders and face the point the
+    /// same way, so its projection is covered on both sides (by this
+    /// polygon and the other) and is never part of the visible boundary.
+    pub inner: Vec<bool>,
+    /// The scene polygon.
+    pub polygon: PolygonId,
     /// Bounding box (min, max).
     pub lo: DVec2,
     /// Bounding box max.
@@ -160,7 +167,45 @@ pub(super) fn occluders_in_pyramid(
             }
         },
     );
+    mark_inner_edges(scene, q, &mut out);
     out
+}
+
+/// Marks the occluder edges seen from the query point as no silhouette
+/// ([`ProjectedOccluder::inner`]): folds ([`crate::topology::Topology::fold`])
+/// with both polygons among the occluders and the point strictly on one side
+/// of both their planes. Near such an edge the two projected polygons lie on
+/// either side of its projection, so only silhouette edges (and boundary
+/// edges) can bound the visible part; a smooth tessellated object seen from
+/// behind has thousands of edges in the pyramid and only a ring of
+/// silhouettes among them.
+fn mark_inner_edges(scene: &Scene, q: &Query, occluders: &mut [ProjectedOccluder]) {
+    let mut present: Vec<PolygonId> = occluders.iter().map(|o| o.polygon).collect();
+    present.sort_unstable();
+    let topo = scene.topology();
+    let margin = scene.tolerance().point_on_polygon;
+    let side = |p: PolygonId| {
+        let d = scene.geometry(p as usize).plane.signed_distance(q.point);
+        if d > margin {
+            1
+        } else if d < -margin {
+            -1
+        } else {
+            0
+        }
+    };
+    for occ in occluders.iter_mut() {
+        for (k, carrier) in occ.carriers.iter().enumerate() {
+            let Carrier::Edge(e) = *carrier else {
+                continue;
+            };
+            let Some([a, b]) = topo.fold(e) else {
+                continue;
+            };
+            let both = present.binary_search(&a).is_ok() && present.binary_search(&b).is_ok();
+            occ.inner[k] = both && side(a) != 0 && side(a) == side(b);
+        }
+    }
 }
 
 fn clip_and_project(
@@ -225,10 +270,13 @@ fn clip_and_project(
     }
     let lo = points.iter().fold(DVec2::INFINITY, |a, &p| a.min(p));
     let hi = points.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p));
+    let inner = vec![false; points.len()];
     Some(ProjectedOccluder {
         points,
         carriers,
         keys,
+        inner,
+        polygon: id,
         lo,
         hi,
     })

@@ -31,7 +31,7 @@ const SOURCE_CROSSING_DEPTH: u32 = 16;
 
 /// Parameter along segment `ab` where the line `x + l d` meets the line of
 /// `ab` (they are coplanar by construction).
-fn meet(x: DVec3, d: DVec3, a: DVec3, b: DVec3) -> Option<(f64, DVec3)> {
+pub(super) fn meet(x: DVec3, d: DVec3, a: DVec3, b: DVec3) -> Option<(f64, DVec3)> {
     let ab = b - a;
     let c = ab.cross(d);
     let c2 = c.length_squared();

@@ -14,6 +14,7 @@
 mod critical;
 mod discover;
 mod occlusion;
+mod silhouette;
 mod source;
 
 use crate::geometry::plane::section_by_heights;

@@ -80,20 +80,18 @@ pub fn visible_parts(
     merge: f64,
     out: &mut Vec<Trace>,
 ) -> usize {
+    let len = (t.b - t.a).length();
+    let keep = if len > 0.0 { merge / len } else { 0.0 };
+    let mut hidden = super::silhouette::hidden_intervals(scene, r, t, keep);
     if let Some(ruled) = Ruled::new(scene, &t.event) {
         if ruled.hidden(scene, r, t) {
             return 0;
         }
-        out.push(*t);
-        return 1;
+    } else if let Some(pe) = PlaneEvent::new(scene, r, t) {
+        if let Some(plane) = EventPlane::new(scene, r, t, pe.through) {
+            hidden.extend(plane.outside_penumbra(scene, r, &pe.generators));
+        }
     }
-    let hidden = PlaneEvent::new(scene, r, t)
-        .and_then(|pe| {
-            let plane = EventPlane::new(scene, r, t, pe.through)?;
-            Some(plane.outside_penumbra(scene, r, &pe.generators))
-        })
-        .unwrap_or_default();
-    let len = (t.b - t.a).length();
     let before = out.len();
     let mut from = 0.0;
     let keep = |s0: f64, s1: f64, out: &mut Vec<Trace>| {

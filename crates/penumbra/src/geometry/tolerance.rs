@@ -109,6 +109,10 @@ pub const SLIVER_AREA: f64 = 1e-14;
 /// Margin by which "strictly between the source point and the receiver" is
 /// kept off its ends (relative to the source point's height).
 pub const STRICT_MARGIN: f64 = 1e-9;
+/// Share of a scene edge's length, at either end, within which a critical
+/// line through the edge counts as passing its end vertex (the silhouette
+/// cut of traces, `events::silhouette`, needs the line strictly inside).
+pub const GENERATOR_END: f64 = 1e-6;
 /// Distance off a mesh edge at which discovery probes the structure on
 /// either side (relative to the receiver's size; at most a quarter of the
 /// edge's length).

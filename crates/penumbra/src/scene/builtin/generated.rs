@@ -32,10 +32,14 @@ const TABLE_WOOD: Rgb = [0.55, 0.4, 0.3];
 const BOX_COLOUR: Rgb = [0.3, 0.45, 0.6];
 
 /// A generated family: its name prefix, what one unit is, and its builder.
+#[derive(Debug)]
 pub(super) struct Family {
     pub(super) prefix: &'static str,
     pub(super) description: &'static str,
-    build: fn(usize) -> SceneDescription,
+    /// Light positions `0..light_positions` the family offers.
+    pub(super) light_positions: usize,
+    /// The member of a size, lit from a light position.
+    pub(super) build: fn(usize, usize) -> SceneDescription,
 }
 
 /// Every generated family.
@@ -43,32 +47,36 @@ pub(super) const FAMILIES: [Family; 3] = [
     Family {
         prefix: "tables",
         description: "tables-K: a K x K grid of tables (top on four legs, a box on it) on a floor against a wall (36 K^2 + 2 polygons); 0.4 x 0.3 m light",
-        build: tables,
+        light_positions: 1,
+        build: |n, _| tables(n),
     },
     Family {
         prefix: "clutter",
         description: "clutter-N: N random boxes resting on a 4 x 4 m floor, overlapping freely (5 N + 1 polygons); 0.4 x 0.3 m light",
-        build: clutter,
+        light_positions: 1,
+        build: |n, _| clutter(n),
     },
     Family {
         prefix: "sphere",
         description: "sphere-N: a UV sphere of radius 0.3 m, about N polygons (2 s^2 for s = max(2, round(sqrt(N/2))) bands), floating 5 cm above a 3 x 3 m floor (2 s^2 + 1 polygons); 0.4 x 0.3 m light",
-        build: sphere,
+        light_positions: 1,
+        build: |n, _| sphere(n),
     },
 ];
+
+/// Every generated family: the boxy ones here and the smooth ones.
+pub(super) fn families() -> impl Iterator<Item = &'static Family> {
+    FAMILIES.iter().chain(super::smooth::FAMILIES.iter())
+}
 
 /// The family and size a name like `tables-8` asks for: `None` if it names
 /// no family, `Some(Err)` with a message if the size is not a number in
 /// `1..=MAX_SIZE`.
-pub(super) fn parse(name: &str) -> Option<Result<SceneDescription, String>> {
+pub(super) fn parse(name: &str) -> Option<Result<(&'static Family, usize), String>> {
     let (prefix, size) = name.rsplit_once('-')?;
-    let family = FAMILIES.iter().find(|f| f.prefix == prefix)?;
+    let family = families().find(|f| f.prefix == prefix)?;
     Some(match size.parse::<usize>() {
-        Ok(k) if (1..=MAX_SIZE).contains(&k) => {
-            let mut d = (family.build)(k);
-            d.name = name.into();
-            Ok(d)
-        }
+        Ok(k) if (1..=MAX_SIZE).contains(&k) => Ok((family, k)),
         _ => Err(format!(
             "'{name}': the size after '{prefix}-' must be a whole number from 1 to {MAX_SIZE}"
         )),
@@ -283,7 +291,8 @@ mod tests {
     use crate::scene::{builtin, Polygon, Scene};
 
     fn build(name: &str) -> SceneDescription {
-        parse(name).expect("a family").expect("a valid size")
+        let (family, n) = parse(name).expect("a family").expect("a valid size");
+        (family.build)(n, 0)
     }
 
     /// Largest distance of a vertex from the plane through the vertex

@@ -34,6 +34,7 @@ mod desk;
 mod generated;
 mod room;
 mod shapes;
+mod smooth;
 
 use glam::DVec3;
 
@@ -147,17 +148,17 @@ pub fn list() -> Vec<BuiltinInfo> {
 }
 
 /// The generated families of scenes of any size (`tables-K`, `clutter-N`,
-/// `sphere-N`): each as its name prefix and a description. Their members are
-/// loaded by name like any built-in scene (`load("tables-8", 0)`), with one
-/// light position.
+/// `sphere-N`, and the smooth objects `ball-N`, `torus-float-N`, ...): each as
+/// its name prefix and a description. Their members are loaded by name like
+/// any built-in scene (`load("tables-8", 0)`); the smooth families have four
+/// light positions, the others one.
 ///
 /// ```
 /// let families = penumbra::scene::builtin::families();
 /// assert!(families.iter().any(|(prefix, _)| *prefix == "tables"));
 /// ```
 pub fn families() -> Vec<(&'static str, &'static str)> {
-    generated::FAMILIES
-        .iter()
+    generated::families()
         .map(|f| (f.prefix, f.description))
         .collect()
 }
@@ -187,26 +188,27 @@ pub fn is_builtin(name: &str) -> bool {
 /// assert!(err.to_string().contains("position 12 does not exist"));
 /// ```
 pub fn description(name: &str, light: usize) -> Result<SceneDescription, SceneError> {
-    if let Some(generated) = generated::parse(name) {
-        if light != 0 {
+    let (positions, build): (usize, Box<dyn Fn(usize) -> SceneDescription>) =
+        if let Some(generated) = generated::parse(name) {
+            let (family, size) = generated.map_err(|m| SceneError::invalid(ORIGIN, m))?;
+            let build = move |light| {
+                let mut d = (family.build)(size, light);
+                d.name = name.into();
+                d
+            };
+            (family.light_positions, Box::new(build))
+        } else if let Some(entry) = SCENES.iter().find(|e| e.info.name == name) {
+            (entry.info.light_positions, Box::new(entry.build))
+        } else {
+            let names: Vec<&str> = SCENES.iter().map(|e| e.info.name).collect();
             return Err(SceneError::invalid(
                 ORIGIN,
-                format!("{name} has one light position (0); position {light} does not exist"),
+                format!(
+                    "unknown built-in scene '{name}'; run `penumbra scenes` to list them ({})",
+                    names.join(", ")
+                ),
             ));
-        }
-        return generated.map_err(|m| SceneError::invalid(ORIGIN, m));
-    }
-    let Some(entry) = SCENES.iter().find(|e| e.info.name == name) else {
-        let names: Vec<&str> = SCENES.iter().map(|e| e.info.name).collect();
-        return Err(SceneError::invalid(
-            ORIGIN,
-            format!(
-                "unknown built-in scene '{name}'; run `penumbra scenes` to list them ({})",
-                names.join(", ")
-            ),
-        ));
-    };
-    let positions = entry.info.light_positions;
+        };
     if light >= positions {
         let valid = if positions == 1 {
             "one light position (0)".to_string()
@@ -218,7 +220,7 @@ pub fn description(name: &str, light: usize) -> Result<SceneDescription, SceneEr
             format!("{name} has {valid}; position {light} does not exist"),
         ));
     }
-    Ok((entry.build)(light))
+    Ok(build(light))
 }
 
 /// Built-in scene `name` with its light at position `light`, validated and

@@ -1,0 +1,259 @@
+//! Where an event's scene generator is no silhouette seen from the trace
+//! point, so the event is hidden there (paper Sec. II-B;
+//! `docs/ARCHITECTURE.md`, *Visual events*).
+//!
+//! An event's critical line through trace point `P` passes through each of
+//! its scene generators. Where a generator is a *fold* (an edge between two
+//! consistently oriented polygons, [`Topology::fold`](crate::topology::Topology::fold)), the line crosses it
+//! strictly inside (not at an end vertex) and `P` lies strictly on one side
+//! of both polygons' planes, the line crosses the surface the two polygons
+//! form there, from one side to the other: every line near it
+//! crosses one of the two polygons, so the light around the critical line is
+//! hidden from every point near `P` and the event cannot change the
+//! backprojection. The same holds at a *disc* vertex ([`Topology::disc`](crate::topology::Topology::disc))
+//! with `P` strictly on one side of every polygon around it, and the fan
+//! seen from `P` wound once around the vertex (a surface the line pierces,
+//! not grazes). Only a silhouette generator, seen from `P`, makes an event.
+//!
+//! The test is linear in `P`: along a straight trace piece each plane's
+//! signed distance is linear, so the hidden parameters are found exactly,
+//! as intervals, without sampling. It holds for open surfaces as for closed
+//! ones (nothing beyond the generator's own polygons is assumed). A
+//! tessellated smooth object gets most of its events cut this way: the
+//! chords between two of its generators run inside it, and the line through
+//! one generator and `P` then enters the object at the other.
+
+use glam::DVec3;
+
+use super::{Event, Receiver, Trace};
+use crate::geometry::tolerance::GENERATOR_END;
+use crate::geometry::Plane;
+use crate::scene::Scene;
+use crate::topology::{PolygonId, VertexId};
+
+/// One scene generator that hides the event where it is no silhouette.
+enum Generator {
+    /// A fold's two planes and its ends.
+    Fold {
+        planes: [Plane; 2],
+        ends: [DVec3; 2],
+    },
+    /// A disc vertex, with the planes of the polygons around it and its
+    /// neighbours along each polygon (to measure the fan's winding).
+    Disc {
+        at: DVec3,
+        planes: Vec<Plane>,
+        sides: Vec<[DVec3; 2]>,
+    },
+}
+
+/// How the critical line through a trace point is found: through a fixed
+/// point (a source or scene vertex), or meeting two scene edges.
+enum Line {
+    Apex(DVec3),
+    Transversal([DVec3; 2], [DVec3; 2]),
+    /// Not needed: the event has no fold generator.
+    Unknown,
+}
+
+impl Line {
+    /// The critical line's direction at `p`.
+    fn at(&self, p: DVec3) -> Option<DVec3> {
+        match *self {
+            Line::Apex(w) => Some(w - p),
+            Line::Transversal(l1, l2) => super::critical::transversal(p, l1, l2),
+            Line::Unknown => None,
+        }
+    }
+}
+
+/// The scene generators of `event` that can hide it (folds and disc
+/// vertices not touching the receiver polygon nor lying in its plane), and
+/// its critical line.
+fn generators(scene: &Scene, r: &Receiver, event: &Event) -> (Vec<Generator>, Line) {
+    let topo = scene.topology();
+    let seg = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
+    let (vertices, edges, line): (&[VertexId], &[u32], Line) = match event {
+        Event::SourceVertexEdge {
+            edge,
+            source_vertex,
+        } => {
+            let Some(source) = &r.source else {
+                return (Vec::new(), Line::Unknown);
+            };
+            let apex = Line::Apex(source.vertices[*source_vertex as usize]);
+            (&[], std::slice::from_ref(edge), apex)
+        }
+        Event::SourceEdgeVertex { vertex, .. } | Event::TraceEdgeVertex { vertex, .. } => {
+            (std::slice::from_ref(vertex), &[], Line::Unknown)
+        }
+        Event::VertexEdge { vertex, edge } => {
+            let apex = Line::Apex(topo.vertex(*vertex));
+            (
+                std::slice::from_ref(vertex),
+                std::slice::from_ref(edge),
+                apex,
+            )
+        }
+        Event::TraceEdgeEdge { edges, .. } | Event::SourceEdgeEdgeEdge { edges, .. } => {
+            let line = Line::Transversal(seg(edges[0]), seg(edges[1]));
+            (&[], edges.as_slice(), line)
+        }
+        Event::EdgeEdgeEdge { edges } => {
+            let line = Line::Transversal(seg(edges[0]), seg(edges[1]));
+            (&[], edges.as_slice(), line)
+        }
+        _ => return (Vec::new(), Line::Unknown),
+    };
+    let weld = scene.tolerance().weld;
+    let clear = |polygons: &[PolygonId], points: &[DVec3]| {
+        !polygons.contains(&r.polygon)
+            && points
+                .iter()
+                .any(|&x| r.plane.signed_distance(x).abs() > weld)
+    };
+    let plane = |p: PolygonId| scene.geometry(p as usize).plane;
+    let mut out = Vec::new();
+    for &e in edges {
+        let ends = seg(e);
+        if let Some(polygons) = topo.fold(e).filter(|p| clear(p, &ends)) {
+            out.push(Generator::Fold {
+                planes: polygons.map(plane),
+                ends,
+            });
+        }
+    }
+    for &v in vertices {
+        let at = topo.vertex(v);
+        let Some(fan) = topo.disc(v).filter(|f| clear(f, &[at])) else {
+            continue;
+        };
+        let sides = fan
+            .iter()
+            .map(|&p| {
+                let vs = topo.polygon_vertices(p);
+                let k = vs
+                    .iter()
+                    .position(|&x| x == v)
+                    .expect("a fan polygon holds v");
+                let n = vs.len();
+                [vs[(k + 1) % n], vs[(k + n - 1) % n]].map(|x| topo.vertex(x))
+            })
+            .collect();
+        let planes = fan.iter().map(|&p| plane(p)).collect();
+        out.push(Generator::Disc { at, planes, sides });
+    }
+    (out, line)
+}
+
+/// Whether the critical line through `p` crosses the edge `ends` strictly
+/// inside, farther than [`GENERATOR_END`] of its length from either end (at
+/// an end, the line passes a vertex, and a fold's two polygons need not
+/// surround it there: two edges of an EEE event that meet at a vertex make
+/// every line through that vertex critical).
+fn crosses_inside(line: &Line, p: DVec3, ends: [DVec3; 2]) -> bool {
+    let Some(d) = line.at(p) else {
+        return false;
+    };
+    match super::critical::meet(p, d, ends[0], ends[1]) {
+        Some((u, _)) => u > GENERATOR_END && u < 1.0 - GENERATOR_END,
+        None => false,
+    }
+}
+
+/// The parameters `s` in `[0, 1]` of the segment from `a` to `b` at which
+/// the point lies beyond `margin` on one side of every plane: at most two
+/// intervals (all positive, all negative).
+fn one_side_of_all(planes: &[Plane], a: DVec3, b: DVec3, margin: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for sign in [1.0, -1.0] {
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for pl in planes {
+            // f(s) = fa + s (fb - fa) > margin, on this side.
+            let (fa, fb) = (sign * pl.signed_distance(a), sign * pl.signed_distance(b));
+            let slope = fb - fa;
+            if slope == 0.0 {
+                if fa <= margin {
+                    hi = -1.0;
+                }
+                continue;
+            }
+            let at = (margin - fa) / slope;
+            if slope > 0.0 {
+                lo = lo.max(at);
+            } else {
+                hi = hi.min(at);
+            }
+        }
+        if lo < hi {
+            out.push((lo, hi));
+        }
+    }
+    out
+}
+
+/// Whether the fan around `at` seen along `d` winds once around it: the
+/// angles its polygons make at `at`, projected across `d`, sum to one turn
+/// (all polygons face one way, so each adds with the same sign).
+fn winds_once(at: DVec3, sides: &[[DVec3; 2]], d: DVec3) -> bool {
+    let Some(d) = d.try_normalize() else {
+        return false;
+    };
+    let across = |x: DVec3| {
+        let w = x - at;
+        w - d * w.dot(d)
+    };
+    let turn: f64 = sides
+        .iter()
+        .map(|[p, q]| across(*p).angle_between(across(*q)))
+        .sum();
+    turn.is_finite() && turn < 3.0 * std::f64::consts::PI
+}
+
+/// The parameter intervals of trace piece `t` where a scene generator of its
+/// event is no silhouette seen from the trace point (module documentation),
+/// each shrunk by `keep` at both ends so that a rounding error in where a
+/// plane crosses the trace never cuts off a visible stub.
+pub(super) fn hidden_intervals(
+    scene: &Scene,
+    r: &Receiver,
+    t: &Trace,
+    keep: f64,
+) -> Vec<(f64, f64)> {
+    let (gens, line) = generators(scene, r, &t.event);
+    if gens.is_empty() {
+        return Vec::new();
+    }
+    let (a, b) = (r.frame.to_world(t.a), r.frame.to_world(t.b));
+    let margin = scene.tolerance().point_on_polygon;
+    let mut out = Vec::new();
+    for g in &gens {
+        let planes = match g {
+            Generator::Fold { planes, .. } => planes.as_slice(),
+            Generator::Disc { planes, .. } => planes.as_slice(),
+        };
+        for (lo, hi) in one_side_of_all(planes, a, b, margin) {
+            let (lo, hi) = (lo + keep, hi - keep);
+            if lo >= hi {
+                continue;
+            }
+            let at = |s: f64| a + (b - a) * s;
+            let shown = match g {
+                Generator::Disc { at: v, sides, .. } => {
+                    !winds_once(*v, sides, *v - at(0.5 * (lo + hi)))
+                }
+                // The crossing moves monotonically along the edge between
+                // the ends of a straight piece for an apex; an EEE piece is
+                // short and checked at its middle too.
+                Generator::Fold { ends, .. } => [lo, 0.5 * (lo + hi), hi]
+                    .iter()
+                    .any(|&s| !crosses_inside(&line, at(s), *ends)),
+            };
+            if shown {
+                continue;
+            }
+            out.push((lo, hi));
+        }
+    }
+    out
+}
