@@ -35,6 +35,10 @@ pub struct Topology {
     vertex_edges: Vec<Vec<EdgeId>>,
     /// The two polygons of each edge that is a fold ([`Topology::fold`]).
     folds: Vec<Option<[PolygonId; 2]>>,
+    /// The closed solid of each polygon ([`Topology::solid`]).
+    polygon_solid: Vec<Option<u32>>,
+    /// Bounding box (min, max) of each closed solid's vertices.
+    solid_bounds: Vec<[DVec3; 2]>,
 }
 
 impl Topology {
@@ -123,7 +127,86 @@ impl Topology {
         topo.folds = (0..topo.edges.len() as EdgeId)
             .map(|e| topo.find_fold(e))
             .collect();
+        topo.find_solids();
         topo
+    }
+
+    /// Groups polygons joined by folds; a group whose every edge is a fold
+    /// is a closed solid.
+    fn find_solids(&mut self) {
+        let n = self.polygon_vertices.len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn find(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        for [a, b] in self.folds.iter().flatten() {
+            let (a, b) = (
+                find(&mut parent, *a as usize),
+                find(&mut parent, *b as usize),
+            );
+            parent[a] = b;
+        }
+        let mut closed = vec![true; n];
+        for p in 0..n {
+            if self.polygon_edges[p]
+                .iter()
+                .any(|&e| self.folds[e as usize].is_none())
+            {
+                let root = find(&mut parent, p);
+                closed[root] = false;
+            }
+        }
+        let mut ids: HashMap<usize, u32> = HashMap::new();
+        self.polygon_solid = (0..n)
+            .map(|p| {
+                let root = find(&mut parent, p);
+                closed[root].then(|| {
+                    let next = ids.len() as u32;
+                    *ids.entry(root).or_insert(next)
+                })
+            })
+            .collect();
+        self.solid_bounds = vec![[DVec3::INFINITY, DVec3::NEG_INFINITY]; ids.len()];
+        for (p, solid) in self.polygon_solid.iter().enumerate() {
+            if let Some(s) = solid {
+                let b = &mut self.solid_bounds[*s as usize];
+                for &v in &self.polygon_vertices[p] {
+                    let x = self.vertices[v as usize];
+                    *b = [b[0].min(x), b[1].max(x)];
+                }
+            }
+        }
+    }
+
+    /// The closed solid polygon `p` belongs to: the polygons joined to it by
+    /// folds ([`Topology::fold`]), if every edge among them is a fold (a
+    /// closed, consistently oriented surface with no boundary). `None` for a
+    /// polygon of an open or inconsistently oriented surface.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    /// // A tetrahedron, every face counter-clockwise seen from outside.
+    /// let mut faces = [vec![o, y, x], vec![o, x, z], vec![o, z, y], vec![x, y, z]];
+    /// let tol = Tolerance::for_diameter(2.0).unwrap();
+    /// let topo = Topology::weld(faces.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert!((0..4).all(|p| topo.solid(p) == Some(0)));
+    /// let mut open = [vec![o, y, x], vec![o, x, z]];
+    /// let topo = Topology::weld(open.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert_eq!(topo.solid(0), None);
+    /// ```
+    pub fn solid(&self, p: PolygonId) -> Option<u32> {
+        self.polygon_solid[p as usize]
+    }
+
+    /// Bounding box (min, max) of closed solid `s`'s vertices.
+    pub fn solid_bounds(&self, s: u32) -> [DVec3; 2] {
+        self.solid_bounds[s as usize]
     }
 
     /// The two polygons of edge `e` if it is a *fold*: an edge of exactly two

@@ -129,6 +129,7 @@ pub(super) fn occluders_in_pyramid(
     // the receiver still hides.
     let in_receiver_plane = scene.tolerance().weld;
     let mut out = Vec::new();
+    let mut solid_in_front = rustc_hash::FxHashMap::default();
     scene.bvh().for_each_candidate(
         |b| {
             !planes
@@ -162,6 +163,9 @@ pub(super) fn occluders_in_pyramid(
             if scene.lies_in_light_plane(id) {
                 return; // lies in the light's plane (a ceiling around the light): touches it from the side
             }
+            if faces_point_on_closed_solid(scene, q, id, &mut solid_in_front) {
+                return;
+            }
             if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
                 out.push(p);
             }
@@ -169,6 +173,45 @@ pub(super) fn occluders_in_pyramid(
     );
     mark_inner_edges(scene, q, &mut out);
     out
+}
+
+/// Whether polygon `id` belongs to a closed solid ([`crate::topology::Topology::solid`])
+/// lying wholly on the lit side of the light's plane, and faces the query
+/// point (the point strictly on the side its normal points to). Such a
+/// polygon need not be projected: every segment from the point to the
+/// light that meets the solid leaves it through a polygon facing away from
+/// the point (it ends outside the solid; if it starts outside it also
+/// enters through one facing the point), so the polygons facing away hide
+/// exactly what the whole solid hides, with the same silhouette edges as
+/// their boundary. A tessellated smooth object loses about half its
+/// occluders. `in_front` caches, per solid, whether it lies on the lit side.
+fn faces_point_on_closed_solid(
+    scene: &Scene,
+    q: &Query,
+    id: PolygonId,
+    in_front: &mut rustc_hash::FxHashMap<u32, bool>,
+) -> bool {
+    let topo = scene.topology();
+    let Some(solid) = topo.solid(id) else {
+        return false;
+    };
+    let margin = scene.tolerance().point_on_polygon;
+    if scene.geometry(id as usize).plane.signed_distance(q.point) <= margin {
+        return false;
+    }
+    *in_front.entry(solid).or_insert_with(|| {
+        let [lo, hi] = topo.solid_bounds(solid);
+        let light = &scene.light().plane;
+        let weld = scene.tolerance().weld;
+        (0..8).all(|k| {
+            let corner = DVec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            light.signed_distance(corner) > weld
+        })
+    })
 }
 
 /// Marks the occluder edges seen from the query point as no silhouette
