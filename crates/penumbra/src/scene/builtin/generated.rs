@@ -18,31 +18,18 @@
 use glam::DVec3;
 use rand::{RngExt, SeedableRng};
 
+use super::family::Family;
 use super::room::{ceiling_light, Source, FLOOR, WALL};
 use super::shapes::{Face, Parts};
 use super::view;
 use crate::scene::{Light, Rgb, SceneDescription};
-
-/// Largest size a generated family accepts (`tables-60` has 129,602 polygons).
-pub const MAX_SIZE: usize = 60_000;
 
 /// Table spacing of `tables-K` (m).
 const TABLE_PITCH: f64 = 0.6;
 const TABLE_WOOD: Rgb = [0.55, 0.4, 0.3];
 const BOX_COLOUR: Rgb = [0.3, 0.45, 0.6];
 
-/// A generated family: its name prefix, what one unit is, and its builder.
-#[derive(Debug)]
-pub(super) struct Family {
-    pub(super) prefix: &'static str,
-    pub(super) description: &'static str,
-    /// Light positions `0..light_positions` the family offers.
-    pub(super) light_positions: usize,
-    /// The member of a size, lit from a light position.
-    pub(super) build: fn(usize, usize) -> SceneDescription,
-}
-
-/// Every generated family.
+/// The generated families of boxes and of `sphere-N`.
 pub(super) const FAMILIES: [Family; 3] = [
     Family {
         prefix: "tables",
@@ -63,25 +50,6 @@ pub(super) const FAMILIES: [Family; 3] = [
         build: |n, _| sphere(n),
     },
 ];
-
-/// Every generated family: the boxy ones here and the smooth ones.
-pub(super) fn families() -> impl Iterator<Item = &'static Family> {
-    FAMILIES.iter().chain(super::smooth::FAMILIES.iter())
-}
-
-/// The family and size a name like `tables-8` asks for: `None` if it names
-/// no family, `Some(Err)` with a message if the size is not a number in
-/// `1..=MAX_SIZE`.
-pub(super) fn parse(name: &str) -> Option<Result<(&'static Family, usize), String>> {
-    let (prefix, size) = name.rsplit_once('-')?;
-    let family = families().find(|f| f.prefix == prefix)?;
-    Some(match size.parse::<usize>() {
-        Ok(k) if (1..=MAX_SIZE).contains(&k) => Ok((family, k)),
-        _ => Err(format!(
-            "'{name}': the size after '{prefix}-' must be a whole number from 1 to {MAX_SIZE}"
-        )),
-    })
-}
 
 /// The light over the middle of a floor centred at the origin.
 fn light_at(height: f64) -> Light {
@@ -289,6 +257,8 @@ mod tests {
     use super::*;
     use crate::geometry::newell_normal;
     use crate::scene::{builtin, Polygon, Scene};
+
+    use crate::scene::builtin::parse_generated as parse;
 
     fn build(name: &str) -> SceneDescription {
         let (family, n) = parse(name).expect("a family").expect("a valid size");

@@ -31,6 +31,7 @@
 mod chair;
 mod cornell;
 mod desk;
+mod family;
 mod generated;
 mod room;
 mod shapes;
@@ -158,7 +159,7 @@ pub fn list() -> Vec<BuiltinInfo> {
 /// assert!(families.iter().any(|(prefix, _)| *prefix == "tables"));
 /// ```
 pub fn families() -> Vec<(&'static str, &'static str)> {
-    generated::families()
+    generated_families()
         .map(|f| (f.prefix, f.description))
         .collect()
 }
@@ -170,7 +171,7 @@ pub fn families() -> Vec<(&'static str, &'static str)> {
 /// assert!(is_builtin("big-scene") && is_builtin("tables-3") && !is_builtin("room.obj"));
 /// ```
 pub fn is_builtin(name: &str) -> bool {
-    SCENES.iter().any(|e| e.info.name == name) || generated::parse(name).is_some()
+    SCENES.iter().any(|e| e.info.name == name) || parse_generated(name).is_some()
 }
 
 /// The unvalidated description of built-in scene `name` with its light at
@@ -189,7 +190,7 @@ pub fn is_builtin(name: &str) -> bool {
 /// ```
 pub fn description(name: &str, light: usize) -> Result<SceneDescription, SceneError> {
     let (positions, build): (usize, Box<dyn Fn(usize) -> SceneDescription>) =
-        if let Some(generated) = generated::parse(name) {
+        if let Some(generated) = parse_generated(name) {
             let (family, size) = generated.map_err(|m| SceneError::invalid(ORIGIN, m))?;
             let build = move |light| {
                 let mut d = (family.build)(size, light);
@@ -235,6 +236,26 @@ pub fn description(name: &str, light: usize) -> Result<SceneDescription, SceneEr
 /// ```
 pub fn load(name: &str, light: usize) -> Result<Scene, SceneError> {
     Scene::build(description(name, light)?, name)
+}
+
+/// Every generated family: the boxy ones and the smooth ones.
+fn generated_families() -> impl Iterator<Item = &'static family::Family> {
+    generated::FAMILIES.iter().chain(smooth::FAMILIES.iter())
+}
+
+/// The family and size a name like `tables-8` asks for: `None` if it names
+/// no family, `Some(Err)` with a message if the size is not a number in
+/// `1..=MAX_SIZE`.
+fn parse_generated(name: &str) -> Option<Result<(&'static family::Family, usize), String>> {
+    let (prefix, size) = name.rsplit_once('-')?;
+    let family = generated_families().find(|f| f.prefix == prefix)?;
+    Some(match size.parse::<usize>() {
+        Ok(k) if (1..=family::MAX_SIZE).contains(&k) => Ok((family, k)),
+        _ => Err(format!(
+            "'{name}': the size after '{prefix}-' must be a whole number from 1 to {}",
+            family::MAX_SIZE
+        )),
+    })
 }
 
 /// A view looking at `target` with the y axis up.

@@ -34,7 +34,7 @@ use std::f64::consts::{PI, TAU};
 
 use glam::DVec3;
 
-use super::generated::Family;
+use super::family::Family;
 use super::shapes::{Face, Parts};
 use super::view;
 use crate::geometry::newell_normal;
