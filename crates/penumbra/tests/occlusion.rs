@@ -98,6 +98,23 @@ fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
     (checked, changes)
 }
 
+/// Asserts that no hidden point of `receivers` sees a change; returns how
+/// many were checked.
+fn checked_without_change(scene: &Scene, name: &str, receivers: &[u32]) -> usize {
+    let mut total = 0;
+    for &id in receivers {
+        let (checked, changes) = hidden_changes(scene, id);
+        assert!(
+            changes.is_empty(),
+            "{name} receiver {id}: {} hidden points see a change, e.g. {}",
+            changes.len(),
+            changes[0]
+        );
+        total += checked;
+    }
+    total
+}
+
 #[test]
 fn hidden_parts_separate_equal_structures_on_builtin_scenes() {
     // Big Scene's 259 is a drawer front, upright: the light's plane is not
@@ -109,17 +126,7 @@ fn hidden_parts_separate_equal_structures_on_builtin_scenes() {
         ("tables-8", 0, vec![0]),
     ] {
         let scene = penumbra::scene::builtin::load(name, light).unwrap();
-        let mut total = 0;
-        for id in receivers {
-            let (checked, changes) = hidden_changes(&scene, id);
-            assert!(
-                changes.is_empty(),
-                "{name} receiver {id}: {} hidden points see a change, e.g. {}",
-                changes.len(),
-                changes[0]
-            );
-            total += checked;
-        }
+        let total = checked_without_change(&scene, name, &receivers);
         // The floors lie under furniture: a good share of their traces is hidden.
         assert!(total > 1000, "{name}: only {total} hidden points checked");
     }
@@ -154,16 +161,7 @@ fn hidden_parts_separate_equal_structures_on_smooth_objects() {
         ("torus-200", vec![0, 100]),
     ] {
         let scene = penumbra::scene::builtin::load(name, 0).unwrap();
-        for id in receivers {
-            let (checked, changes) = hidden_changes(&scene, id);
-            assert!(
-                changes.is_empty(),
-                "{name} receiver {id}: {} hidden points see a change, e.g. {}",
-                changes.len(),
-                changes[0]
-            );
-            total += checked;
-        }
+        total += checked_without_change(&scene, name, &receivers);
     }
     assert!(total > 2000, "only {total} hidden points checked");
 }

@@ -65,7 +65,12 @@ impl Source {
 /// (Newell normal along -y).
 pub(super) fn ceiling_light(source: Source, x: f64, z: f64) -> Light {
     let (sx, sz) = source.size();
-    let y = CEILING_Y - LIGHT_DROP;
+    horizontal_light(sx, sz, CEILING_Y - LIGHT_DROP, x, z)
+}
+
+/// A horizontal `sx` x `sz` light centred at (`x`, `y`, `z`), emitting
+/// downwards (vertices counter-clockwise seen from below), radiance 1.
+pub(super) fn horizontal_light(sx: f64, sz: f64, y: f64, x: f64, z: f64) -> Light {
     let (x0, x1, z0, z1) = (x - 0.5 * sx, x + 0.5 * sx, z - 0.5 * sz, z + 0.5 * sz);
     // +x then +z: (x, z) is clockwise seen from above, counter-clockwise from below.
     let vertices = vec![

@@ -59,15 +59,7 @@ fn light(position: usize) -> Light {
         2 => (1.2, 0.9, 1.6, 0.15, -0.1),
         _ => (0.4, 0.3, 1.4, -0.6, 0.45),
     };
-    let (x0, x1, z0, z1) = (x - 0.5 * sx, x + 0.5 * sx, z - 0.5 * sz, z + 0.5 * sz);
-    // Counter-clockwise seen from below: the light emits downwards.
-    let vertices = vec![
-        DVec3::new(x0, y, z0),
-        DVec3::new(x1, y, z0),
-        DVec3::new(x1, y, z1),
-        DVec3::new(x0, y, z1),
-    ];
-    Light::new(vertices, super::room::RADIANCE)
+    super::room::horizontal_light(sx, sz, y, x, z)
 }
 
 /// A solid of revolution: a profile in the (radius, height) half-plane,
