@@ -166,6 +166,48 @@ fn hidden_parts_separate_equal_structures_on_smooth_objects() {
     assert!(total > 2000, "only {total} hidden points checked");
 }
 
+#[test]
+fn a_hidden_part_reaching_a_trace_end_leaves_no_stub_there() {
+    // A part hidden up to an end of its trace ends the visible piece before
+    // it; a stub as long as the merge distance left at that end made a
+    // second node beside the end (a leg's corner on the floor of
+    // simple-desk-long), and the bounded interpolant then failed to resolve
+    // the elements at that contact for 40 passes.
+    let mut checked = 0;
+    for (name, receivers) in [
+        ("simple-desk-long", vec![0u32]),
+        ("big-scene", vec![0, 1]),
+        ("ball-200", vec![0]),
+    ] {
+        let scene = penumbra::scene::builtin::load(name, 0).unwrap();
+        for id in receivers {
+            let r = Receiver::new(&scene, id);
+            let (lo, hi) = bounding_box(r.local.iter().copied());
+            let merge = 1e-10 * (hi - lo).length();
+            for t in all_traces(&scene, &r, id) {
+                let mut parts = Vec::new();
+                events::visible_parts(&scene, &r, &t, merge, &mut parts);
+                for p in &parts {
+                    // A piece end is an end of the trace or a hidden part's
+                    // end, which is then clear of both ends of the trace.
+                    for q in [p.a, p.b].into_iter().filter(|&q| q != t.a && q != t.b) {
+                        let d = (q - t.a).length().min((q - t.b).length());
+                        assert!(
+                            d > 4.0 * merge,
+                            "{name} receiver {id}: {:?} has a piece end {:.2} merge \
+                             distances from an end of its trace",
+                            t.event,
+                            d / merge
+                        );
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "only {checked} pieces checked");
+}
+
 /// A square occluder of side `side` at height `h`, centred above (x, y).
 fn square(x: f64, y: f64, side: f64, h: f64) -> Polygon {
     let s = 0.5 * side;

@@ -27,6 +27,7 @@ use glam::{DVec2, DVec3};
 
 use super::{Event, Receiver, Trace};
 use crate::geometry::plane::polygon_plane_section;
+use crate::geometry::tolerance::END_SNAP;
 use crate::geometry::Plane;
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId};
@@ -99,7 +100,17 @@ pub fn visible_parts(
             out.push(piece(t, s0, s1));
         }
     };
+    // A hidden part ending within a few merge distances of an end of the
+    // trace hides that end too: the stub left there would end in a second
+    // node beside the trace's end node, too close to it for a face between
+    // them to mean anything (and the interpolants' contact handling sees two
+    // corners where there is one).
+    let snap = END_SNAP * merge / len.max(f64::MIN_POSITIVE);
     for (lo, hi) in merged(hidden) {
+        let (lo, hi) = (
+            if lo <= snap { 0.0 } else { lo },
+            if hi >= 1.0 - snap { 1.0 } else { hi },
+        );
         keep(from, lo, out);
         from = hi;
     }

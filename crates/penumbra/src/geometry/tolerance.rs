@@ -48,6 +48,10 @@ pub const ARRANGEMENT_MERGE: f64 = 1e-10;
 /// merge distances: how far snap rounding may move its chain of nodes off it
 /// (a multiple, not a length).
 pub const SNAP_REACH: f64 = 4.0;
+/// A part of a trace hidden up to this many merge distances from an end of
+/// the trace is hidden up to that end (a multiple, not a length): no stub
+/// shorter than this is left beside a trace's end node.
+pub const END_SNAP: f64 = 8.0;
 /// Largest distance of a curved (EEE) trace from its polyline.
 pub const CURVE: f64 = 1e-7;
 /// Curve tolerance multipliers tried in turn for a curve whose points are
