@@ -10,6 +10,12 @@ mod scene_arg;
 
 use clap::Parser;
 
+/// The mesher allocates many small vectors (clipped polygons, loops, event
+/// lists) on every thread at once; mimalloc's per-thread heaps serve them
+/// much faster than the system allocator (README, Scale).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     let cli = args::Cli::parse();
     if let Err(err) = commands::run(cli) {
