@@ -39,6 +39,9 @@ pub struct Topology {
     polygon_solid: Vec<Option<u32>>,
     /// Bounding box (min, max) of each closed solid's vertices.
     solid_bounds: Vec<[DVec3; 2]>,
+    /// Signed volume of each closed solid (positive: its polygons' normals
+    /// point out of it).
+    solid_volume: Vec<f64>,
 }
 
 impl Topology {
@@ -171,6 +174,7 @@ impl Topology {
             })
             .collect();
         self.solid_bounds = vec![[DVec3::INFINITY, DVec3::NEG_INFINITY]; ids.len()];
+        self.solid_volume = vec![0.0; ids.len()];
         for (p, solid) in self.polygon_solid.iter().enumerate() {
             if let Some(s) = solid {
                 let b = &mut self.solid_bounds[*s as usize];
@@ -178,6 +182,17 @@ impl Topology {
                     let x = self.vertices[v as usize];
                     *b = [b[0].min(x), b[1].max(x)];
                 }
+            }
+        }
+        // Divergence theorem over a fan of each polygon, about a corner of
+        // the solid's box so that far from the origin the terms stay small.
+        for (p, solid) in self.polygon_solid.iter().enumerate() {
+            if let Some(s) = solid {
+                let o = self.solid_bounds[*s as usize][0];
+                let at = |k: usize| self.vertices[self.polygon_vertices[p][k] as usize] - o;
+                self.solid_volume[*s as usize] += (1..self.polygon_vertices[p].len() - 1)
+                    .map(|k| at(0).dot(at(k).cross(at(k + 1))) / 6.0)
+                    .sum::<f64>();
             }
         }
     }
@@ -207,6 +222,27 @@ impl Topology {
     /// Bounding box (min, max) of closed solid `s`'s vertices.
     pub fn solid_bounds(&self, s: u32) -> [DVec3; 2] {
         self.solid_bounds[s as usize]
+    }
+
+    /// Whether the polygons of closed solid `s` have their right-hand
+    /// normals pointing out of it (its signed volume is positive).
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    /// let mut out = [vec![o, y, x], vec![o, x, z], vec![o, z, y], vec![x, y, z]];
+    /// let tol = Tolerance::for_diameter(2.0).unwrap();
+    /// let topo = Topology::weld(out.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert!(topo.solid_faces_out(0));
+    /// for f in &mut out {
+    ///     f.reverse();
+    /// }
+    /// let topo = Topology::weld(out.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert!(!topo.solid_faces_out(0));
+    /// ```
+    pub fn solid_faces_out(&self, s: u32) -> bool {
+        self.solid_volume[s as usize] > 0.0
     }
 
     /// The two polygons of edge `e` if it is a *fold*: an edge of exactly two

@@ -107,3 +107,74 @@ fn hidden_traces_of_a_smooth_object_are_cut_before_arranging() {
         floor.faces.len()
     );
 }
+
+#[test]
+fn sides_facing_into_a_closed_solid_are_sealed_and_see_no_light() {
+    // `Scene::sealed_side` leaves the inner side of every polygon of a closed
+    // solid in front of the light unlit without computing its
+    // backprojection. The oracle is that computation: from a point just
+    // inside the solid, with no receiver named (so that nothing is skipped),
+    // all of the light is hidden. The solids' own orientation is taken from
+    // their volume: the ball is checked as built (normals out) and with every
+    // polygon reversed (normals in).
+    use penumbra::backprojection::{from_point, FaceClass, Query};
+    use penumbra::scene::Scene;
+    for (name, reverse) in [
+        ("ball-200", false),
+        ("ball-200", true),
+        ("figure-200", false),
+    ] {
+        let mut desc = builtin::description(name, 0).unwrap();
+        if reverse {
+            for p in &mut desc.polygons {
+                p.vertices.reverse();
+            }
+        }
+        let scene = Scene::build(desc, name).unwrap();
+        let size = scene.tolerance().point_on_polygon * 1e3;
+        let mut sealed = 0;
+        for id in 0..scene.polygons().len() as u32 {
+            let g = scene.geometry(id as usize);
+            let Some(solid) = scene.topology().solid(id) else {
+                continue;
+            };
+            let outward = if reverse {
+                -g.plane.normal
+            } else {
+                g.plane.normal
+            };
+            assert_eq!(scene.topology().solid_faces_out(solid), !reverse);
+            assert!(!scene.sealed_side(id, outward), "{name} polygon {id}");
+            assert!(scene.sealed_side(id, -outward), "{name} polygon {id}");
+            let c = scene.polygons()[id as usize]
+                .vertices
+                .iter()
+                .sum::<glam::DVec3>()
+                / scene.polygons()[id as usize].vertices.len() as f64;
+            let inside = Query {
+                point: c - outward * size,
+                normal: -outward,
+                receiver: None,
+            };
+            assert_eq!(
+                from_point(&scene, &inside).class,
+                FaceClass::Umbra,
+                "{name} polygon {id}"
+            );
+            let named = Query::on_polygon(&scene, id, c);
+            if named.normal.dot(outward) < 0.0 {
+                assert_eq!(from_point(&scene, &named).class, FaceClass::Umbra);
+                sealed += 1;
+            }
+        }
+        assert!(sealed > 50, "{name}: only {sealed} sealed receivers");
+        // Meshed, turned inside out or not, with every invariant.
+        let m = mesh::mesh_scene(&scene);
+        assert!(m.failures.is_empty(), "{name}: {:?}", m.failures);
+        let v = mesh::verify(&scene, &m, 4000, 3).unwrap();
+        assert!(
+            v.passed && v.purity >= 0.999,
+            "{name} reversed {reverse}: {v:?}"
+        );
+    }
+}

@@ -129,7 +129,7 @@ pub(super) fn occluders_in_pyramid(
     // the receiver still hides.
     let in_receiver_plane = scene.tolerance().weld;
     let mut out = Vec::new();
-    let mut solid_in_front = rustc_hash::FxHashMap::default();
+    let (mut poly, mut scratch) = (Vec::new(), Vec::new());
     scene.bvh().for_each_candidate(
         |b| {
             !planes
@@ -163,10 +163,12 @@ pub(super) fn occluders_in_pyramid(
             if scene.lies_in_light_plane(id) {
                 return; // lies in the light's plane (a ceiling around the light): touches it from the side
             }
-            if faces_point_on_closed_solid(scene, q, id, &mut solid_in_front) {
+            if faces_point_on_closed_solid(scene, q, id) {
                 return;
             }
-            if let Some(p) = clip_and_project(scene, q, source, id, &planes) {
+            if let Some(p) =
+                clip_and_project(scene, q, source, id, &planes, (&mut poly, &mut scratch))
+            {
                 out.push(p);
             }
         },
@@ -177,41 +179,28 @@ pub(super) fn occluders_in_pyramid(
 
 /// Whether polygon `id` belongs to a closed solid ([`crate::topology::Topology::solid`])
 /// lying wholly on the lit side of the light's plane, and faces the query
-/// point (the point strictly on the side its normal points to). Such a
-/// polygon need not be projected: every segment from the point to the
-/// light that meets the solid leaves it through a polygon facing away from
-/// the point (it ends outside the solid; if it starts outside it also
-/// enters through one facing the point), so the polygons facing away hide
-/// exactly what the whole solid hides, with the same silhouette edges as
-/// their boundary. A tessellated smooth object loses about half its
-/// occluders. `in_front` caches, per solid, whether it lies on the lit side.
-fn faces_point_on_closed_solid(
-    scene: &Scene,
-    q: &Query,
-    id: PolygonId,
-    in_front: &mut rustc_hash::FxHashMap<u32, bool>,
-) -> bool {
+/// point (the point strictly on the side its outward normal points to,
+/// [`crate::topology::Topology::solid_faces_out`]). Such a polygon need not
+/// be projected: every segment from the point to the light that meets the
+/// solid leaves it through a polygon facing away from the point (it ends
+/// outside the solid; if it starts outside it also enters through one
+/// facing the point), so the polygons facing away hide exactly what the
+/// whole solid hides, with the same silhouette edges as their boundary. A
+/// tessellated smooth object loses about half its occluders. (From a point
+/// inside the solid no polygon faces it, and all are projected.)
+fn faces_point_on_closed_solid(scene: &Scene, q: &Query, id: PolygonId) -> bool {
     let topo = scene.topology();
     let Some(solid) = topo.solid(id) else {
         return false;
     };
     let margin = scene.tolerance().point_on_polygon;
-    if scene.geometry(id as usize).plane.signed_distance(q.point) <= margin {
-        return false;
-    }
-    *in_front.entry(solid).or_insert_with(|| {
-        let [lo, hi] = topo.solid_bounds(solid);
-        let light = &scene.light().plane;
-        let weld = scene.tolerance().weld;
-        (0..8).all(|k| {
-            let corner = DVec3::new(
-                if k & 1 == 0 { lo.x } else { hi.x },
-                if k & 2 == 0 { lo.y } else { hi.y },
-                if k & 4 == 0 { lo.z } else { hi.z },
-            );
-            light.signed_distance(corner) > weld
-        })
-    })
+    let above = scene.geometry(id as usize).plane.signed_distance(q.point);
+    let outside = if topo.solid_faces_out(solid) {
+        above
+    } else {
+        -above
+    };
+    outside > margin && scene.solid_before_light(solid)
 }
 
 /// Marks the occluder edges seen from the query point as no silhouette
@@ -251,25 +240,27 @@ fn mark_inner_edges(scene: &Scene, q: &Query, occluders: &mut [ProjectedOccluder
     }
 }
 
+/// Polygon `id` clipped to the pyramid's `planes` and projected from the
+/// query point onto the source plane; `None` if too little of it is left.
+/// `buffers` are reused from polygon to polygon.
 fn clip_and_project(
     scene: &Scene,
     q: &Query,
     source: &EffectiveSource,
     id: PolygonId,
     planes: &[ClipPlane],
+    buffers: (&mut Vec<ClipVertex>, &mut Vec<ClipVertex>),
 ) -> Option<ProjectedOccluder> {
     let topo = scene.topology();
     let vids = topo.polygon_vertices(id);
     let eids = topo.polygon_edges(id);
-    let mut poly: Vec<ClipVertex> = vids
-        .iter()
-        .zip(eids)
-        .map(|(&v, &e)| ClipVertex {
-            pos: topo.vertex(v),
-            key: EndKey::Vertex(v),
-            next: Carrier::Edge(e),
-        })
-        .collect();
+    let (poly, scratch) = buffers;
+    poly.clear();
+    poly.extend(vids.iter().zip(eids).map(|(&v, &e)| ClipVertex {
+        pos: topo.vertex(v),
+        key: EndKey::Vertex(v),
+        next: Carrier::Edge(e),
+    }));
     let last = planes.len() - 1;
     // Scene points within the weld distance of the light's plane lie in it
     // (`Scene::light_height`, the rule event tracing uses too): a polygon
@@ -284,7 +275,7 @@ fn clip_and_project(
             plane.carrier = Carrier::Trace(id);
             snap = in_light_plane;
         }
-        poly = clip_by_plane(&poly, &plane, k == last, snap);
+        clip_by_plane(poly, scratch, &plane, k == last, snap);
         if poly.len() < 3 {
             return None;
         }
@@ -294,7 +285,7 @@ fn clip_and_project(
     let mut points = Vec::with_capacity(poly.len());
     let mut carriers = Vec::with_capacity(poly.len());
     let mut keys = Vec::with_capacity(poly.len());
-    for cv in &poly {
+    for cv in poly.iter() {
         let depth = h - light.plane.signed_distance(cv.pos);
         if !(depth > h * PYRAMID_DEPTH) {
             continue; // the vertex is at the receiver point itself
@@ -329,25 +320,27 @@ fn clip_and_project(
 /// carrier of every output edge: pieces of input edges keep theirs, the new
 /// edge along the plane gets the plane's. Vertices within `snap` of the plane
 /// lie in it.
+/// The polygon is clipped in place, `scratch` holding the output while it is
+/// built: most polygons of a pyramid lie wholly inside most of its planes,
+/// and those pass without an allocation.
 fn clip_by_plane(
-    poly: &[ClipVertex],
+    poly: &mut Vec<ClipVertex>,
+    scratch: &mut Vec<ClipVertex>,
     plane: &ClipPlane,
     source_plane: bool,
     snap: f64,
-) -> Vec<ClipVertex> {
-    let n = poly.len();
-    let dist: Vec<f64> = poly
-        .iter()
-        .map(|v| snap_to_plane(plane.distance(v.pos), snap))
-        .collect();
-    if dist.iter().all(|&d| d >= 0.0) {
-        return poly.to_vec();
+) {
+    let dist = |v: &ClipVertex| snap_to_plane(plane.distance(v.pos), snap);
+    if poly.iter().all(|v| dist(v) >= 0.0) {
+        return;
     }
-    let mut out = Vec::with_capacity(n + 2);
+    let n = poly.len();
+    let out = scratch;
+    out.clear();
     for i in 0..n {
         let j = (i + 1) % n;
         let (cur, nxt) = (&poly[i], &poly[j]);
-        let (dc, dn) = (dist[i], dist[j]);
+        let (dc, dn) = (dist(cur), dist(nxt));
         let key = match (source_plane, cur.next) {
             (true, Carrier::Edge(e)) => EndKey::Pierce(e),
             _ => EndKey::Unique,
@@ -373,7 +366,7 @@ fn clip_by_plane(
             });
         }
     }
-    out
+    std::mem::swap(poly, out);
 }
 
 /// Where segment `ab` crosses the plane, computed from the lexicographically

@@ -141,7 +141,13 @@ impl Instance {
 /// the point and the effective source; polygons lying in the receiver's plane
 /// are skipped (they cannot hide anything above it).
 pub fn from_point(scene: &Scene, query: &Query) -> Instance {
-    let Some(source) = EffectiveSource::for_query(scene, query) else {
+    // A side facing into a closed solid in front of the light sees it only
+    // through the solid (`Scene::sealed_side`), as its receiver does.
+    let sealed = query
+        .receiver
+        .is_some_and(|id| scene.sealed_side(id, query.normal));
+    let source = EffectiveSource::for_query(scene, query).filter(|_| !sealed);
+    let Some(source) = source else {
         return Instance {
             loops: Vec::new(),
             class: FaceClass::Umbra,

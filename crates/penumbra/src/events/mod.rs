@@ -228,7 +228,9 @@ pub struct Receiver {
     pub frame: Frame,
     /// The polygon's vertices in the frame.
     pub local: Vec<DVec2>,
-    /// The light clipped by the receiver's plane (`None`: no light reaches it).
+    /// The light clipped by the receiver's plane (`None`: no light reaches
+    /// it, the side facing away from the light or into a closed solid in
+    /// front of it, [`Scene::sealed_side`]).
     pub source: Option<EffectiveSource>,
 }
 
@@ -286,7 +288,11 @@ impl Receiver {
                 })
                 .unwrap_or(q.point)
         };
-        let source = EffectiveSource::for_query(scene, &Query { point: probe, ..q });
+        // A side facing into a closed solid sees the light only through the
+        // solid: it is left unlit, without tracing the events of the solid's
+        // thousands of edges (half of a tessellated ball's polygons).
+        let source = EffectiveSource::for_query(scene, &Query { point: probe, ..q })
+            .filter(|_| !scene.sealed_side(id, normal));
         Receiver {
             polygon: id,
             plane,

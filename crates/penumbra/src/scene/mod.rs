@@ -489,6 +489,38 @@ impl Scene {
             .iter()
             .all(|&v| self.light_height(v) == 0.0)
     }
+    /// Whether closed solid `s` ([`Topology::solid`]) lies wholly on the
+    /// lit side of the light's plane, beyond the weld distance: then the
+    /// light is outside it, and every segment from a point inside it to the
+    /// light leaves it through one of its polygons.
+    pub fn solid_before_light(&self, s: u32) -> bool {
+        let [lo, hi] = self.topology().solid_bounds(s);
+        let weld = self.shared.tolerance.weld;
+        (0..8).all(|k| {
+            let corner = DVec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            self.light().plane.signed_distance(corner) > weld
+        })
+    }
+    /// Whether the side of polygon `id` whose normal is `normal` lies inside
+    /// a closed solid in front of the light ([`Self::solid_before_light`]):
+    /// the side faces into the solid, and no light reaches it.
+    pub fn sealed_side(&self, id: u32, normal: DVec3) -> bool {
+        let topo = self.topology();
+        let Some(s) = topo.solid(id) else {
+            return false;
+        };
+        let right_hand = self.geometry(id as usize).plane.normal;
+        let outward = if topo.solid_faces_out(s) {
+            right_hand
+        } else {
+            -right_hand
+        };
+        normal.dot(outward) < 0.0 && self.solid_before_light(s)
+    }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
         &self.shared.topology
