@@ -42,6 +42,9 @@ pub struct Topology {
     /// Signed volume of each closed solid (positive: its polygons' normals
     /// point out of it).
     solid_volume: Vec<f64>,
+    /// The convex closed solid each polygon lies strictly inside, if any
+    /// ([`Topology::buried_in`]).
+    buried_in: Vec<Option<u32>>,
 }
 
 impl Topology {
@@ -131,7 +134,80 @@ impl Topology {
             .map(|e| topo.find_fold(e))
             .collect();
         topo.find_solids();
+        topo.buried_in = topo.find_buried(tol.point_on_polygon);
         topo
+    }
+
+    /// For every polygon, a convex closed solid other than its own holding
+    /// every vertex of it farther than `margin` inside each of its planes
+    /// (so the whole polygon, by convexity). A union of interpenetrating
+    /// closed parts (a character's limbs in its body) buries many.
+    fn find_buried(&self, margin: f64) -> Vec<Option<u32>> {
+        let n = self.polygon_vertices.len();
+        let mut out = vec![None; n];
+        for s in 0..self.solid_bounds.len() as u32 {
+            let [lo, hi] = self.solid_bounds[s as usize];
+            let inside_box = |p: usize| {
+                self.polygon_vertices[p].iter().all(|&v| {
+                    let x = self.vertices[v as usize];
+                    x.cmpgt(lo).all() && x.cmplt(hi).all()
+                })
+            };
+            let candidates: Vec<usize> = (0..n)
+                .filter(|&p| out[p].is_none() && self.polygon_solid[p] != Some(s) && inside_box(p))
+                .collect();
+            if candidates.is_empty() {
+                continue;
+            }
+            let Some(planes) = self.convex_planes(s, margin) else {
+                continue;
+            };
+            for p in candidates {
+                let buried = self.polygon_vertices[p].iter().all(|&v| {
+                    let x = self.vertices[v as usize];
+                    planes.iter().all(|(n, c)| n.dot(x) - c < -margin)
+                });
+                if buried {
+                    out[p] = Some(s);
+                }
+            }
+        }
+        out
+    }
+
+    /// The outward planes (unit normal, offset) of closed solid `s` if it is
+    /// convex: every vertex of it within `margin` inside every plane.
+    fn convex_planes(&self, s: u32, margin: f64) -> Option<Vec<(DVec3, f64)>> {
+        let sign = if self.solid_faces_out(s) { 1.0 } else { -1.0 };
+        let polygons: Vec<usize> = (0..self.polygon_vertices.len())
+            .filter(|&p| self.polygon_solid[p] == Some(s))
+            .collect();
+        let mut planes = Vec::with_capacity(polygons.len());
+        for &p in &polygons {
+            let vs: Vec<DVec3> = self.polygon_vertices[p]
+                .iter()
+                .map(|&v| self.vertices[v as usize])
+                .collect();
+            // Newell's normal: right-handed, robust for any planar polygon.
+            let newell = (0..vs.len()).fold(DVec3::ZERO, |acc, k| {
+                acc + vs[k].cross(vs[(k + 1) % vs.len()])
+            });
+            let normal = (newell * sign).try_normalize()?;
+            let centroid = vs.iter().sum::<DVec3>() / vs.len() as f64;
+            planes.push((normal, normal.dot(centroid)));
+        }
+        let mut vertices: Vec<u32> = polygons
+            .iter()
+            .flat_map(|&p| self.polygon_vertices[p].iter().copied())
+            .collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let convex = planes.iter().all(|(n, c)| {
+            vertices
+                .iter()
+                .all(|&v| n.dot(self.vertices[v as usize]) - c <= margin)
+        });
+        convex.then_some(planes)
     }
 
     /// Groups polygons joined by folds; a group whose every edge is a fold
@@ -243,6 +319,30 @@ impl Topology {
     /// ```
     pub fn solid_faces_out(&self, s: u32) -> bool {
         self.solid_volume[s as usize] > 0.0
+    }
+
+    /// The convex closed solid polygon `p` lies strictly inside, if any: a
+    /// solid other than its own with every vertex of `p` inside each of its
+    /// planes beyond the point-on-polygon tolerance. Every line through a
+    /// point of `p` crosses that solid's interior.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    /// let tet = |s: f64, c: DVec3| {
+    ///     [vec![o, y, x], vec![o, x, z], vec![o, z, y], vec![x, y, z]]
+    ///         .map(|f| f.into_iter().map(|v| v * s + c).collect::<Vec<_>>())
+    /// };
+    /// let mut faces: Vec<Vec<DVec3>> = tet(3.0, DVec3::ZERO).into_iter().collect();
+    /// faces.extend(tet(0.5, DVec3::splat(0.2))); // a small one inside the big one
+    /// let tol = Tolerance::for_diameter(6.0).unwrap();
+    /// let topo = Topology::weld(faces.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert_eq!(topo.buried_in(0), None);
+    /// assert!((4..8).all(|p| topo.buried_in(p) == topo.solid(0)));
+    /// ```
+    pub fn buried_in(&self, p: PolygonId) -> Option<u32> {
+        self.buried_in[p as usize]
     }
 
     /// The two polygons of edge `e` if it is a *fold*: an edge of exactly two

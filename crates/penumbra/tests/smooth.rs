@@ -109,10 +109,11 @@ fn hidden_traces_of_a_smooth_object_are_cut_before_arranging() {
 }
 
 #[test]
-fn sides_facing_into_a_closed_solid_are_sealed_and_see_no_light() {
+fn sides_facing_into_a_closed_solid_or_buried_in_one_are_sealed_and_see_no_light() {
     // `Scene::sealed_side` leaves the inner side of every polygon of a closed
     // solid in front of the light unlit without computing its
-    // backprojection. The oracle is that computation: from a point just
+    // backprojection, and both sides of a polygon buried in another convex
+    // closed part (`Scene::buried`). The oracle is that computation: from a point just
     // inside the solid, with no receiver named (so that nothing is skipped),
     // all of the light is hidden. The solids' own orientation is taken from
     // their volume: the ball is checked as built (normals out) and with every
@@ -132,12 +133,29 @@ fn sides_facing_into_a_closed_solid_are_sealed_and_see_no_light() {
         }
         let scene = Scene::build(desc, name).unwrap();
         let size = scene.tolerance().point_on_polygon * 1e3;
-        let mut sealed = 0;
+        let (mut sealed, mut buried) = (0, 0);
         for id in 0..scene.polygons().len() as u32 {
             let g = scene.geometry(id as usize);
             let Some(solid) = scene.topology().solid(id) else {
                 continue;
             };
+            let vertices = &scene.polygons()[id as usize].vertices;
+            let c = vertices.iter().sum::<glam::DVec3>() / vertices.len() as f64;
+            if scene.buried(id) {
+                // Inside another closed part: dark on both sides.
+                for n in [g.plane.normal, -g.plane.normal] {
+                    assert!(scene.sealed_side(id, n), "{name} polygon {id}");
+                    let off = Query {
+                        point: c + n * size,
+                        normal: n,
+                        receiver: None,
+                    };
+                    let class = from_point(&scene, &off).class;
+                    assert_eq!(class, FaceClass::Umbra, "{name} polygon {id}");
+                }
+                buried += 1;
+                continue;
+            }
             let outward = if reverse {
                 -g.plane.normal
             } else {
@@ -146,27 +164,26 @@ fn sides_facing_into_a_closed_solid_are_sealed_and_see_no_light() {
             assert_eq!(scene.topology().solid_faces_out(solid), !reverse);
             assert!(!scene.sealed_side(id, outward), "{name} polygon {id}");
             assert!(scene.sealed_side(id, -outward), "{name} polygon {id}");
-            let c = scene.polygons()[id as usize]
-                .vertices
-                .iter()
-                .sum::<glam::DVec3>()
-                / scene.polygons()[id as usize].vertices.len() as f64;
             let inside = Query {
                 point: c - outward * size,
                 normal: -outward,
                 receiver: None,
             };
-            assert_eq!(
-                from_point(&scene, &inside).class,
-                FaceClass::Umbra,
-                "{name} polygon {id}"
-            );
+            let class = from_point(&scene, &inside).class;
+            assert_eq!(class, FaceClass::Umbra, "{name} polygon {id}");
             let named = Query::on_polygon(&scene, id, c);
             if named.normal.dot(outward) < 0.0 {
                 assert_eq!(from_point(&scene, &named).class, FaceClass::Umbra);
                 sealed += 1;
             }
         }
+        // The figure's limbs reach into its body: their polygons there are
+        // buried in another closed part.
+        assert_eq!(
+            buried > 0,
+            name.starts_with("figure"),
+            "{name}: {buried} buried"
+        );
         assert!(sealed > 50, "{name}: only {sealed} sealed receivers");
         // Meshed, turned inside out or not, with every invariant.
         let m = mesh::mesh_scene(&scene);

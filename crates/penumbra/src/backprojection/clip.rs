@@ -137,7 +137,12 @@ pub(super) fn occluders_in_pyramid(
                 .any(|pl| b.below_plane(pl.normal, pl.offset, slack))
         },
         |id| {
-            if Some(id) == q.receiver {
+            // Cheapest first: half of a closed solid's polygons face the
+            // point, and a polygon buried in a solid hides nothing more.
+            if Some(id) == q.receiver
+                || faces_point_on_closed_solid(scene, q, id)
+                || scene.buried(id)
+            {
                 return;
             }
             let g = scene.geometry(id as usize);
@@ -162,9 +167,6 @@ pub(super) fn occluders_in_pyramid(
             }
             if scene.lies_in_light_plane(id) {
                 return; // lies in the light's plane (a ceiling around the light): touches it from the side
-            }
-            if faces_point_on_closed_solid(scene, q, id) {
-                return;
             }
             if let Some(p) =
                 clip_and_project(scene, q, source, id, &planes, (&mut poly, &mut scratch))

@@ -139,7 +139,8 @@ fn silhouette_from_some(scene: &Scene, e: EdgeId, ws: &[DVec3]) -> bool {
 }
 
 /// The polygons that may stand between the receiver and the effective source:
-/// in the bounding box of both, in front of the light and above the receiver.
+/// in the bounding box of both, in front of the light and above the receiver,
+/// and not buried in a solid (whose events are all hidden, [`Scene::buried`]).
 fn shaft_polygons(scene: &Scene, r: &Receiver, source: &EffectiveSource) -> Vec<PolygonId> {
     let mut pts: Vec<DVec3> = source.vertices.clone();
     pts.extend(
@@ -162,6 +163,7 @@ fn shaft_polygons(scene: &Scene, r: &Receiver, source: &EffectiveSource) -> Vec<
         |id| {
             let b = &scene.geometry(id as usize).bounds;
             if id != r.polygon
+                && !scene.buried(id)
                 && b.max.cmpge(bounds.min - slack).all()
                 && b.min.cmple(bounds.max + slack).all()
                 && !b.below_plane(light.normal, light.offset, slack)

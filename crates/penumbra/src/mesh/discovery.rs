@@ -363,19 +363,33 @@ fn proposed_events(
 ) -> Vec<Event> {
     // Neighbouring faces propose mostly the same events: each thread drops
     // the ones traced already and its own repeats as it goes, so that the
-    // proposals of a million faces never sit in memory at once.
+    // proposals of a million faces never sit in memory at once. What a face
+    // proposes depends on its structure and carriers alone: a pair a
+    // thread has seen already proposes nothing new.
+    type Asked = HashSet<(Structure, Vec<crate::topology::EdgeId>)>;
     let mut candidates: Vec<Event> = instances
         .par_iter()
         .zip(dirty)
         .filter_map(|(inst, &d)| inst.as_ref().filter(|_| d))
-        .fold(HashSet::default, |mut acc: HashSet<Event>, inst| {
-            let st = inst.structure();
-            let mut out = Vec::new();
-            events::candidate_events(scene.topology(), &st, source_edges, &mut out);
-            events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
-            acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
-            acc
-        })
+        .fold(
+            || (HashSet::default(), Asked::default()),
+            |(mut acc, mut asked): (HashSet<Event>, Asked), inst| {
+                let st = inst.structure();
+                if asked.insert((st.clone(), inst.carriers.clone())) {
+                    let mut out = Vec::new();
+                    events::candidate_events(scene.topology(), &st, source_edges, &mut out);
+                    events::candidate_events_with_carriers(
+                        scene.topology(),
+                        &st,
+                        &inst.carriers,
+                        &mut out,
+                    );
+                    acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
+                }
+                (acc, asked)
+            },
+        )
+        .map(|(acc, _)| acc)
         .reduce(HashSet::default, |mut a, b| {
             a.extend(b);
             a

@@ -505,10 +505,24 @@ impl Scene {
             self.light().plane.signed_distance(corner) > weld
         })
     }
+    /// Whether polygon `id` lies strictly inside a convex closed solid in
+    /// front of the light ([`Topology::buried_in`],
+    /// [`Self::solid_before_light`]): it receives no light on either side,
+    /// hides nothing that solid does not, and every event of its edges and
+    /// vertices is hidden by that solid.
+    pub fn buried(&self, id: u32) -> bool {
+        self.topology()
+            .buried_in(id)
+            .is_some_and(|s| self.solid_before_light(s))
+    }
     /// Whether the side of polygon `id` whose normal is `normal` lies inside
     /// a closed solid in front of the light ([`Self::solid_before_light`]):
-    /// the side faces into the solid, and no light reaches it.
+    /// the side faces into its own solid, or the polygon is
+    /// [buried](Self::buried) in another; no light reaches it.
     pub fn sealed_side(&self, id: u32, normal: DVec3) -> bool {
+        if self.buried(id) {
+            return true;
+        }
         let topo = self.topology();
         let Some(s) = topo.solid(id) else {
             return false;
