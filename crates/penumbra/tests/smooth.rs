@@ -37,8 +37,8 @@ fn every_shape_resting_and_floating_meshes_with_every_invariant() {
 
 #[test]
 fn small_and_large_lights_mesh_with_every_invariant() {
-    // (The figure under the large light is left out: it meshes, but in about
-    // two minutes; see the README's section on smooth objects.)
+    // (The figure under the large light is left out: it meshes and verifies,
+    // but in 81 s; see the README's section on smooth objects.)
     for (name, lights) in [
         ("ball-300", &[1, 2][..]),
         ("vase-float-300", &[1, 2]),
