@@ -211,6 +211,27 @@ fn bench_mesh_reports_times() {
 }
 
 #[test]
+fn bench_mesh_with_several_lights_meshes_each() {
+    // Each light is meshed on its own: two lights give the faces of both.
+    let faces = |lights: &[&str]| {
+        let mut args = vec!["bench", "mesh", "--scene", "simple-desk", "--runs", "1"];
+        for l in lights {
+            args.extend(["--light", l]);
+        }
+        args.extend(["--points", "200", "--json"]);
+        let (code, out, err) = penumbra(&args);
+        assert_eq!(code, 0, "{err}");
+        let v = json(&out);
+        assert_eq!(v["lights"], lights.len());
+        assert_eq!(v["meshing_failures"], 0);
+        v["faces"].as_u64().unwrap()
+    };
+    let (a, b) = (faces(&["0"]), faces(&["4"]));
+    assert!(a > 0 && b > 0);
+    assert_eq!(faces(&["0", "4"]), a + b);
+}
+
+#[test]
 fn plot_line_draws_plots_and_a_render() {
     let dir = temp_dir("plot");
     let (png, svg, render) = (dir.join("p.png"), dir.join("p.svg"), dir.join("r.png"));

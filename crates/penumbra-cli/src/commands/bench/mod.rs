@@ -116,7 +116,8 @@ pub fn irradiance(args: &BenchIrradianceArgs) -> Result<()> {
     Ok(())
 }
 
-/// Run `penumbra bench mesh`: the medians of the meshing times, the CPU
+/// Run `penumbra bench mesh`: the medians of the meshing times (every
+/// light's mesh, for a scene with several), the CPU
 /// time of the meshing over its wall time and the process's peak memory
 /// (`/proc`; `null` in JSON where it is unavailable), the number of
 /// receivers whose meshing failed (listed on standard error), and the
@@ -126,7 +127,6 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
         bail!("--runs and --points must be positive");
     }
     let scene = scene_arg::load(&args.scene)?;
-    crate::meshing::single_light(&scene, "bench mesh")?;
     let (mut walls, mut t_m, mut t_bp) = (Vec::new(), Vec::new(), Vec::new());
     let mut cpu = Vec::new();
     let mut mesh = None;
@@ -134,18 +134,19 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
         // Free the previous run's mesh first: the peak memory is one mesh's.
         drop(mesh.take());
         let (start, cpu_start) = (Instant::now(), process::cpu_seconds());
-        let m = crate::meshing::build(&scene);
+        let m = Built::new(&scene);
         walls.push(start.elapsed().as_secs_f64());
         cpu.push(process::cpu_seconds().zip(cpu_start).map(|(b, a)| b - a));
         // Per-receiver times are summed over threads: scale them to the wall clock.
-        let busy = m.t_mesh + m.t_backprojection;
+        let (mesh_s, bp_s) = m.timings();
+        let busy = mesh_s + bp_s;
         let wall = *walls.last().expect("pushed");
-        t_m.push(m.t_mesh / busy * wall);
-        t_bp.push(m.t_backprojection / busy * wall);
+        t_m.push(mesh_s / busy * wall);
+        t_bp.push(bp_s / busy * wall);
         mesh = Some(m);
     }
     let mesh = mesh.expect("at least one run");
-    let faces: usize = mesh.receivers.iter().map(|r| r.faces.len()).sum();
+    let faces = mesh.faces();
     let points = penumbra_points(&scene, args.points)?;
     let mut rates = Vec::new();
     for _ in 0..args.runs {
@@ -173,20 +174,75 @@ pub fn mesh(args: &BenchMeshArgs) -> Result<()> {
             "polygons": scene.polygons().len(),
             "t_total_s": wall, "t_m_s": t_m, "t_bp_s": t_bp, "faces": faces,
             "cpu_s": cpu_s, "cpu_over_wall": cpu_over_wall, "peak_memory_bytes": peak,
-            "meshing_failures": mesh.failures.len(),
+            "lights": scene.lights().len(),
+            "meshing_failures": mesh.failures(),
             "mesh_points_per_s": rate, "points": points.len(),
         });
         output::print(&serde_json::to_string_pretty(&v)?)?;
     } else {
         let cpu = cpu_over_wall.map_or(String::new(), |r| format!("; cpu/wall {r:.2}"));
         let mib = peak.map_or(String::new(), |b| format!("; peak memory {}", mebibytes(b)));
+        let lights = match scene.lights().len() {
+            1 => String::new(),
+            n => format!(" under {n} lights"),
+        };
         output::print(&format!(
-            "{}: {faces} faces; mesh + backprojections median {wall:.3} s (t_m {t_m:.3} s, t_bp {t_bp:.3} s) over {} runs{cpu}; mesh irradiance {rate:.0} points/s{mib}",
+            "{}: {faces} faces{lights}; mesh + backprojections median {wall:.3} s (t_m {t_m:.3} s, t_bp {t_bp:.3} s) over {} runs{cpu}; mesh irradiance {rate:.0} points/s{mib}",
             scene.name(),
             args.runs
         ))?;
     }
     Ok(())
+}
+
+/// The mesh a benchmark run builds: one light's, or every light's (each
+/// meshed on its own, [`penumbra::mesh::mesh_lights`]).
+enum Built {
+    One(penumbra::mesh::SceneMesh),
+    Several(penumbra::mesh::LightsMesh),
+}
+
+impl Built {
+    fn new(scene: &Scene) -> Built {
+        if scene.lights().len() > 1 {
+            Built::Several(crate::meshing::build_lights(scene))
+        } else {
+            Built::One(crate::meshing::build(scene))
+        }
+    }
+
+    /// Seconds of arrangements and of backprojections, summed over threads.
+    fn timings(&self) -> (f64, f64) {
+        match self {
+            Built::One(m) => (m.t_mesh, m.t_backprojection),
+            Built::Several(m) => m.timings(),
+        }
+    }
+
+    /// Faces of every light's mesh (the sides facing each light).
+    fn faces(&self) -> usize {
+        let count = |m: &penumbra::mesh::SceneMesh| -> usize {
+            m.receivers.iter().map(|r| r.faces.len()).sum()
+        };
+        match self {
+            Built::One(m) => count(m),
+            Built::Several(m) => m.lights.iter().map(count).sum(),
+        }
+    }
+
+    fn failures(&self) -> usize {
+        match self {
+            Built::One(m) => m.failures.len(),
+            Built::Several(m) => m.failures().count(),
+        }
+    }
+
+    fn irradiance_value(&self, scene: &Scene, q: &Query) -> f64 {
+        match self {
+            Built::One(m) => m.irradiance_value(scene, q),
+            Built::Several(m) => m.irradiance_value(scene, q),
+        }
+    }
 }
 
 /// A byte count in MiB, one decimal.
