@@ -145,6 +145,19 @@ impl Topology {
     fn find_buried(&self, margin: f64) -> Vec<Option<u32>> {
         let n = self.polygon_vertices.len();
         let mut out = vec![None; n];
+        if self.solid_bounds.is_empty() {
+            return out;
+        }
+        // Polygons by their smallest x: a solid's candidates lie in the slab
+        // of its box, found by binary search (a grid of boxes stays fast).
+        let min_x = |p: usize| {
+            self.polygon_vertices[p]
+                .iter()
+                .map(|&v| self.vertices[v as usize].x)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut by_x: Vec<(f64, usize)> = (0..n).map(|p| (min_x(p), p)).collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
         for s in 0..self.solid_bounds.len() as u32 {
             let [lo, hi] = self.solid_bounds[s as usize];
             let inside_box = |p: usize| {
@@ -153,7 +166,11 @@ impl Topology {
                     x.cmpgt(lo).all() && x.cmplt(hi).all()
                 })
             };
-            let candidates: Vec<usize> = (0..n)
+            let first = by_x.partition_point(|&(x, _)| x <= lo.x);
+            let candidates: Vec<usize> = by_x[first..]
+                .iter()
+                .take_while(|&&(x, _)| x < hi.x)
+                .map(|&(_, p)| p)
                 .filter(|&p| out[p].is_none() && self.polygon_solid[p] != Some(s) && inside_box(p))
                 .collect();
             if candidates.is_empty() {
