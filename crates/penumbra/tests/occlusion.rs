@@ -137,14 +137,7 @@ fn hidden_parts_separate_equal_structures_on_random_scenes() {
     let mut total = 0;
     for seed in 0..12 {
         let scene = common::random_scene(seed);
-        let (checked, changes) = hidden_changes(&scene, 0);
-        assert!(
-            changes.is_empty(),
-            "seed {seed}: {} hidden points see a change, e.g. {}",
-            changes.len(),
-            changes[0]
-        );
-        total += checked;
+        total += checked_without_change(&scene, &format!("seed {seed}"), &[0]);
     }
     assert!(total > 100, "only {total} hidden points checked");
 }

@@ -191,17 +191,11 @@ pub(super) fn occluders_in_pyramid(
 /// tessellated smooth object loses about half its occluders. (From a point
 /// inside the solid no polygon faces it, and all are projected.)
 fn faces_point_on_closed_solid(scene: &Scene, q: &Query, id: PolygonId) -> bool {
-    let topo = scene.topology();
-    let Some(solid) = topo.solid(id) else {
+    let Some((solid, sign)) = scene.solid_side(id) else {
         return false;
     };
     let margin = scene.tolerance().point_on_polygon;
-    let above = scene.geometry(id as usize).plane.signed_distance(q.point);
-    let outside = if topo.solid_faces_out(solid) {
-        above
-    } else {
-        -above
-    };
+    let outside = scene.geometry(id as usize).plane.signed_distance(q.point) * sign;
     outside > margin && scene.solid_before_light(solid)
 }
 

@@ -523,17 +523,18 @@ impl Scene {
         if self.buried(id) {
             return true;
         }
-        let topo = self.topology();
-        let Some(s) = topo.solid(id) else {
+        let Some((s, sign)) = self.solid_side(id) else {
             return false;
         };
-        let right_hand = self.geometry(id as usize).plane.normal;
-        let outward = if topo.solid_faces_out(s) {
-            right_hand
-        } else {
-            -right_hand
-        };
+        let outward = self.geometry(id as usize).plane.normal * sign;
         normal.dot(outward) < 0.0 && self.solid_before_light(s)
+    }
+    /// The closed solid of polygon `id` and the sign that turns the
+    /// polygon's right-hand normal outward ([`Topology::solid_faces_out`]).
+    pub fn solid_side(&self, id: u32) -> Option<(u32, f64)> {
+        let topo = self.topology();
+        let s = topo.solid(id)?;
+        Some((s, if topo.solid_faces_out(s) { 1.0 } else { -1.0 }))
     }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
