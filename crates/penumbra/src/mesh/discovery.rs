@@ -43,8 +43,12 @@ const MIN_DISCOVERED_EVENTS: usize = 200_000;
 /// ([`edge_probes`]).
 const CLOSING_ROUNDS: usize = 3;
 
-/// Edges probed between two neighbouring faces (the longest ones).
-const PROBED_EDGES_PER_PAIR: usize = 3;
+/// Edges probed between two neighbouring faces (the longest one: the pieces
+/// of one curved trace between two faces show one change; on `ball-4000`,
+/// `torus-2000`, `vase-2000` and `figure-600` probing the three longest gave
+/// the same faces for a third more from-point work, and the fuzz regressions
+/// that need probing pass with one).
+const PROBED_EDGES_PER_PAIR: usize = 1;
 
 /// What discovery found on a receiver: the final arrangement with the
 /// backprojection of every face (`None` after a failure that leaves the
@@ -517,8 +521,7 @@ fn edge_probes(
         f.and_then(|f| instances[f as usize].as_ref())
             .map(Instance::structure)
     };
-    // Probes on the longest few edges between each pair of neighbouring faces
-    // (the pieces of one curved trace between two faces show one change).
+    // Probes on the longest edges between each pair of neighbouring faces.
     let mut between: rustc_hash::FxHashMap<[Option<u32>; 2], Vec<(f64, usize)>> =
         Default::default();
     for (k, e) in arr.edges.iter().enumerate() {
