@@ -43,11 +43,14 @@ const MIN_DISCOVERED_EVENTS: usize = 200_000;
 /// ([`edge_probes`]).
 const CLOSING_ROUNDS: usize = 3;
 
-/// Edges probed between two neighbouring faces (the longest one: the pieces
-/// of one curved trace between two faces show one change; on `ball-4000`,
-/// `torus-2000`, `vase-2000` and `figure-600` probing the three longest gave
-/// the same faces for a third more from-point work, and the fuzz regressions
-/// that need probing pass with one).
+/// Edges probed between two neighbouring faces along one event (the longest
+/// one: the pieces of one curved trace between two faces show one change).
+/// Each side of the receiver's boundary is an event of its own, so every
+/// boundary side of a face is probed: a thin lit region bounded only by
+/// discovered events and reaching the boundary is found there. (On
+/// `ball-4000`, `torus-2000`, `vase-2000` and `figure-600`, probing the three
+/// longest edges per pair of faces gave the same faces for a third more
+/// from-point work.)
 const PROBED_EDGES_PER_PAIR: usize = 1;
 
 /// What discovery found on a receiver: the final arrangement with the
@@ -521,16 +524,18 @@ fn edge_probes(
         f.and_then(|f| instances[f as usize].as_ref())
             .map(Instance::structure)
     };
-    // Probes on the longest edges between each pair of neighbouring faces.
-    let mut between: rustc_hash::FxHashMap<[Option<u32>; 2], Vec<(f64, usize)>> =
-        Default::default();
+    // Probes on the longest edge between each pair of neighbouring faces
+    // along each event.
+    type Pair = ([Option<u32>; 2], Option<Event>);
+    let mut between: rustc_hash::FxHashMap<Pair, Vec<(f64, usize)>> = Default::default();
     for (k, e) in arr.edges.iter().enumerate() {
         let len = arr.nodes[e.nodes[0] as usize].distance(arr.nodes[e.nodes[1] as usize]);
         let wanted = e.faces.iter().flatten().any(|&f| which[f as usize]);
         if !wanted || len == 0.0 || structure(e.faces[0]) == structure(e.faces[1]) {
             continue;
         }
-        let key = [e.faces[0].min(e.faces[1]), e.faces[0].max(e.faces[1])];
+        let faces = [e.faces[0].min(e.faces[1]), e.faces[0].max(e.faces[1])];
+        let key = (faces, e.tags.iter().min().copied());
         between.entry(key).or_default().push((len, k));
     }
     let mut chosen: Vec<usize> = between
