@@ -45,6 +45,11 @@ pub struct Topology {
     /// The convex closed solid each polygon lies strictly inside, if any
     /// ([`Topology::buried_in`]).
     buried_in: Vec<Option<u32>>,
+    /// The parts of each edge strictly inside a convex closed solid
+    /// ([`Topology::edge_inside`]).
+    edge_inside: Vec<Vec<(f64, f64, u32)>>,
+    /// The convex closed solid each vertex lies strictly inside, if any.
+    vertex_inside: Vec<Option<u32>>,
 }
 
 impl Topology {
@@ -134,73 +139,110 @@ impl Topology {
             .map(|e| topo.find_fold(e))
             .collect();
         topo.find_solids();
-        topo.buried_in = topo.find_buried(tol.point_on_polygon);
+        topo.find_inside(tol.point_on_polygon);
         topo
     }
 
-    /// For every polygon, a convex closed solid other than its own holding
-    /// every vertex of it farther than `margin` inside each of its planes
-    /// (so the whole polygon, by convexity). A union of interpenetrating
-    /// closed parts (a character's limbs in its body) buries many.
-    fn find_buried(&self, margin: f64) -> Vec<Option<u32>> {
+    /// What lies strictly inside a convex closed solid other than its own,
+    /// farther than `margin` inside each of the solid's planes: every polygon
+    /// wholly so ([`Topology::buried_in`]), and the parts of every edge
+    /// ([`Topology::edge_inside`]) and the vertices ([`Topology::vertex_inside`])
+    /// so. A union of interpenetrating closed parts (a character's limbs in
+    /// its body) buries many polygons and edges, and many more in part.
+    fn find_inside(&mut self, margin: f64) {
         let n = self.polygon_vertices.len();
-        let mut out = vec![None; n];
+        self.buried_in = vec![None; n];
+        self.edge_inside = vec![Vec::new(); self.edges.len()];
+        self.vertex_inside = vec![None; self.vertices.len()];
         if self.solid_bounds.is_empty() {
-            return out;
+            return;
         }
-        // Polygons by their smallest x: a solid's candidates lie in the slab
-        // of its box, found by binary search (a grid of boxes stays fast).
-        let min_x = |p: usize| {
-            self.polygon_vertices[p]
-                .iter()
-                .map(|&v| self.vertices[v as usize].x)
-                .fold(f64::INFINITY, f64::min)
+        let mut solid_polygons = vec![Vec::new(); self.solid_bounds.len()];
+        for (p, s) in self.polygon_solid.iter().enumerate() {
+            if let Some(s) = s {
+                solid_polygons[*s as usize].push(p);
+            }
+        }
+        let bounds = |p: usize| {
+            self.polygon_vertices[p].iter().fold(
+                [DVec3::INFINITY, DVec3::NEG_INFINITY],
+                |[lo, hi], &v| {
+                    let x = self.vertices[v as usize];
+                    [lo.min(x), hi.max(x)]
+                },
+            )
         };
-        let mut by_x: Vec<(f64, usize)> = (0..n).map(|p| (min_x(p), p)).collect();
-        by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let boxes: Vec<[DVec3; 2]> = (0..n).map(bounds).collect();
+        // Polygons by their smallest x: those narrower than the widest solid
+        // that meet a solid's box start in the slab of that box widened by
+        // that width, found by binary search (a grid of boxes stays fast);
+        // the few wider ones (a floor, a wall) are tried against every solid.
+        let widest = self
+            .solid_bounds
+            .iter()
+            .map(|[lo, hi]| hi.x - lo.x)
+            .fold(0.0, f64::max);
+        let (mut narrow, wide): (Vec<usize>, Vec<usize>) =
+            (0..n).partition(|&p| boxes[p][1].x - boxes[p][0].x <= widest);
+        narrow.sort_by(|&a, &b| boxes[a][0].x.total_cmp(&boxes[b][0].x));
+        let mut seen = vec![u32::MAX; self.edges.len()];
         for s in 0..self.solid_bounds.len() as u32 {
             let [lo, hi] = self.solid_bounds[s as usize];
-            let inside_box = |p: usize| {
-                self.polygon_vertices[p].iter().all(|&v| {
-                    let x = self.vertices[v as usize];
-                    x.cmpgt(lo).all() && x.cmplt(hi).all()
-                })
+            let meets_box = |p: usize| {
+                let [a, b] = boxes[p];
+                self.polygon_solid[p] != Some(s) && a.cmplt(hi).all() && b.cmpgt(lo).all()
             };
-            let first = by_x.partition_point(|&(x, _)| x <= lo.x);
-            let candidates: Vec<usize> = by_x[first..]
+            let first = narrow.partition_point(|&p| boxes[p][0].x <= lo.x - widest);
+            let candidates: Vec<usize> = narrow[first..]
                 .iter()
-                .take_while(|&&(x, _)| x < hi.x)
-                .map(|&(_, p)| p)
-                .filter(|&p| out[p].is_none() && self.polygon_solid[p] != Some(s) && inside_box(p))
+                .take_while(|&&p| boxes[p][0].x < hi.x)
+                .chain(&wide)
+                .copied()
+                .filter(|&p| meets_box(p))
                 .collect();
             if candidates.is_empty() {
                 continue;
             }
-            let Some(planes) = self.convex_planes(s, margin) else {
+            let Some(planes) = self.convex_planes(&solid_polygons[s as usize], margin) else {
                 continue;
             };
+            let strictly_inside = |x: DVec3| planes.iter().all(|(n, c)| n.dot(x) - c < -margin);
             for p in candidates {
-                let buried = self.polygon_vertices[p].iter().all(|&v| {
-                    let x = self.vertices[v as usize];
-                    planes.iter().all(|(n, c)| n.dot(x) - c < -margin)
-                });
-                if buried {
-                    out[p] = Some(s);
+                if self.buried_in[p].is_none()
+                    && self.polygon_vertices[p]
+                        .iter()
+                        .all(|&v| strictly_inside(self.vertices[v as usize]))
+                {
+                    self.buried_in[p] = Some(s);
+                }
+                for &e in &self.polygon_edges[p] {
+                    if std::mem::replace(&mut seen[e as usize], s) == s {
+                        continue;
+                    }
+                    let [a, b] = self.edges[e as usize];
+                    let ends = [a, b].map(|v| self.vertices[v as usize]);
+                    let Some((t0, t1)) = segment_inside(&planes, ends, margin) else {
+                        continue;
+                    };
+                    self.edge_inside[e as usize].push((t0, t1, s));
+                    for (t, v) in [(t0, a), (1.0 - t1, b)] {
+                        if t == 0.0 && strictly_inside(self.vertices[v as usize]) {
+                            self.vertex_inside[v as usize].get_or_insert(s);
+                        }
+                    }
                 }
             }
         }
-        out
     }
 
-    /// The outward planes (unit normal, offset) of closed solid `s` if it is
-    /// convex: every vertex of it within `margin` inside every plane.
-    fn convex_planes(&self, s: u32, margin: f64) -> Option<Vec<(DVec3, f64)>> {
+    /// The outward planes (unit normal, offset) of the closed solid made of
+    /// `polygons` if it is convex: every vertex of it within `margin` inside
+    /// every plane.
+    fn convex_planes(&self, polygons: &[usize], margin: f64) -> Option<Vec<(DVec3, f64)>> {
+        let s = self.polygon_solid[*polygons.first()?]?;
         let sign = if self.solid_faces_out(s) { 1.0 } else { -1.0 };
-        let polygons: Vec<usize> = (0..self.polygon_vertices.len())
-            .filter(|&p| self.polygon_solid[p] == Some(s))
-            .collect();
         let mut planes = Vec::with_capacity(polygons.len());
-        for &p in &polygons {
+        for &p in polygons {
             let vs: Vec<DVec3> = self.polygon_vertices[p]
                 .iter()
                 .map(|&v| self.vertices[v as usize])
@@ -362,6 +404,44 @@ impl Topology {
         self.buried_in[p as usize]
     }
 
+    /// The parts of edge `e` strictly inside a convex closed solid other than
+    /// its own (beyond the point-on-polygon tolerance inside each of its
+    /// planes), as parameter intervals `(t0, t1)` from the edge's first end
+    /// ([`Topology::edge`]) to its second, with the solid. A line crossing
+    /// the edge there crosses that solid's interior.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    /// let mut faces: Vec<Vec<DVec3>> = [vec![o, y, x], vec![o, x, z], vec![o, z, y], vec![x, y, z]]
+    ///     .map(|f| f.into_iter().map(|v| v * 3.0).collect())
+    ///     .into();
+    /// // A triangle poking out of the tetrahedron: one vertex inside it.
+    /// let (a, b) = (DVec3::splat(0.5), DVec3::new(0.5, 0.5, -2.0));
+    /// faces.push(vec![a, b, b + DVec3::X]);
+    /// let tol = Tolerance::for_diameter(8.0).unwrap();
+    /// let topo = Topology::weld(faces.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// let e = topo.polygon_edges(4)[0]; // from a to b
+    /// let [(t0, t1, s)] = topo.edge_inside(e)[..] else { panic!() };
+    /// assert_eq!(Some(s), topo.solid(0));
+    /// let from_a = if topo.vertex(topo.edge(e)[0]) == a { (t0, t1) } else { (1.0 - t1, 1.0 - t0) };
+    /// assert_eq!(from_a.0, 0.0);
+    /// assert!((from_a.1 - 0.5 / 2.5).abs() < 1e-6); // leaves at z = 0
+    /// assert!(topo.buried_in(4).is_none());
+    /// assert_eq!(topo.vertex_inside(topo.polygon_vertices(4)[0]), topo.solid(0));
+    /// ```
+    pub fn edge_inside(&self, e: EdgeId) -> &[(f64, f64, u32)] {
+        &self.edge_inside[e as usize]
+    }
+
+    /// The convex closed solid vertex `v` lies strictly inside (beyond the
+    /// point-on-polygon tolerance inside each of its planes), if any
+    /// ([`Topology::edge_inside`]).
+    pub fn vertex_inside(&self, v: VertexId) -> Option<u32> {
+        self.vertex_inside[v as usize]
+    }
+
     /// The two polygons of edge `e` if it is a *fold*: an edge of exactly two
     /// polygons that run along it in opposite directions (consistently
     /// oriented), so their right-hand normals point to the same side of the
@@ -514,6 +594,33 @@ impl Topology {
     pub fn object(&self, p: PolygonId) -> u32 {
         self.polygon_object[p as usize]
     }
+}
+
+/// The parameter interval of the segment `ends` lying beyond `margin` inside
+/// every plane (outward unit normal, offset) of a convex solid, if any
+/// (Cyrus-Beck clipping: each plane bounds the interval on one side).
+fn segment_inside(planes: &[(DVec3, f64)], ends: [DVec3; 2], margin: f64) -> Option<(f64, f64)> {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (n, c) in planes {
+        // f(t) = fa + t (fb - fa) < 0 inside.
+        let (fa, fb) = (n.dot(ends[0]) - c + margin, n.dot(ends[1]) - c + margin);
+        if fa >= 0.0 && fb >= 0.0 {
+            return None;
+        }
+        if fa < 0.0 && fb < 0.0 {
+            continue;
+        }
+        let t = fa / (fa - fb);
+        if fa < 0.0 {
+            t1 = t1.min(t);
+        } else {
+            t0 = t0.max(t);
+        }
+        if t0 >= t1 {
+            return None;
+        }
+    }
+    Some((t0, t1))
 }
 
 #[cfg(test)]

@@ -50,6 +50,15 @@ fn on_other(p: DVec2, event: Event, visible: &[Trace], r: &Receiver, tol: f64) -
 /// many points were checked and how many showed a change of structure
 /// across the trace (at the point and a little to either side along it).
 fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
+    hidden_changes_of(scene, id, &|_| true)
+}
+
+/// [`hidden_changes`] of the traces of the events `only` accepts.
+fn hidden_changes_of(
+    scene: &Scene,
+    id: u32,
+    only: &dyn Fn(&Event) -> bool,
+) -> (usize, Vec<String>) {
     let r = Receiver::new(scene, id);
     let (lo, hi) = bounding_box(r.local.iter().copied());
     let size = (hi - lo).length();
@@ -60,7 +69,7 @@ fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
         events::visible_parts(scene, &r, t, merge, &mut visible);
     }
     let (mut checked, mut changes) = (0, Vec::new());
-    for t in &traces {
+    for t in traces.iter().filter(|t| only(&t.event)) {
         let mut parts = Vec::new();
         events::visible_parts(scene, &r, t, merge, &mut parts);
         let len = (t.b - t.a).length();
@@ -157,6 +166,79 @@ fn hidden_parts_separate_equal_structures_on_smooth_objects() {
         total += checked_without_change(&scene, name, &receivers);
     }
     assert!(total > 2000, "only {total} hidden points checked");
+}
+
+/// Whether a scene generator of `event` lies, at least in part, strictly
+/// inside a convex closed solid (a limb's vertex or edge in the body).
+fn generator_inside(scene: &Scene, event: &Event) -> bool {
+    let topo = scene.topology();
+    let (vertices, edges): (Vec<u32>, Vec<u32>) = match *event {
+        Event::SourceVertexEdge { edge, .. } => (vec![], vec![edge]),
+        Event::SourceEdgeVertex { vertex, .. } | Event::TraceEdgeVertex { vertex, .. } => {
+            (vec![vertex], vec![])
+        }
+        Event::VertexEdge { vertex, edge } => (vec![vertex], vec![edge]),
+        Event::TraceEdgeEdge { edges, .. } | Event::SourceEdgeEdgeEdge { edges, .. } => {
+            (vec![], edges.to_vec())
+        }
+        Event::EdgeEdgeEdge { edges } => (vec![], edges.to_vec()),
+        _ => (vec![], vec![]),
+    };
+    vertices.iter().any(|&v| topo.vertex_inside(v).is_some())
+        || edges.iter().any(|&e| !topo.edge_inside(e).is_empty())
+}
+
+#[test]
+fn generators_inside_another_part_hide_their_events_there() {
+    // The figure's limbs and head reach into its convex body: their
+    // vertices and edges there are strictly inside it, and a critical line
+    // through such a point crosses the body's interior. The parts of traces
+    // cut for it must separate equal structures like every other hidden part.
+    for name in ["figure-200", "figure-float-200"] {
+        let scene = penumbra::scene::builtin::load(name, 0).unwrap();
+        let topo = scene.topology();
+        let inside_vertices = (0..topo.vertex_count() as u32)
+            .filter(|&v| topo.vertex_inside(v).is_some())
+            .count();
+        let crossing_edges = (0..topo.edge_count() as u32)
+            .filter(|&e| {
+                topo.edge_inside(e)
+                    .iter()
+                    .any(|&(t0, t1, _)| t0 > 0.0 || t1 < 1.0)
+            })
+            .count();
+        assert!(
+            inside_vertices >= 10 && crossing_edges >= 20,
+            "{name}: {inside_vertices} vertices inside a part, {crossing_edges} edges crossing into one"
+        );
+        // The floor, and polygons of limbs crossing into the body.
+        let crossing: Vec<u32> = (1..scene.polygons().len() as u32)
+            .filter(|&p| {
+                topo.buried_in(p).is_none()
+                    && topo
+                        .polygon_edges(p)
+                        .iter()
+                        .any(|&e| !topo.edge_inside(e).is_empty())
+            })
+            .step_by(7)
+            .take(3)
+            .collect();
+        let mut checked = 0;
+        for id in std::iter::once(0).chain(crossing) {
+            let (n, changes) = hidden_changes_of(&scene, id, &|e| generator_inside(&scene, e));
+            assert!(
+                changes.is_empty(),
+                "{name} receiver {id}: {} hidden points see a change, e.g. {}",
+                changes.len(),
+                changes[0]
+            );
+            checked += n;
+        }
+        assert!(
+            checked > 200,
+            "{name}: only {checked} hidden points checked"
+        );
+    }
 }
 
 #[test]

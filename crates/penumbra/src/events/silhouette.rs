@@ -22,6 +22,13 @@
 //! tessellated smooth object gets most of its events cut this way: the
 //! chords between two of its generators run inside it, and the line through
 //! one generator and `P` then enters the object at the other.
+//!
+//! A generator point strictly inside a convex closed solid in front of the
+//! light (a character's limb reaching into its body) hides the event too:
+//! the critical line, and every line near it, crosses the solid's interior
+//! there, so it meets the solid's surface between `P` and the light (the
+//! light is outside the solid; if `P` is inside, no light reaches it at
+//! all).
 
 use glam::DVec3;
 
@@ -45,6 +52,12 @@ enum Generator {
         planes: Vec<Plane>,
         sides: Vec<[DVec3; 2]>,
     },
+    /// A part `(t0, t1)` of an edge (with its ends) inside a convex closed
+    /// solid in front of the light ([`Topology::edge_inside`](crate::topology::Topology::edge_inside)).
+    Inside { ends: [DVec3; 2], part: (f64, f64) },
+    /// A vertex inside such a solid ([`Topology::vertex_inside`](crate::topology::Topology::vertex_inside)): the
+    /// event is hidden everywhere.
+    Buried,
 }
 
 /// How the critical line through a trace point is found: through a fixed
@@ -113,9 +126,24 @@ fn generators(scene: &Scene, r: &Receiver, event: &Event) -> (Vec<Generator>, Li
                 .any(|&x| r.plane.signed_distance(x).abs() > weld)
     };
     let plane = |p: PolygonId| scene.geometry(p as usize).plane;
+    let in_front = |s: u32| scene.solid_before_light(s);
     let mut out = Vec::new();
+    if vertices
+        .iter()
+        .any(|&v| topo.vertex_inside(v).is_some_and(in_front))
+    {
+        return (vec![Generator::Buried], line);
+    }
     for &e in edges {
         let ends = seg(e);
+        for &(t0, t1, s) in topo.edge_inside(e) {
+            if in_front(s) {
+                out.push(Generator::Inside {
+                    ends,
+                    part: (t0, t1),
+                });
+            }
+        }
         if let Some(polygons) = topo.fold(e).filter(|p| clear(p, &ends)) {
             out.push(Generator::Fold {
                 planes: polygons.map(plane),
@@ -231,6 +259,11 @@ pub(super) fn hidden_intervals(
         let planes = match g {
             Generator::Fold { planes, .. } => planes.as_slice(),
             Generator::Disc { planes, .. } => planes.as_slice(),
+            Generator::Buried => return vec![(0.0, 1.0)],
+            Generator::Inside { ends, part } => {
+                out.extend(crossing_inside(&line, (a, b), *ends, *part, keep));
+                continue;
+            }
         };
         for (lo, hi) in one_side_of_all(planes, a, b, margin) {
             let (lo, hi) = (lo + keep, hi - keep);
@@ -248,6 +281,7 @@ pub(super) fn hidden_intervals(
                 Generator::Fold { ends, .. } => [lo, 0.5 * (lo + hi), hi]
                     .iter()
                     .any(|&s| !crosses_inside(&line, at(s), *ends)),
+                Generator::Inside { .. } | Generator::Buried => unreachable!("handled above"),
             };
             if shown {
                 continue;
@@ -256,4 +290,55 @@ pub(super) fn hidden_intervals(
         }
     }
     out
+}
+
+/// The parameters of the trace piece from `a` to `b` at which the critical
+/// line crosses the edge `ends` inside its part `part` (shrunk by `keep` at
+/// both ends of the result), if they form one interval.
+///
+/// Along a straight piece the crossing moves projectively along the edge
+/// (through an apex; and for a transversal of two edges, each point of one
+/// edge fixes the plane through the other, hence one point of the piece),
+/// so monotonically: the interval's ends are found by bisection, and the
+/// interval is kept only if its ends and middle cross inside the part.
+fn crossing_inside(
+    line: &Line,
+    (a, b): (DVec3, DVec3),
+    ends: [DVec3; 2],
+    part: (f64, f64),
+    keep: f64,
+) -> Option<(f64, f64)> {
+    let u = |s: f64| {
+        let p = a + (b - a) * s;
+        super::critical::meet(p, line.at(p)?, ends[0], ends[1]).map(|(u, _)| u)
+    };
+    let (ua, um, ub) = (u(0.0)?, u(0.5)?, u(1.0)?);
+    if (um - ua) * (ub - um) < 0.0 {
+        return None;
+    }
+    let rising = ub >= ua;
+    // The first parameter at which u has passed `target` (0 or 1 at the ends).
+    let reach = |target: f64| -> Option<f64> {
+        let past = |x: f64| if rising { x >= target } else { x <= target };
+        if past(ua) {
+            return Some(0.0);
+        }
+        if !past(ub) {
+            return Some(1.0);
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if past(u(mid)?) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    };
+    let (first, last) = if rising { part } else { (part.1, part.0) };
+    let (lo, hi) = (reach(first)? + keep, reach(last)? - keep);
+    let within = |s: f64| u(s).is_some_and(|x| x > part.0 && x < part.1);
+    (lo < hi && [lo, 0.5 * (lo + hi), hi].into_iter().all(within)).then_some((lo, hi))
 }
