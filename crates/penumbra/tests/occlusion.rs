@@ -46,19 +46,11 @@ fn on_other(p: DVec2, event: Event, visible: &[Trace], r: &Receiver, tol: f64) -
         || (0..r.local.len()).any(|k| near(r.local[k], r.local[(k + 1) % r.local.len()]))
 }
 
-/// Samples the hidden parts of every trace on receiver `id` and returns how
-/// many points were checked and how many showed a change of structure
-/// across the trace (at the point and a little to either side along it).
-fn hidden_changes(scene: &Scene, id: u32) -> (usize, Vec<String>) {
-    hidden_changes_of(scene, id, &|_| true)
-}
-
-/// [`hidden_changes`] of the traces of the events `only` accepts.
-fn hidden_changes_of(
-    scene: &Scene,
-    id: u32,
-    only: &dyn Fn(&Event) -> bool,
-) -> (usize, Vec<String>) {
+/// Samples the hidden parts of the traces on receiver `id` of the events
+/// `only` accepts and returns how many points were checked and which showed
+/// a change of structure across the trace (at the point and a little to
+/// either side along it).
+fn hidden_changes(scene: &Scene, id: u32, only: &dyn Fn(&Event) -> bool) -> (usize, Vec<String>) {
     let r = Receiver::new(scene, id);
     let (lo, hi) = bounding_box(r.local.iter().copied());
     let size = (hi - lo).length();
@@ -110,9 +102,19 @@ fn hidden_changes_of(
 /// Asserts that no hidden point of `receivers` sees a change; returns how
 /// many were checked.
 fn checked_without_change(scene: &Scene, name: &str, receivers: &[u32]) -> usize {
+    checked_without_change_of(scene, name, receivers, &|_| true)
+}
+
+/// [`checked_without_change`] for the traces of the events `only` accepts.
+fn checked_without_change_of(
+    scene: &Scene,
+    name: &str,
+    receivers: &[u32],
+    only: &dyn Fn(&Event) -> bool,
+) -> usize {
     let mut total = 0;
     for &id in receivers {
-        let (checked, changes) = hidden_changes(scene, id);
+        let (checked, changes) = hidden_changes(scene, id, only);
         assert!(
             changes.is_empty(),
             "{name} receiver {id}: {} hidden points see a change, e.g. {}",
@@ -223,17 +225,9 @@ fn generators_inside_another_part_hide_their_events_there() {
             .step_by(7)
             .take(3)
             .collect();
-        let mut checked = 0;
-        for id in std::iter::once(0).chain(crossing) {
-            let (n, changes) = hidden_changes_of(&scene, id, &|e| generator_inside(&scene, e));
-            assert!(
-                changes.is_empty(),
-                "{name} receiver {id}: {} hidden points see a change, e.g. {}",
-                changes.len(),
-                changes[0]
-            );
-            checked += n;
-        }
+        let receivers: Vec<u32> = std::iter::once(0).chain(crossing).collect();
+        let checked =
+            checked_without_change_of(&scene, name, &receivers, &|e| generator_inside(&scene, e));
         assert!(
             checked > 200,
             "{name}: only {checked} hidden points checked"

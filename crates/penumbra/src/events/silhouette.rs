@@ -254,39 +254,38 @@ pub(super) fn hidden_intervals(
     }
     let (a, b) = (r.frame.to_world(t.a), r.frame.to_world(t.b));
     let margin = scene.tolerance().point_on_polygon;
+    let at = |s: f64| a + (b - a) * s;
+    // The parts where the trace point lies beyond the margin on one side of
+    // every plane (shrunk by `keep`) that `hides` confirms.
+    let one_sided = |planes: &[Plane], hides: &dyn Fn(f64, f64) -> bool| {
+        one_side_of_all(planes, a, b, margin)
+            .into_iter()
+            .map(|(lo, hi)| (lo + keep, hi - keep))
+            .filter(|&(lo, hi)| lo < hi && hides(lo, hi))
+            .collect::<Vec<_>>()
+    };
     let mut out = Vec::new();
     for g in &gens {
-        let planes = match g {
-            Generator::Fold { planes, .. } => planes.as_slice(),
-            Generator::Disc { planes, .. } => planes.as_slice(),
+        match g {
             Generator::Buried => return vec![(0.0, 1.0)],
             Generator::Inside { ends, part } => {
-                out.extend(crossing_inside(&line, (a, b), *ends, *part, keep));
-                continue;
+                out.extend(crossing_inside(&line, (a, b), *ends, *part, keep))
             }
-        };
-        for (lo, hi) in one_side_of_all(planes, a, b, margin) {
-            let (lo, hi) = (lo + keep, hi - keep);
-            if lo >= hi {
-                continue;
-            }
-            let at = |s: f64| a + (b - a) * s;
-            let shown = match g {
-                Generator::Disc { at: v, sides, .. } => {
-                    !winds_once(*v, sides, *v - at(0.5 * (lo + hi)))
-                }
-                // The crossing moves monotonically along the edge between
-                // the ends of a straight piece for an apex; an EEE piece is
-                // short and checked at its middle too.
-                Generator::Fold { ends, .. } => [lo, 0.5 * (lo + hi), hi]
+            Generator::Disc {
+                at: v,
+                planes,
+                sides,
+            } => out.extend(one_sided(planes, &|lo, hi| {
+                winds_once(*v, sides, *v - at(0.5 * (lo + hi)))
+            })),
+            // The crossing moves monotonically along the edge between the
+            // ends of a straight piece for an apex; an EEE piece is short
+            // and checked at its middle too.
+            Generator::Fold { planes, ends } => out.extend(one_sided(planes, &|lo, hi| {
+                [lo, 0.5 * (lo + hi), hi]
                     .iter()
-                    .any(|&s| !crosses_inside(&line, at(s), *ends)),
-                Generator::Inside { .. } | Generator::Buried => unreachable!("handled above"),
-            };
-            if shown {
-                continue;
-            }
-            out.push((lo, hi));
+                    .all(|&s| crosses_inside(&line, at(s), *ends))
+            })),
         }
     }
     out

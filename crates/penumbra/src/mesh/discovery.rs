@@ -43,16 +43,6 @@ const MIN_DISCOVERED_EVENTS: usize = 200_000;
 /// ([`edge_probes`]).
 const CLOSING_ROUNDS: usize = 3;
 
-/// Edges probed between two neighbouring faces along one event (the longest
-/// one: the pieces of one curved trace between two faces show one change).
-/// Each side of the receiver's boundary is an event of its own, so every
-/// boundary side of a face is probed: a thin lit region bounded only by
-/// discovered events and reaching the boundary is found there. (On
-/// `ball-4000`, `torus-2000`, `vase-2000` and `figure-600`, probing the three
-/// longest edges per pair of faces gave the same faces for a third more
-/// from-point work.)
-const PROBED_EDGES_PER_PAIR: usize = 1;
-
 /// What discovery found on a receiver: the final arrangement with the
 /// backprojection of every face (`None` after a failure that leaves the
 /// receiver without a mesh), the event counts, the failures and the times.
@@ -524,10 +514,16 @@ fn edge_probes(
         f.and_then(|f| instances[f as usize].as_ref())
             .map(Instance::structure)
     };
-    // Probes on the longest edge between each pair of neighbouring faces
-    // along each event.
+    // One probed edge, the longest, between two neighbouring faces along one
+    // event: the pieces of one curved trace between two faces show one
+    // change. Each side of the receiver's boundary is an event of its own,
+    // so every boundary side of a face is probed: a thin lit region bounded
+    // only by discovered events and reaching the boundary is found there.
+    // (On `ball-4000`, `torus-2000`, `vase-2000` and `figure-600`, probing
+    // the three longest edges per pair of faces gave the same faces for a
+    // third more from-point work.)
     type Pair = ([Option<u32>; 2], Option<Event>);
-    let mut between: rustc_hash::FxHashMap<Pair, Vec<(f64, usize)>> = Default::default();
+    let mut longest: rustc_hash::FxHashMap<Pair, (f64, usize)> = Default::default();
     for (k, e) in arr.edges.iter().enumerate() {
         let len = arr.nodes[e.nodes[0] as usize].distance(arr.nodes[e.nodes[1] as usize]);
         let wanted = e.faces.iter().flatten().any(|&f| which[f as usize]);
@@ -535,19 +531,14 @@ fn edge_probes(
             continue;
         }
         let faces = [e.faces[0].min(e.faces[1]), e.faces[0].max(e.faces[1])];
-        let key = (faces, e.tags.iter().min().copied());
-        between.entry(key).or_default().push((len, k));
+        let best = longest
+            .entry((faces, e.tags.iter().min().copied()))
+            .or_insert((len, k));
+        if len > best.0 {
+            *best = (len, k);
+        }
     }
-    let mut chosen: Vec<usize> = between
-        .into_values()
-        .flat_map(|mut edges| {
-            edges.sort_by(|a, b| b.0.total_cmp(&a.0));
-            edges
-                .into_iter()
-                .take(PROBED_EDGES_PER_PAIR)
-                .map(|(_, k)| k)
-        })
-        .collect();
+    let mut chosen: Vec<usize> = longest.into_values().map(|(_, k)| k).collect();
     chosen.sort_unstable();
     chosen
         .par_iter()
