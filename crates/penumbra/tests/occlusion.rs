@@ -5,11 +5,14 @@
 
 mod common;
 
+use std::collections::BTreeMap;
+
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::from_point;
 use penumbra::events::{self, Event, Receiver, Trace};
 use penumbra::geometry::box_index::bounding_box;
 use penumbra::geometry::polygon2d::winding_number;
+use penumbra::mesh::ReceiverMesh;
 use penumbra::scene::{Polygon, Scene};
 
 /// The traces on receiver `id`: the ones enumerated with the source, and
@@ -52,9 +55,7 @@ fn on_other(p: DVec2, event: Event, visible: &[Trace], r: &Receiver, tol: f64) -
 /// either side along it).
 fn hidden_changes(scene: &Scene, id: u32, only: &dyn Fn(&Event) -> bool) -> (usize, Vec<String>) {
     let r = Receiver::new(scene, id);
-    let (lo, hi) = bounding_box(r.local.iter().copied());
-    let size = (hi - lo).length();
-    let merge = 1e-10 * size;
+    let merge = 1e-10 * receiver_size(&r);
     let traces = all_traces(scene, &r, id);
     let mut visible = Vec::new();
     for t in &traces {
@@ -64,36 +65,59 @@ fn hidden_changes(scene: &Scene, id: u32, only: &dyn Fn(&Event) -> bool) -> (usi
     for t in traces.iter().filter(|t| only(&t.event)) {
         let mut parts = Vec::new();
         events::visible_parts(scene, &r, t, merge, &mut parts);
-        let len = (t.b - t.a).length();
-        if len == 0.0 {
+        let (c, found) = changes_along(scene, &r, t, &parts, &visible);
+        checked += c;
+        changes.extend(found);
+    }
+    (checked, changes)
+}
+
+fn receiver_size(r: &Receiver) -> f64 {
+    let (lo, hi) = bounding_box(r.local.iter().copied());
+    (hi - lo).length()
+}
+
+/// Samples trace `t` but for its `shown` parts and returns how many points
+/// were checked and which see the structure change across it (at the point
+/// and a little to either side along it) away from every `visible` trace.
+fn changes_along(
+    scene: &Scene,
+    r: &Receiver,
+    t: &Trace,
+    shown: &[Trace],
+    visible: &[Trace],
+) -> (usize, Vec<String>) {
+    let size = receiver_size(r);
+    let (mut checked, mut changes) = (0, Vec::new());
+    let len = (t.b - t.a).length();
+    if len == 0.0 {
+        return (0, changes);
+    }
+    let (dir, normal) = ((t.b - t.a) / len, (t.b - t.a).perp() / len);
+    let param = |q: DVec2| (q - t.a).dot(dir) / len;
+    for k in 0..24 {
+        let s = (k as f64 + 0.5) / 24.0;
+        let p = t.a + (t.b - t.a) * s;
+        let is_shown = shown.iter().any(|o| {
+            let (u, v) = (param(o.a), param(o.b));
+            s >= u.min(v) - 1e-9 && s <= u.max(v) + 1e-9
+        });
+        if is_shown || winding_number(&r.local, p) == 0 {
             continue;
         }
-        let (dir, normal) = ((t.b - t.a) / len, (t.b - t.a).perp() / len);
-        let param = |q: DVec2| (q - t.a).dot(dir) / len;
-        for k in 0..24 {
-            let s = (k as f64 + 0.5) / 24.0;
-            let p = t.a + (t.b - t.a) * s;
-            let shown = parts.iter().any(|o| {
-                let (u, v) = (param(o.a), param(o.b));
-                s >= u.min(v) - 1e-9 && s <= u.max(v) + 1e-9
-            });
-            if shown || winding_number(&r.local, p) == 0 {
-                continue;
-            }
-            checked += 1;
-            let d = 1e-7 * size;
-            let across = |q: DVec2| {
-                from_point(scene, &r.query(q + normal * d)).structure()
-                    != from_point(scene, &r.query(q - normal * d)).structure()
-            };
-            let along = dir * 1e-5 * size;
-            if across(p)
-                && across(p + along)
-                && across(p - along)
-                && !on_other(p, t.event, &visible, &r, 2.0 * d)
-            {
-                changes.push(format!("{:?} at {p}", t.event));
-            }
+        checked += 1;
+        let d = 1e-7 * size;
+        let across = |q: DVec2| {
+            from_point(scene, &r.query(q + normal * d)).structure()
+                != from_point(scene, &r.query(q - normal * d)).structure()
+        };
+        let along = dir * 1e-5 * size;
+        if across(p)
+            && across(p + along)
+            && across(p - along)
+            && !on_other(p, t.event, visible, r, 2.0 * d)
+        {
+            changes.push(format!("{:?} at {p}", t.event));
         }
     }
     (checked, changes)
@@ -233,6 +257,96 @@ fn generators_inside_another_part_hide_their_events_there() {
             "{name}: only {checked} hidden points checked"
         );
     }
+}
+
+/// The events discovery proposes from the structures of every face (and face part) of
+/// receiver `r`'s final mesh (`mesh`), deduplicated and sorted.
+fn proposed_on_mesh(scene: &Scene, r: &Receiver, mesh: &ReceiverMesh) -> Vec<Event> {
+    let source_edges = r.source.as_ref().map_or(0, |s| s.vertices.len() as u32);
+    let mut out = Vec::new();
+    let samples = mesh
+        .faces
+        .iter()
+        .flat_map(|f| std::iter::once(f.sample).chain(f.parts.iter().map(|p| p.sample)));
+    for sample in samples {
+        let inst = from_point(scene, &r.query(sample));
+        let st = inst.structure();
+        events::candidate_events(scene.topology(), &st, source_edges, &mut out);
+        events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+#[test]
+fn events_dropped_before_tracing_change_no_structure_along_their_traces() {
+    // Discovery drops a proposed event untraced where a fold generator is no
+    // silhouette from any of its critical lines (`events::hidden_everywhere`).
+    // Traced anyway, such an event must separate equal structures along all
+    // of its trace: nothing of it is shown. Small and large lights (2 is the
+    // large one), resting and floating objects.
+    let mut dropped: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut checked = 0;
+    for (name, light, receivers) in [
+        ("ball-200", 0, vec![0]),
+        ("ball-200", 2, vec![0]),
+        ("torus-200", 2, vec![0]),
+        ("vase-float-200", 0, vec![0]),
+        ("figure-200", 0, vec![0]),
+    ] {
+        let scene = penumbra::scene::builtin::load(name, light).unwrap();
+        for id in receivers {
+            let r = Receiver::new(&scene, id);
+            let merge = 1e-10 * receiver_size(&r);
+            let mut visible = Vec::new();
+            for t in &all_traces(&scene, &r, id) {
+                events::visible_parts(&scene, &r, t, merge, &mut visible);
+            }
+            let mesh = penumbra::mesh::mesh_receiver(&scene, id);
+            let hidden: Vec<Event> = proposed_on_mesh(&scene, &r, &mesh)
+                .into_iter()
+                .filter(|e| events::hidden_everywhere(&scene, &r, e))
+                .collect();
+            // The first 25 of each family with a trace, to keep the
+            // from-point checks few.
+            let mut taken: BTreeMap<&str, usize> = BTreeMap::new();
+            for e in &hidden {
+                let k = taken.entry(e.family()).or_default();
+                if *k >= 25 {
+                    continue;
+                }
+                let traces = match events::trace(&scene, &r, e) {
+                    Ok(traces) if !traces.is_empty() => traces,
+                    _ => continue,
+                };
+                *k += 1;
+                *dropped.entry(e.family()).or_default() += 1;
+                // A curved trace has many pieces: three of them.
+                for t in traces.iter().step_by((traces.len() / 3).max(1)) {
+                    let (c, changes) = changes_along(&scene, &r, t, &[], &visible);
+                    assert!(
+                        changes.is_empty(),
+                        "{name} light {light} receiver {id}: a dropped event changes the structure, {}",
+                        changes[0]
+                    );
+                    checked += c;
+                }
+            }
+        }
+    }
+    for family in [
+        "EV(vertex, edge)",
+        "EEE(source edge, edge, edge)",
+        "EEE(edge, edge, edge)",
+    ] {
+        let n = dropped.get(family).copied().unwrap_or(0);
+        assert!(
+            n >= 10,
+            "only {n} dropped {family} events had a trace: {dropped:?}"
+        );
+    }
+    assert!(checked > 2000, "only {checked} points checked");
 }
 
 #[test]

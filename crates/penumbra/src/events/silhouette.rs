@@ -341,3 +341,109 @@ fn crossing_inside(
     let within = |s: f64| u(s).is_some_and(|x| x > part.0 && x < part.1);
     (lo < hi && [lo, 0.5 * (lo + hi), hi].into_iter().all(within)).then_some((lo, hi))
 }
+
+/// Whether a fold generator of `event` is no silhouette from any of its
+/// critical lines, so the event is hidden along all of its trace on `r`
+/// and need not be traced (the module documentation's test, read before
+/// tracing).
+///
+/// A fold's two planes pass through every point of the fold, so the
+/// critical line's side of them is the same at every point of the line but
+/// the crossing: the side of a point every such line passes through decides.
+/// For EV(`v`, `e`) that is `v`; for EEE of a source edge and two scene
+/// edges, the line's point on the source edge, so the hidden part of the
+/// source edge is found exactly ([`one_side_of_all`]) and the event is
+/// hidden if those parts cover it; for EEE of three scene edges, a point of
+/// the effective source, which is hidden if it lies wholly on one side of a
+/// fold's two planes. Events whose edges share a vertex are never dropped
+/// here: every line through that vertex is critical, and a fold says nothing
+/// at its end.
+///
+/// ```
+/// use penumbra::events::{hidden_everywhere, Event, Receiver};
+/// let scene = penumbra::scene::builtin::load("ball-200", 0).unwrap();
+/// let floor = Receiver::new(&scene, 0);
+/// let topo = scene.topology();
+/// // A vertex of the ball and a fold edge whose two polygons both face it
+/// // (the vertex lies on the outer side of both planes) hide each other.
+/// let hidden = (0..topo.edge_count() as u32).any(|edge| {
+///     (0..topo.vertex_count() as u32)
+///         .any(|vertex| hidden_everywhere(&scene, &floor, &Event::VertexEdge { vertex, edge }))
+/// });
+/// assert!(hidden);
+/// ```
+pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
+    let topo = scene.topology();
+    let edges: &[u32] = match event {
+        Event::VertexEdge { vertex, edge } => {
+            if topo.edge(*edge).contains(vertex) {
+                return false;
+            }
+            std::slice::from_ref(edge)
+        }
+        Event::SourceEdgeEdgeEdge { edges, .. } => edges.as_slice(),
+        Event::EdgeEdgeEdge { edges } => edges.as_slice(),
+        _ => return false,
+    };
+    let share_vertex = edges.iter().enumerate().any(|(i, &a)| {
+        edges[i + 1..]
+            .iter()
+            .any(|&b| topo.edge(a).iter().any(|v| topo.edge(b).contains(v)))
+    });
+    let Some(source) = r.source.as_ref().filter(|_| !share_vertex) else {
+        return false;
+    };
+    let (gens, _) = generators(scene, r, event);
+    if gens.iter().any(|g| matches!(g, Generator::Buried)) {
+        return true;
+    }
+    let folds: Vec<&[Plane; 2]> = gens
+        .iter()
+        .filter_map(|g| match g {
+            Generator::Fold { planes, .. } => Some(planes),
+            _ => None,
+        })
+        .collect();
+    let margin = scene.tolerance().point_on_polygon;
+    // Whether every one of `points` lies beyond the margin on one common
+    // side of both planes.
+    let one_side = |planes: &[Plane; 2], points: &[DVec3]| {
+        [1.0, -1.0].into_iter().any(|sign| {
+            points.iter().all(|&x| {
+                planes
+                    .iter()
+                    .all(|pl| sign * pl.signed_distance(x) > margin)
+            })
+        })
+    };
+    match *event {
+        Event::VertexEdge { vertex, .. } => {
+            let v = topo.vertex(vertex);
+            folds.iter().any(|planes| one_side(planes, &[v]))
+        }
+        Event::SourceEdgeEdgeEdge { source_edge, .. } => {
+            if super::critical::horizon_edge(source, source_edge) {
+                return false;
+            }
+            let src = &source.vertices;
+            let j = source_edge as usize % src.len();
+            let (x0, x1) = (src[j], src[(j + 1) % src.len()]);
+            let mut parts: Vec<(f64, f64)> = folds
+                .iter()
+                .flat_map(|planes| one_side_of_all(planes.as_slice(), x0, x1, margin))
+                .collect();
+            parts.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+            let mut covered = 0.0;
+            for (lo, hi) in parts {
+                if lo > covered {
+                    break;
+                }
+                covered = f64::max(covered, hi);
+            }
+            covered >= 1.0
+        }
+        _ => folds
+            .iter()
+            .any(|planes| one_side(planes, &source.vertices)),
+    }
+}

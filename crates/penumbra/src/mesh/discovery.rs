@@ -296,6 +296,22 @@ impl<'a> Discovery<'a> {
     fn trace(&mut self, candidates: &[Event]) -> Vec<Trace> {
         self.fresh.clear();
         let mut traces = Vec::new();
+        let (scene, receiver) = (self.scene, self.receiver);
+        let hidden: Vec<bool> = candidates
+            .par_iter()
+            .map(|e| events::hidden_everywhere(scene, receiver, e))
+            .collect();
+        let mut shown = Vec::with_capacity(candidates.len());
+        for (e, &h) in candidates.iter().zip(&hidden) {
+            if h {
+                let c = self.counts.of(e.family());
+                c.enumerated += 1;
+                c.culled += 1;
+            } else {
+                shown.push(*e);
+            }
+        }
+        let candidates = &shown[..];
         let traced = trace_events(self.scene, self.receiver, candidates);
         for (e, t) in candidates.iter().zip(traced) {
             let t = t.unwrap_or_else(|message| {
