@@ -118,20 +118,10 @@ fn generators(scene: &Scene, r: &Receiver, event: &Event) -> (Vec<Generator>, Li
         }
         _ => return (Vec::new(), Line::Unknown),
     };
-    let weld = scene.tolerance().weld;
-    let clear = |polygons: &[PolygonId], points: &[DVec3]| {
-        !polygons.contains(&r.polygon)
-            && points
-                .iter()
-                .any(|&x| r.plane.signed_distance(x).abs() > weld)
-    };
     let plane = |p: PolygonId| scene.geometry(p as usize).plane;
     let in_front = |s: u32| scene.solid_before_light(s);
     let mut out = Vec::new();
-    if vertices
-        .iter()
-        .any(|&v| topo.vertex_inside(v).is_some_and(in_front))
-    {
+    if buried_vertex(scene, vertices) {
         return (vec![Generator::Buried], line);
     }
     for &e in edges {
@@ -144,16 +134,16 @@ fn generators(scene: &Scene, r: &Receiver, event: &Event) -> (Vec<Generator>, Li
                 });
             }
         }
-        if let Some(polygons) = topo.fold(e).filter(|p| clear(p, &ends)) {
-            out.push(Generator::Fold {
-                planes: polygons.map(plane),
-                ends,
-            });
+        if let Some(planes) = fold_planes(scene, r, e) {
+            out.push(Generator::Fold { planes, ends });
         }
     }
     for &v in vertices {
         let at = topo.vertex(v);
-        let Some(fan) = topo.disc(v).filter(|f| clear(f, &[at])) else {
+        let Some(fan) = topo
+            .disc(v)
+            .filter(|f| clear_of_receiver(scene, r, f, &[at]))
+        else {
             continue;
         };
         let sides = fan
@@ -172,6 +162,42 @@ fn generators(scene: &Scene, r: &Receiver, event: &Event) -> (Vec<Generator>, Li
         out.push(Generator::Disc { at, planes, sides });
     }
     (out, line)
+}
+
+/// Whether generator polygons and points are clear of the receiver: none
+/// is the receiver polygon and a point lies off its plane beyond the weld
+/// distance (a generator on the receiver makes contact events, not hidden ones).
+fn clear_of_receiver(
+    scene: &Scene,
+    r: &Receiver,
+    polygons: &[PolygonId],
+    points: &[DVec3],
+) -> bool {
+    let weld = scene.tolerance().weld;
+    !polygons.contains(&r.polygon)
+        && points
+            .iter()
+            .any(|&x| r.plane.signed_distance(x).abs() > weld)
+}
+
+/// The planes of edge `e`'s two polygons if it is a fold clear of the
+/// receiver ([`clear_of_receiver`]).
+fn fold_planes(scene: &Scene, r: &Receiver, e: u32) -> Option<[Plane; 2]> {
+    let topo = scene.topology();
+    let polygons = topo.fold(e)?;
+    let ends = topo.edge(e).map(|v| topo.vertex(v));
+    clear_of_receiver(scene, r, &polygons, &ends)
+        .then(|| polygons.map(|p| scene.geometry(p as usize).plane))
+}
+
+/// Whether one of `vertices` lies strictly inside a convex closed solid in
+/// front of the light (every event through it is hidden).
+fn buried_vertex(scene: &Scene, vertices: &[VertexId]) -> bool {
+    let topo = scene.topology();
+    vertices.iter().any(|&v| {
+        topo.vertex_inside(v)
+            .is_some_and(|s| scene.solid_before_light(s))
+    })
 }
 
 /// Whether the critical line through `p` crosses the edge `ends` strictly
@@ -393,17 +419,18 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
     let Some(source) = r.source.as_ref().filter(|_| !share_vertex) else {
         return false;
     };
-    let (gens, _) = generators(scene, r, event);
-    if gens.iter().any(|g| matches!(g, Generator::Buried)) {
-        return true;
+    if let Event::VertexEdge { vertex, .. } = event {
+        if buried_vertex(scene, std::slice::from_ref(vertex)) {
+            return true;
+        }
     }
-    let folds: Vec<&[Plane; 2]> = gens
+    let folds: Vec<[Plane; 2]> = edges
         .iter()
-        .filter_map(|g| match g {
-            Generator::Fold { planes, .. } => Some(planes),
-            _ => None,
-        })
+        .filter_map(|&e| fold_planes(scene, r, e))
         .collect();
+    if folds.is_empty() {
+        return false;
+    }
     let margin = scene.tolerance().point_on_polygon;
     // Whether every one of `points` lies beyond the margin on one common
     // side of both planes.
