@@ -5,7 +5,7 @@
 
 mod common;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::from_point;
@@ -272,7 +272,14 @@ fn proposed_on_mesh(scene: &Scene, r: &Receiver, mesh: &ReceiverMesh) -> Vec<Eve
         let inst = from_point(scene, &r.query(sample));
         let st = inst.structure();
         events::candidate_events(scene.topology(), &st, source_edges, &mut out);
-        events::candidate_events_with_carriers(scene.topology(), &st, &inst.carriers, &mut out);
+        let hidden = vec![false; inst.carriers.len()];
+        events::candidate_events_with_carriers(
+            scene.topology(),
+            &st,
+            &inst.carriers,
+            &hidden,
+            &mut out,
+        );
     }
     out.sort_unstable();
     out.dedup();
@@ -347,6 +354,64 @@ fn events_dropped_before_tracing_change_no_structure_along_their_traces() {
         );
     }
     assert!(checked > 2000, "only {checked} points checked");
+}
+
+#[test]
+fn carriers_the_whole_source_sees_from_one_side_propose_only_hidden_events() {
+    // Discovery pairs a structure's labels with the carriers the whole
+    // source sees from one side of both their polygons
+    // (`events::fold_hidden_from_source`) only where they share a vertex.
+    // What it leaves out must be hidden along all of its trace: by the
+    // fold test before tracing, or by what is cut from the trace after.
+    let mut left_out = 0;
+    for (name, light) in [
+        ("ball-200", 0),
+        ("ball-200", 2),
+        ("torus-200", 2),
+        ("figure-200", 0),
+    ] {
+        let scene = penumbra::scene::builtin::load(name, light).unwrap();
+        let topo = scene.topology();
+        let r = Receiver::new(&scene, 0);
+        let merge = 1e-10 * receiver_size(&r);
+        let mesh = penumbra::mesh::mesh_receiver(&scene, 0);
+        let (mut all, mut kept) = (BTreeSet::new(), BTreeSet::new());
+        for face in &mesh.faces {
+            let inst = from_point(&scene, &r.query(face.sample));
+            let st = inst.structure();
+            let hidden: Vec<bool> = inst
+                .carriers
+                .iter()
+                .map(|&c| events::fold_hidden_from_source(&scene, &r, c))
+                .collect();
+            let none = vec![false; hidden.len()];
+            let (mut a, mut k) = (Vec::new(), Vec::new());
+            events::candidate_events_with_carriers(topo, &st, &inst.carriers, &none, &mut a);
+            events::candidate_events_with_carriers(topo, &st, &inst.carriers, &hidden, &mut k);
+            all.extend(a);
+            kept.extend(k);
+        }
+        assert!(
+            kept.is_subset(&all),
+            "{name}: an event proposed only with the carriers left out"
+        );
+        for e in all.difference(&kept) {
+            if events::hidden_everywhere(&scene, &r, e) {
+                continue;
+            }
+            let mut shown = Vec::new();
+            for t in &events::trace(&scene, &r, e).unwrap_or_default() {
+                events::visible_parts(&scene, &r, t, merge, &mut shown);
+            }
+            assert!(
+                shown.is_empty(),
+                "{name} light {light}: {e:?} is left out, but {} pieces of its trace show",
+                shown.len()
+            );
+        }
+        left_out += all.len() - kept.len();
+    }
+    assert!(left_out > 10_000, "only {left_out} events left out");
 }
 
 #[test]

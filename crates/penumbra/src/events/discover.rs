@@ -163,12 +163,21 @@ pub fn candidate_events(
 /// with that vertex's carriers), by a projected vertex of it crossing a
 /// boundary edge (EV), or, parallel to a boundary edge or meeting it (a vertex
 /// of one on the other), by swinging over it in their common plane.
+///
+/// `hidden[k]` says that `carriers[k]` is a fold no critical line through
+/// the source sees as a silhouette ([`super::fold_hidden_from_source`]):
+/// the events whose lines cross it strictly inside (with a vertex or edges
+/// of the structure, unless they share a vertex with it) are left out. A
+/// structure seen from behind a tessellated object pairs tens of labels
+/// with thousands of such carriers.
 pub fn candidate_events_with_carriers(
     topo: &Topology,
     structure: &Structure,
     carriers: &[u32],
+    hidden: &[bool],
     out: &mut Vec<Event>,
 ) {
+    let touches = |a: u32, c: u32| topo.edge(a).iter().any(|v| topo.edge(c).contains(v));
     let dir = |e: u32| {
         let [p, q] = topo.edge(e);
         topo.vertex(q) - topo.vertex(p)
@@ -181,18 +190,24 @@ pub fn candidate_events_with_carriers(
     boundary.dedup();
     for lp in structure {
         for &l in lp {
-            for &c in carriers {
+            for (&c, &hidden) in carriers.iter().zip(hidden) {
                 match l {
-                    Label::V(v) if !topo.edge(c).contains(&v) => {
+                    Label::V(v) if !hidden && !topo.edge(c).contains(&v) => {
                         out.push(Event::VertexEdge { vertex: v, edge: c })
                     }
-                    Label::EE(a, b) if c != a && c != b => out.push(Event::EdgeEdgeEdge {
-                        edges: sorted3(a, b, c),
-                    }),
-                    Label::SE(j, a) if c != a => out.push(Event::SourceEdgeEdgeEdge {
-                        source_edge: j,
-                        edges: sorted2(a, c),
-                    }),
+                    Label::EE(a, b)
+                        if c != a && c != b && (!hidden || touches(a, c) || touches(b, c)) =>
+                    {
+                        out.push(Event::EdgeEdgeEdge {
+                            edges: sorted3(a, b, c),
+                        })
+                    }
+                    Label::SE(j, a) if c != a && (!hidden || touches(a, c)) => {
+                        out.push(Event::SourceEdgeEdgeEdge {
+                            source_edge: j,
+                            edges: sorted2(a, c),
+                        })
+                    }
                     _ => {}
                 }
             }

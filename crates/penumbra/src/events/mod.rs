@@ -21,7 +21,7 @@ use crate::geometry::plane::section_by_heights;
 pub use critical::{trace, TraceError, CURVE_TOLERANCE};
 pub use discover::{candidate_events, candidate_events_with_carriers};
 pub use occlusion::visible_parts;
-pub use silhouette::hidden_everywhere;
+pub use silhouette::{fold_hidden_from_source, hidden_everywhere};
 pub use source::source_traces;
 
 use glam::{DVec2, DVec3};

@@ -469,8 +469,43 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
             }
             covered >= 1.0
         }
-        _ => folds
-            .iter()
-            .any(|planes| one_side(planes, &source.vertices)),
+        _ => edges.iter().any(|&e| fold_hidden_from_source(scene, r, e)),
     }
+}
+
+/// Whether scene edge `e` is a fold (clear of the receiver) with the whole
+/// effective source of `r` beyond the margin on one side of both its
+/// planes. Every critical line passes through the source, so none that
+/// crosses `e` strictly inside sees it as a silhouette: each event whose
+/// lines do is hidden along all of its trace ([`hidden_everywhere`], whose
+/// test for EEE of three scene edges this is), but for events of two edges
+/// sharing a vertex, where the lines may pass through that vertex.
+///
+/// ```
+/// use penumbra::events::{fold_hidden_from_source, Receiver};
+/// let scene = penumbra::scene::builtin::load("ball-200", 0).unwrap();
+/// let floor = Receiver::new(&scene, 0);
+/// let topo = scene.topology();
+/// // Most of the ball's edges are seen from the whole light with both
+/// // polygons facing it, or both facing away; the ring between is not.
+/// let hidden = (0..topo.edge_count() as u32)
+///     .filter(|&e| fold_hidden_from_source(&scene, &floor, e))
+///     .count();
+/// assert!(hidden > topo.edge_count() / 2 && hidden < topo.edge_count());
+/// ```
+pub fn fold_hidden_from_source(scene: &Scene, r: &Receiver, e: u32) -> bool {
+    let Some(source) = &r.source else {
+        return false;
+    };
+    let Some(planes) = fold_planes(scene, r, e) else {
+        return false;
+    };
+    let margin = scene.tolerance().point_on_polygon;
+    [1.0, -1.0].into_iter().any(|sign| {
+        source.vertices.iter().all(|&x| {
+            planes
+                .iter()
+                .all(|pl| sign * pl.signed_distance(x) > margin)
+        })
+    })
 }

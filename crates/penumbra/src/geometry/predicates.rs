@@ -89,14 +89,22 @@ pub fn straight_through(a: DVec2, p: DVec2, b: DVec2) -> bool {
 /// ```
 pub fn segments_meet(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> bool {
     let (u, v, w) = (b - a, d - c, a - c);
+    let (uu, vv) = (u.dot(u), v.dot(v));
+    let tol = PARALLEL_SINE * uu.max(vv).sqrt();
+    // Points of the two within `tol` of each other put their bounding boxes
+    // within `tol` too: most pairs asked (a structure's boundary edges
+    // against thousands of carriers) end here.
+    if (a.min(b) - tol).cmpgt(c.max(d)).any() || (c.min(d) - tol).cmpgt(a.max(b)).any() {
+        return false;
+    }
     if parallel(u, v) {
         return false;
     }
-    let (uu, uv, vv, uw, vw) = (u.dot(u), u.dot(v), v.dot(v), u.dot(w), v.dot(w));
+    let (uv, uw, vw) = (u.dot(v), u.dot(w), v.dot(w));
     let den = uu * vv - uv * uv;
     let s = ((uv * vw - vv * uw) / den).clamp(0.0, 1.0);
     let t = ((uu * vw - uv * uw) / den).clamp(0.0, 1.0);
-    (a + u * s).distance(c + v * t) <= PARALLEL_SINE * uu.max(vv).sqrt()
+    (a + u * s).distance(c + v * t) <= tol
 }
 
 /// Whether points `a`, `b`, `c` span no plane (squared sine below [`COLLINEAR_SINE2`]).

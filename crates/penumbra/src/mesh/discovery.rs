@@ -79,8 +79,7 @@ pub(super) fn discover(
             d.failures.push(failure);
             break None;
         }
-        let mut candidates =
-            proposed_events(scene, &instances, &dirty, &d.traced, d.source_len as u32);
+        let mut candidates = proposed_events(scene, receiver, &instances, &dirty, &d.traced);
         candidates.retain(|e| d.traced.insert(*e));
         if candidates.is_empty() && d.closing_rounds < CLOSING_ROUNDS {
             // Converged on what the faces' sample points show: probe both
@@ -94,7 +93,7 @@ pub(super) fn discover(
             d.t_bp += start_probe.elapsed().as_secs_f64();
             let flags = vec![true; probes.len()];
             let probes: Vec<Option<Instance>> = probes.into_iter().map(Some).collect();
-            candidates = proposed_events(scene, &probes, &flags, &d.traced, d.source_len as u32);
+            candidates = proposed_events(scene, receiver, &probes, &flags, &d.traced);
             candidates.retain(|e| d.traced.insert(*e));
         }
         if candidates.is_empty() || d.over_bound() {
@@ -364,16 +363,18 @@ fn pass_instances(
 }
 
 /// Every event the boundaries of the `dirty` faces can meet, with their own
-/// features and with the hidden edges whose projections reach the source,
+/// features and with the hidden edges whose projections reach the source
+/// (but across folds no line through the source sees as silhouettes),
 /// but those traced already; sorted. (Faces no new event touches were
 /// asked already, as the old faces they are.)
 fn proposed_events(
     scene: &Scene,
+    receiver: &Receiver,
     instances: &[Option<Instance>],
     dirty: &[bool],
     traced: &HashSet<Event>,
-    source_edges: u32,
 ) -> Vec<Event> {
+    let source_edges = receiver.source.as_ref().map_or(0, |s| s.vertices.len()) as u32;
     // Neighbouring faces propose mostly the same events: each thread drops
     // the ones traced already and its own repeats as it goes, so that the
     // proposals of a million faces never sit in memory at once. What a face
@@ -391,10 +392,16 @@ fn proposed_events(
                 if asked.insert((st.clone(), inst.carriers.clone())) {
                     let mut out = Vec::new();
                     events::candidate_events(scene.topology(), &st, source_edges, &mut out);
+                    let hidden: Vec<bool> = inst
+                        .carriers
+                        .iter()
+                        .map(|&c| events::fold_hidden_from_source(scene, receiver, c))
+                        .collect();
                     events::candidate_events_with_carriers(
                         scene.topology(),
                         &st,
                         &inst.carriers,
+                        &hidden,
                         &mut out,
                     );
                     acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
