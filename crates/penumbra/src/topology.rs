@@ -574,6 +574,12 @@ impl Topology {
     pub fn edge(&self, e: EdgeId) -> [VertexId; 2] {
         self.edges[e as usize]
     }
+    /// Whether edges `a` and `b` share an end vertex.
+    #[inline]
+    pub fn edges_touch(&self, a: EdgeId, b: EdgeId) -> bool {
+        let eb = self.edge(b);
+        self.edge(a).iter().any(|v| eb.contains(v))
+    }
     /// Polygons that share edge `e`.
     pub fn edge_polygons(&self, e: EdgeId) -> &[PolygonId] {
         &self.edge_polygons[e as usize]

@@ -262,7 +262,6 @@ fn generators_inside_another_part_hide_their_events_there() {
 /// The events discovery proposes from the structures of every face (and face part) of
 /// receiver `r`'s final mesh (`mesh`), deduplicated and sorted.
 fn proposed_on_mesh(scene: &Scene, r: &Receiver, mesh: &ReceiverMesh) -> Vec<Event> {
-    let source_edges = r.source.as_ref().map_or(0, |s| s.vertices.len() as u32);
     let mut out = Vec::new();
     let samples = mesh
         .faces
@@ -270,16 +269,7 @@ fn proposed_on_mesh(scene: &Scene, r: &Receiver, mesh: &ReceiverMesh) -> Vec<Eve
         .flat_map(|f| std::iter::once(f.sample).chain(f.parts.iter().map(|p| p.sample)));
     for sample in samples {
         let inst = from_point(scene, &r.query(sample));
-        let st = inst.structure();
-        events::candidate_events(scene.topology(), &st, source_edges, &mut out);
-        let hidden = vec![false; inst.carriers.len()];
-        events::candidate_events_with_carriers(
-            scene.topology(),
-            &st,
-            &inst.carriers,
-            &hidden,
-            &mut out,
-        );
+        events::proposed_events(scene, r, &inst.structure(), &inst.carriers, &mut out);
     }
     out.sort_unstable();
     out.dedup();

@@ -13,8 +13,10 @@
 //! seen this way on the other side of its trace, where the feature is present.
 
 use super::Event;
+use super::Receiver;
 use crate::backprojection::{Label, Structure};
 use crate::geometry::predicates::{parallel, segments_meet};
+use crate::scene::Scene;
 use crate::topology::Topology;
 
 fn sorted2(a: u32, b: u32) -> [u32; 2] {
@@ -177,7 +179,6 @@ pub fn candidate_events_with_carriers(
     hidden: &[bool],
     out: &mut Vec<Event>,
 ) {
-    let touches = |a: u32, c: u32| topo.edge(a).iter().any(|v| topo.edge(c).contains(v));
     let dir = |e: u32| {
         let [p, q] = topo.edge(e);
         topo.vertex(q) - topo.vertex(p)
@@ -196,13 +197,15 @@ pub fn candidate_events_with_carriers(
                         out.push(Event::VertexEdge { vertex: v, edge: c })
                     }
                     Label::EE(a, b)
-                        if c != a && c != b && (!hidden || touches(a, c) || touches(b, c)) =>
+                        if c != a
+                            && c != b
+                            && (!hidden || topo.edges_touch(a, c) || topo.edges_touch(b, c)) =>
                     {
                         out.push(Event::EdgeEdgeEdge {
                             edges: sorted3(a, b, c),
                         })
                     }
-                    Label::SE(j, a) if c != a && (!hidden || touches(a, c)) => {
+                    Label::SE(j, a) if c != a && (!hidden || topo.edges_touch(a, c)) => {
                         out.push(Event::SourceEdgeEdgeEdge {
                             source_edge: j,
                             edges: sorted2(a, c),
@@ -239,4 +242,26 @@ pub fn candidate_events_with_carriers(
             }
         }
     }
+}
+
+/// Every event discovery asks a face about (Sec. II-B): those its
+/// structure's loops can meet ([`candidate_events`]) and those with its
+/// hidden `carriers` ([`candidate_events_with_carriers`], leaving out the
+/// folds the whole effective source of `r` sees from one side,
+/// [`super::fold_hidden_from_source`]), handed to `out` with repeats.
+pub fn proposed_events(
+    scene: &Scene,
+    r: &Receiver,
+    structure: &Structure,
+    carriers: &[u32],
+    out: &mut Vec<Event>,
+) {
+    let topo = scene.topology();
+    let source_edges = r.source.as_ref().map_or(0, |s| s.vertices.len()) as u32;
+    candidate_events(topo, structure, source_edges, out);
+    let hidden: Vec<bool> = carriers
+        .iter()
+        .map(|&c| super::fold_hidden_from_source(scene, r, c))
+        .collect();
+    candidate_events_with_carriers(topo, structure, carriers, &hidden, out);
 }

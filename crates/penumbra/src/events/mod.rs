@@ -19,7 +19,7 @@ mod source;
 
 use crate::geometry::plane::section_by_heights;
 pub use critical::{trace, TraceError, CURVE_TOLERANCE};
-pub use discover::{candidate_events, candidate_events_with_carriers};
+pub use discover::{candidate_events, candidate_events_with_carriers, proposed_events};
 pub use occlusion::visible_parts;
 pub use silhouette::{fold_hidden_from_source, hidden_everywhere};
 pub use source::source_traces;

@@ -411,11 +411,10 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
         Event::EdgeEdgeEdge { edges } => edges.as_slice(),
         _ => return false,
     };
-    let share_vertex = edges.iter().enumerate().any(|(i, &a)| {
-        edges[i + 1..]
-            .iter()
-            .any(|&b| topo.edge(a).iter().any(|v| topo.edge(b).contains(v)))
-    });
+    let share_vertex = edges
+        .iter()
+        .enumerate()
+        .any(|(i, &a)| edges[i + 1..].iter().any(|&b| topo.edges_touch(a, b)));
     let Some(source) = r.source.as_ref().filter(|_| !share_vertex) else {
         return false;
     };
@@ -424,29 +423,12 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
             return true;
         }
     }
-    let folds: Vec<[Plane; 2]> = edges
-        .iter()
-        .filter_map(|&e| fold_planes(scene, r, e))
-        .collect();
-    if folds.is_empty() {
-        return false;
-    }
     let margin = scene.tolerance().point_on_polygon;
-    // Whether every one of `points` lies beyond the margin on one common
-    // side of both planes.
-    let one_side = |planes: &[Plane; 2], points: &[DVec3]| {
-        [1.0, -1.0].into_iter().any(|sign| {
-            points.iter().all(|&x| {
-                planes
-                    .iter()
-                    .all(|pl| sign * pl.signed_distance(x) > margin)
-            })
-        })
-    };
+    let folds = || edges.iter().filter_map(|&e| fold_planes(scene, r, e));
     match *event {
         Event::VertexEdge { vertex, .. } => {
             let v = topo.vertex(vertex);
-            folds.iter().any(|planes| one_side(planes, &[v]))
+            folds().any(|planes| beyond_one_side(&planes, &[v], margin))
         }
         Event::SourceEdgeEdgeEdge { source_edge, .. } => {
             if super::critical::horizon_edge(source, source_edge) {
@@ -455,8 +437,7 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
             let src = &source.vertices;
             let j = source_edge as usize % src.len();
             let (x0, x1) = (src[j], src[(j + 1) % src.len()]);
-            let mut parts: Vec<(f64, f64)> = folds
-                .iter()
+            let mut parts: Vec<(f64, f64)> = folds()
                 .flat_map(|planes| one_side_of_all(planes.as_slice(), x0, x1, margin))
                 .collect();
             parts.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
@@ -471,6 +452,18 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
         }
         _ => edges.iter().any(|&e| fold_hidden_from_source(scene, r, e)),
     }
+}
+
+/// Whether every one of `points` lies beyond `margin` on one common side of
+/// both `planes`.
+fn beyond_one_side(planes: &[Plane; 2], points: &[DVec3], margin: f64) -> bool {
+    [1.0, -1.0].into_iter().any(|sign| {
+        points.iter().all(|&x| {
+            planes
+                .iter()
+                .all(|pl| sign * pl.signed_distance(x) > margin)
+        })
+    })
 }
 
 /// Whether scene edge `e` is a fold (clear of the receiver) with the whole
@@ -500,12 +493,9 @@ pub fn fold_hidden_from_source(scene: &Scene, r: &Receiver, e: u32) -> bool {
     let Some(planes) = fold_planes(scene, r, e) else {
         return false;
     };
-    let margin = scene.tolerance().point_on_polygon;
-    [1.0, -1.0].into_iter().any(|sign| {
-        source.vertices.iter().all(|&x| {
-            planes
-                .iter()
-                .all(|pl| sign * pl.signed_distance(x) > margin)
-        })
-    })
+    beyond_one_side(
+        &planes,
+        &source.vertices,
+        scene.tolerance().point_on_polygon,
+    )
 }

@@ -374,7 +374,6 @@ fn proposed_events(
     dirty: &[bool],
     traced: &HashSet<Event>,
 ) -> Vec<Event> {
-    let source_edges = receiver.source.as_ref().map_or(0, |s| s.vertices.len()) as u32;
     // Neighbouring faces propose mostly the same events: each thread drops
     // the ones traced already and its own repeats as it goes, so that the
     // proposals of a million faces never sit in memory at once. What a face
@@ -391,19 +390,7 @@ fn proposed_events(
                 let st = inst.structure();
                 if asked.insert((st.clone(), inst.carriers.clone())) {
                     let mut out = Vec::new();
-                    events::candidate_events(scene.topology(), &st, source_edges, &mut out);
-                    let hidden: Vec<bool> = inst
-                        .carriers
-                        .iter()
-                        .map(|&c| events::fold_hidden_from_source(scene, receiver, c))
-                        .collect();
-                    events::candidate_events_with_carriers(
-                        scene.topology(),
-                        &st,
-                        &inst.carriers,
-                        &hidden,
-                        &mut out,
-                    );
+                    events::proposed_events(scene, receiver, &st, &inst.carriers, &mut out);
                     acc.extend(out.into_iter().filter(|e| !traced.contains(e)));
                 }
                 (acc, asked)
