@@ -54,6 +54,9 @@ pub enum Command {
     /// Run the fuzz harness: mutated small scenes through loading, meshing,
     /// `verify` and mesh-against-exact irradiance; exits non-zero on findings.
     Fuzz(FuzzArgs),
+    /// A local web viewer: the scene coloured by exact irradiance, its
+    /// discontinuity mesh, and the backprojection of any point clicked.
+    View(ViewArgs),
 }
 
 /// Which scene, and its light.
@@ -478,6 +481,18 @@ pub struct PlotLineArgs {
     /// View of the render.
     #[arg(long)]
     pub view: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Port on 127.0.0.1 to serve on (0: any free port; the URL is printed).
+    #[arg(long, default_value_t = 7878)]
+    pub port: u16,
+    /// Open the page in the default browser once the server is up.
+    #[arg(long)]
+    pub open: bool,
 }
 
 #[derive(Args, Debug)]

@@ -7,6 +7,7 @@ mod meshing;
 mod output;
 mod progress;
 mod scene_arg;
+mod view;
 
 use clap::Parser;
 

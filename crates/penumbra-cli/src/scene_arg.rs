@@ -3,14 +3,45 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use penumbra::scene::{builtin, json, obj, Light, Repair, Scene};
+use penumbra::scene::{builtin, json, obj, Light, Repair, Scene, SceneDescription};
 
 use crate::args::SceneArgs;
 
 /// Load the scene the arguments name.
 pub fn load(args: &SceneArgs) -> Result<Scene> {
+    let source = describe(args)?;
+    source.build(source.description.clone())
+}
+
+/// A scene's description as the arguments name it, before it is built: what
+/// `penumbra view` keeps so that it can light the same geometry anew.
+pub struct SceneSource {
+    /// The description (world coordinates).
+    pub description: SceneDescription,
+    /// The file or built-in name, for messages.
+    pub origin: String,
+    /// How invalid polygons are treated.
+    pub repair: Repair,
+    /// The number of built-in light positions (`None` for a scene file).
+    pub light_positions: Option<usize>,
+}
+
+impl SceneSource {
+    /// Build `desc` (this source's description, possibly relit) as
+    /// [`load`] does, printing the loader's warnings.
+    pub fn build(&self, desc: SceneDescription) -> Result<Scene> {
+        let (scene, warnings) = Scene::build_with(desc, &self.origin, self.repair)?;
+        for w in warnings {
+            eprintln!("warning: {w} (--strict refuses this)");
+        }
+        Ok(scene)
+    }
+}
+
+/// The description the arguments name, unbuilt.
+pub fn describe(args: &SceneArgs) -> Result<SceneSource> {
     if builtin::is_builtin(&args.scene) {
-        return load_builtin(args);
+        return describe_builtin(args);
     }
     let path = Path::new(&args.scene);
     let ext = path
@@ -18,11 +49,11 @@ pub fn load(args: &SceneArgs) -> Result<Scene> {
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     if !path.exists() && ext.is_none() {
         // Let the built-in module word the "unknown scene" error.
-        return Ok(builtin::load(&args.scene, 0)?);
+        builtin::description(&args.scene, 0)?;
     }
     let lights = light_overrides(args)?;
     let origin = path.display().to_string();
-    let desc = match ext.as_deref() {
+    let description = match ext.as_deref() {
         Some("json") => {
             let mut desc = json::read(path)?;
             if !lights.is_empty() {
@@ -40,15 +71,16 @@ pub fn load(args: &SceneArgs) -> Result<Scene> {
     } else {
         Repair::Forgive
     };
-    let (scene, warnings) = Scene::build_with(desc, &origin, repair)?;
-    for w in warnings {
-        eprintln!("warning: {w} (--strict refuses this)");
-    }
-    Ok(scene)
+    Ok(SceneSource {
+        description,
+        origin,
+        repair,
+        light_positions: None,
+    })
 }
 
 /// A built-in scene lit from every light position `--light` names (0 if none).
-fn load_builtin(args: &SceneArgs) -> Result<Scene> {
+fn describe_builtin(args: &SceneArgs) -> Result<SceneSource> {
     if !args.radiance.is_empty() {
         bail!("--radiance only applies with --light vertices on a scene file; built-in scenes have their own light");
     }
@@ -61,18 +93,20 @@ fn load_builtin(args: &SceneArgs) -> Result<Scene> {
             )
         })?);
     }
-    if indices.len() <= 1 {
-        return Ok(builtin::load(
-            &args.scene,
-            indices.first().copied().unwrap_or(0),
-        )?);
-    }
-    let mut desc = builtin::description(&args.scene, indices[0])?;
-    for &k in &indices[1..] {
-        desc.lights
+    let first = indices.first().copied().unwrap_or(0);
+    let mut description = builtin::description(&args.scene, first)?;
+    for &k in indices.iter().skip(1) {
+        description
+            .lights
             .extend(builtin::description(&args.scene, k)?.lights);
     }
-    Ok(Scene::build(desc, &args.scene)?)
+    let light_positions = builtin::light_positions(&args.scene);
+    Ok(SceneSource {
+        description,
+        origin: args.scene.clone(),
+        repair: Repair::Strict,
+        light_positions,
+    })
 }
 
 /// The lights given with `--light` (vertices) and `--radiance` on a file scene.

@@ -144,9 +144,10 @@ fn crossing(a: DVec2, b: DVec2, p: DVec2, q: DVec2) -> Option<f64> {
 /// an error naming the end (in world coordinates).
 pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<PolygonId, String> {
     let (wf, wt) = (scene.to_world(from), scene.to_world(to));
-    let a =
-        containing_polygon(scene, from).ok_or_else(|| format!("--from {wf} lies on no polygon"))?;
-    let b = containing_polygon(scene, to).ok_or_else(|| format!("--to {wt} lies on no polygon"))?;
+    let a = containing_polygon(scene, from)
+        .ok_or_else(|| format!("the start {wf} lies on no polygon"))?;
+    let b =
+        containing_polygon(scene, to).ok_or_else(|| format!("the end {wt} lies on no polygon"))?;
     if a != b {
         return Err(format!(
             "the segment {wf} -> {wt} starts on {} and ends on {}: give both ends on one receiver",

@@ -262,7 +262,7 @@ fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
 }
 
 /// The class, backprojection type and loops of one light's instance, into `v`.
-fn describe_instance(scene: &Scene, inst: &Instance, v: &mut serde_json::Value) {
+pub(crate) fn describe_instance(scene: &Scene, inst: &Instance, v: &mut serde_json::Value) {
     v["class"] = serde_json::to_value(inst.class).unwrap_or_default();
     v["backprojection_type"] =
         serde_json::to_value(inst.backprojection_type(scene)).unwrap_or_default();

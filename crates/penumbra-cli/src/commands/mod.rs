@@ -15,6 +15,8 @@ mod verify;
 
 use anyhow::Result;
 
+pub(crate) use irradiance::describe_instance;
+
 use crate::args::{BenchCommand, Cli, Command};
 
 /// Run the parsed command line.
@@ -35,5 +37,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Bench(BenchCommand::Interpolate(args)) => bench::interpolate(&args),
         Command::Bench(BenchCommand::Scale(args)) => bench::scale(&args),
         Command::Fuzz(args) => fuzz::run(&args),
+        Command::View(args) => crate::view::run(&args),
     }
 }

@@ -174,6 +174,25 @@ pub fn is_builtin(name: &str) -> bool {
     SCENES.iter().any(|e| e.info.name == name) || parse_generated(name).is_some()
 }
 
+/// How many light positions built-in scene `name` offers (`None` if it is
+/// not built in): valid `light` arguments are `0..light_positions`.
+///
+/// ```
+/// use penumbra::scene::builtin::light_positions;
+/// assert_eq!(light_positions("simple-desk"), Some(9));
+/// assert_eq!(light_positions("ball-200"), Some(4));
+/// assert_eq!(light_positions("room.obj"), None);
+/// ```
+pub fn light_positions(name: &str) -> Option<usize> {
+    if let Some(generated) = parse_generated(name) {
+        return generated.ok().map(|(family, _)| family.light_positions);
+    }
+    SCENES
+        .iter()
+        .find(|e| e.info.name == name)
+        .map(|e| e.info.light_positions)
+}
+
 /// The unvalidated description of built-in scene `name` with its light at
 /// position `light` (`0..light_positions`, see [`list`]).
 ///

@@ -1,0 +1,475 @@
+//! The viewer's JSON API: what each endpoint answers, computed from one
+//! [`Snapshot`] (a scene lit by one light, and its discontinuity mesh).
+//!
+//! Every answer is a JSON value; every refusal an [`ApiError`] with an HTTP
+//! status and a message saying what is wrong. The endpoints and their JSON
+//! shapes are listed in the README (*Viewer*). Positions are world
+//! coordinates throughout.
+
+use glam::{DVec2, DVec3};
+use penumbra::backprojection::{Instance, Label, Query, QueryError};
+use penumbra::events::Event;
+use penumbra::interpolation::triangulation::ear_clipping;
+use penumbra::mesh::{ReceiverMesh, SceneMesh};
+use penumbra::scene::{builtin, Light, Scene, SceneDescription};
+use penumbra::{irradiance, plot};
+use serde::Deserialize;
+use serde_json::{json, Value};
+
+use crate::commands::describe_instance;
+use crate::scene_arg::SceneSource;
+
+/// A refused request: its HTTP status and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ApiError {
+    /// HTTP status (4xx for the client's mistakes, 5xx for ours).
+    pub status: u16,
+    /// One line saying what is wrong and, where it helps, what to send instead.
+    pub message: String,
+}
+
+impl ApiError {
+    /// A malformed or impossible request (HTTP 400).
+    pub fn bad(message: impl Into<String>) -> ApiError {
+        ApiError {
+            status: 400,
+            message: message.into(),
+        }
+    }
+}
+
+/// A scene lit by one light and its mesh: what the API answers from. The
+/// server replaces it whole when the light moves, so a request never sees a
+/// mesh of one light with the scene of another.
+pub struct Snapshot {
+    /// The scene, lit by one convex light.
+    pub scene: Scene,
+    /// Its discontinuity mesh.
+    pub mesh: SceneMesh,
+    /// Counts the meshes built by this server (0 for the first).
+    pub generation: u64,
+    /// The built-in light position it is lit from, if it is.
+    pub light_position: Option<usize>,
+    /// How many built-in light positions the scene offers (`None`: a file).
+    pub light_positions: Option<usize>,
+    /// `GET /api/mesh`, built once (Big Scene's is megabytes).
+    pub mesh_body: Vec<u8>,
+}
+
+impl Snapshot {
+    /// The snapshot of a meshed scene, with its mesh's JSON built.
+    pub fn new(
+        scene: Scene,
+        mesh: SceneMesh,
+        generation: u64,
+        light_position: Option<usize>,
+        light_positions: Option<usize>,
+    ) -> Snapshot {
+        let mesh_body = serde_json::to_vec(&mesh_json(&scene, &mesh, generation))
+            .expect("JSON of plain values");
+        Snapshot {
+            scene,
+            mesh,
+            generation,
+            light_position,
+            light_positions,
+            mesh_body,
+        }
+    }
+}
+
+fn world(scene: &Scene, p: DVec3) -> [f64; 3] {
+    scene.to_world(p).to_array()
+}
+
+/// `GET /api/scene`: every polygon, the light, the views and the light
+/// positions a built-in scene offers.
+pub fn scene_json(s: &Snapshot) -> Value {
+    let scene = &s.scene;
+    let polygons: Vec<Value> = scene
+        .polygons()
+        .iter()
+        .enumerate()
+        .map(|(id, p)| {
+            json!({
+                "id": id,
+                "name": scene.polygon_label(id),
+                "vertices": p.vertices.iter().map(|&v| world(scene, v)).collect::<Vec<_>>(),
+                "normal": scene.geometry(id).plane.normal.to_array(),
+                "reflectance": p.reflectance,
+            })
+        })
+        .collect();
+    let light = scene.light();
+    let views: Vec<Value> = scene
+        .views()
+        .iter()
+        .map(|v| {
+            json!({"name": v.name, "eye": world(scene, v.eye), "target": world(scene, v.target),
+                   "up": v.up.to_array(), "fov_y_deg": v.fov_y_deg})
+        })
+        .collect();
+    json!({
+        "name": scene.name(),
+        "generation": s.generation,
+        "diameter": scene.tolerance().diameter,
+        "polygons": polygons,
+        "light": {
+            "vertices": light.vertices.iter().map(|&v| world(scene, v)).collect::<Vec<_>>(),
+            "radiance": light.radiance,
+            "normal": light.plane.normal.to_array(),
+            "centroid": world(scene, light.centroid),
+        },
+        "light_position": s.light_position,
+        "light_positions": s.light_positions,
+        "views": views,
+    })
+}
+
+/// The family an edge is drawn in, as in the mesh's SVGs: D0 over EEE over
+/// EV; `other` for the receiver's boundary and the light's plane.
+fn edge_family(events: &[Event]) -> &'static str {
+    let has = |k: &str| events.iter().any(|e| e.kind() == k);
+    if has("D0") {
+        "D0"
+    } else if has("EEE") {
+        "EEE"
+    } else if has("EV") {
+        "EV"
+    } else {
+        "other"
+    }
+}
+
+/// `GET /api/mesh`: per receiver its faces as triangles (flat world
+/// positions, exact irradiance at every corner from the face's own
+/// backprojection, the face of each triangle), each face's class,
+/// backprojection type and outline, and the edges as flat segment lists per
+/// family. Corners are not shared between faces, so discontinuities stay
+/// sharp; the triangles wind counter-clockwise seen from the light's side.
+pub fn mesh_json(scene: &Scene, mesh: &SceneMesh, generation: u64) -> Value {
+    let mut peak: f64 = 0.0;
+    let receivers: Vec<Value> = mesh
+        .receivers
+        .iter()
+        .filter(|m| !m.faces.is_empty())
+        .map(|m| {
+            let r = receiver_json(scene, m);
+            peak = peak.max(r.1);
+            r.0
+        })
+        .collect();
+    json!({
+        "generation": generation,
+        "irradiance_max": peak,
+        "receivers": receivers,
+        "failures": mesh.failures.iter().map(|f| f.to_string()).collect::<Vec<_>>(),
+    })
+}
+
+/// How far (share of the scene's diameter) the drawn mesh floats above its
+/// polygon: enough for a 24-bit depth buffer at the default camera distance.
+const VIEW_LIFT: f64 = 1e-4;
+
+/// One receiver's part of [`mesh_json`], with its largest irradiance.
+fn receiver_json(scene: &Scene, m: &ReceiverMesh) -> (Value, f64) {
+    // Lift the drawing off the polygon a hair towards the light, so the mesh
+    // and the polygon under it do not fight in the depth buffer.
+    let normal = m.receiver.plane.normal;
+    // Edges and outlines sit a little higher than the faces they bound.
+    let lift = normal * (VIEW_LIFT * scene.tolerance().diameter);
+    let at = |p: DVec2| scene.to_world(m.receiver.frame.to_world(p) + lift);
+    let above = |p: DVec2| scene.to_world(m.receiver.frame.to_world(p) + 2.0 * lift);
+    let (mut positions, mut values, mut triangle_face) = (Vec::new(), Vec::new(), Vec::new());
+    let mut peak: f64 = 0.0;
+    let mut faces = Vec::with_capacity(m.faces.len());
+    for (f, face) in m.faces.iter().enumerate() {
+        for t in ear_clipping(m, f) {
+            let mut corners = t.nodes.map(|n| m.nodes[n as usize]);
+            let [a, b, c] = corners.map(|p| m.receiver.frame.to_world(p));
+            if (b - a).cross(c - a).dot(normal) < 0.0 {
+                corners.swap(1, 2);
+            }
+            for p in corners {
+                let e = m.face_irradiance::<f64>(scene, f, p).max(0.0);
+                peak = peak.max(e);
+                positions.extend(at(p).to_array().map(|x| x as f32));
+                values.push(e as f32);
+            }
+            triangle_face.push(f as u32);
+        }
+        let outline: Vec<f32> = m.face_rings(f)[0]
+            .iter()
+            .flat_map(|&p| above(p).to_array().map(|x| x as f32))
+            .collect();
+        faces.push(json!({
+            "class": face.class,
+            "backprojection_type": face.backprojection_type,
+            "area": face.area,
+            "outline": outline,
+        }));
+    }
+    let families = ["EV", "EEE", "D0", "other"];
+    let mut segments: [Vec<f32>; 4] = Default::default();
+    for e in &m.edges {
+        let family = edge_family(&e.events);
+        let list = &mut segments[families.iter().position(|&f| f == family).unwrap_or(3)];
+        for n in e.nodes {
+            list.extend(above(m.nodes[n as usize]).to_array().map(|x| x as f32));
+        }
+    }
+    let edges: serde_json::Map<String, Value> = families
+        .iter()
+        .zip(segments)
+        .map(|(f, list)| (f.to_string(), json!(list)))
+        .collect();
+    let v = json!({
+        "polygon": m.receiver.polygon,
+        "name": scene.polygon_label(m.receiver.polygon as usize),
+        "normal": normal.to_array(),
+        "positions": positions,
+        "irradiance": values,
+        "triangle_face": triangle_face,
+        "faces": faces,
+        "edges": edges,
+    });
+    (v, peak)
+}
+
+/// Parse a request body as `T`, naming the endpoint on error.
+fn body<'a, T: Deserialize<'a>>(endpoint: &str, bytes: &'a [u8]) -> Result<T, ApiError> {
+    serde_json::from_slice(bytes)
+        .map_err(|e| ApiError::bad(format!("{endpoint}: malformed request body: {e}")))
+}
+
+fn finite(what: &str, v: [f64; 3]) -> Result<DVec3, ApiError> {
+    let v = DVec3::from(v);
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ApiError::bad(format!(
+            "{what} {v} has a NaN or infinite coordinate"
+        )))
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointRequest {
+    point: [f64; 3],
+    /// The polygon the point was picked on: the point is first projected
+    /// onto its plane (a pick on the drawn mesh is a hair above it).
+    receiver: Option<usize>,
+}
+
+/// `POST /api/point` `{"point": [x,y,z], "receiver": id?}`: irradiance, form
+/// factor, gradient, face class, backprojection (loops with labels) and the
+/// scene features behind every label, at a point of a polygon; the same
+/// numbers as `penumbra irradiance --at` (exact method) at the point it
+/// answers with.
+pub fn point(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
+    let req: PointRequest = body("/api/point", bytes)?;
+    let scene = &s.scene;
+    let mut local = scene.to_local(finite("point", req.point)?);
+    if let Some(id) = req.receiver {
+        if id >= scene.polygons().len() {
+            return Err(ApiError::bad(format!(
+                "receiver {id} does not exist: the scene has polygons 0..{}",
+                scene.polygons().len() - 1
+            )));
+        }
+        let plane = &scene.geometry(id).plane;
+        local -= plane.normal * plane.signed_distance(local);
+    }
+    let q = Query::on_scene(scene, local).map_err(|e| match e {
+        QueryError::NotOnSurface { x, y, z, hint, .. } => ApiError::bad(format!(
+            "point ({x}, {y}, {z}) lies on no polygon{hint}; pick a point on a polygon"
+        )),
+        e => ApiError::bad(e.to_string()),
+    })?;
+    let total = irradiance::total_at_point(scene, &q);
+    let mut v = json!({
+        "point": world(scene, q.point),
+        "normal": q.normal.to_array(),
+        "receiver": q.receiver,
+        "receiver_name": q.receiver.map(|r| scene.polygon_label(r as usize)),
+        "irradiance": total.irradiance,
+        "form_factor": irradiance::form_factor(total.irradiance, scene.light().radiance),
+        "gradient": total.gradient.to_array(),
+        "face": s.mesh.lit_receiver(&q).and_then(|(m, p)| m.locate(p)),
+    });
+    if let Some(light) = total.per_light.first() {
+        describe_instance(scene, &light.instance, &mut v);
+        v["generators"] = generators(scene, &light.instance).into();
+    }
+    Ok(v)
+}
+
+/// The scene features behind the labels of an instance, once each: the
+/// vertex of a `V`, the edges of `SE`, `EE`, `X` and `FE`, the polygons of
+/// `ST`, `FE` and `FF` (source vertices `S` are the light's own).
+fn generators(scene: &Scene, inst: &Instance) -> Vec<Value> {
+    let topo = scene.topology();
+    let vertex = |v| json!({"kind": "vertex", "id": v, "points": [world(scene, topo.vertex(v))]});
+    let edge = |e| {
+        let [a, b] = topo.edge(e);
+        json!({"kind": "edge", "id": e, "points": [world(scene, topo.vertex(a)), world(scene, topo.vertex(b))]})
+    };
+    let polygon = |p: u32| {
+        let pts: Vec<_> = scene.polygons()[p as usize]
+            .vertices
+            .iter()
+            .map(|&v| world(scene, v))
+            .collect();
+        json!({"kind": "polygon", "id": p, "points": pts})
+    };
+    let mut out: Vec<Value> = Vec::new();
+    let mut push = |g: Value, label: &Label| {
+        let key = (g["kind"].clone(), g["id"].clone());
+        if let Some(seen) = out
+            .iter_mut()
+            .find(|o| (o["kind"].clone(), o["id"].clone()) == key)
+        {
+            seen["labels"]
+                .as_array_mut()
+                .expect("built as an array")
+                .push(label.to_string().into());
+        } else {
+            let mut g = g;
+            g["labels"] = json!([label.to_string()]);
+            out.push(g);
+        }
+    };
+    for label in inst.loops.iter().flat_map(|l| &l.labels) {
+        match *label {
+            Label::S(_) => {}
+            Label::V(v) => push(vertex(v), label),
+            Label::SE(_, e) | Label::X(e) => push(edge(e), label),
+            Label::EE(a, b) => {
+                push(edge(a), label);
+                push(edge(b), label);
+            }
+            Label::ST(_, p) => push(polygon(p), label),
+            Label::FE(p, e) => {
+                push(polygon(p), label);
+                push(edge(e), label);
+            }
+            Label::FF(p, q) => {
+                push(polygon(p), label);
+                push(polygon(q), label);
+            }
+        }
+    }
+    out
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LineRequest {
+    from: [f64; 3],
+    to: [f64; 3],
+    samples: Option<usize>,
+}
+
+/// Most samples a line profile may ask for.
+const MAX_LINE_SAMPLES: usize = 20_000;
+
+/// `POST /api/line` `{"from": [x,y,z], "to": [x,y,z], "samples": n?}`:
+/// irradiance and its first three derivatives along a segment of one
+/// receiver, with the mesh edges it crosses (as `penumbra plot-line`).
+pub fn line(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
+    let req: LineRequest = body("/api/line", bytes)?;
+    let scene = &s.scene;
+    let n = req.samples.unwrap_or(400);
+    if !(3..=MAX_LINE_SAMPLES).contains(&n) {
+        return Err(ApiError::bad(format!(
+            "samples {n}: give 3 to {MAX_LINE_SAMPLES}"
+        )));
+    }
+    let a = scene.to_local(finite("from", req.from)?);
+    let b = scene.to_local(finite("to", req.to)?);
+    if a == b {
+        return Err(ApiError::bad("from and to are the same point"));
+    }
+    let id = plot::segment_receiver(scene, a, b).map_err(ApiError::bad)?;
+    let profile = plot::line_profile(scene, &s.mesh.receivers[id as usize], a, b, n);
+    let column =
+        |f: fn(&plot::LineSample) -> f64| -> Vec<f64> { profile.samples.iter().map(f).collect() };
+    Ok(json!({
+        "receiver": id,
+        "from": world(scene, a),
+        "to": world(scene, b),
+        "length": a.distance(b),
+        "s": column(|x| x.s),
+        "irradiance": column(|x| x.irradiance),
+        "d1": column(|x| x.d1),
+        "d2": column(|x| x.d2),
+        "d3": column(|x| x.d3),
+        "crossings": profile.crossings,
+    }))
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightRequest {
+    /// A built-in light position.
+    position: Option<usize>,
+    /// Or the light's vertices, counter-clockwise seen from the lit side.
+    vertices: Option<Vec<[f64; 3]>>,
+    /// Radiance of a light given by its vertices (default: the current one).
+    radiance: Option<f64>,
+}
+
+/// A light the scene is to be relit by: its description and the built-in
+/// position it is, if it is one.
+pub struct Relight {
+    /// The scene's description with the new light.
+    pub description: SceneDescription,
+    /// The built-in position, if the request named one.
+    pub position: Option<usize>,
+}
+
+/// `POST /api/light` `{"position": k}` or `{"vertices": [[x,y,z], ...],
+/// "radiance": L?}`: the description of the scene lit anew. The caller
+/// builds and meshes it; a light that is not one convex polygon is refused
+/// there.
+pub fn relight(s: &Snapshot, source: &SceneSource, bytes: &[u8]) -> Result<Relight, ApiError> {
+    let req: LightRequest = body("/api/light", bytes)?;
+    match (req.position, req.vertices) {
+        (Some(k), None) => {
+            if req.radiance.is_some() {
+                return Err(ApiError::bad(
+                    "radiance goes with vertices; a built-in position has its own",
+                ));
+            }
+            let name = s.scene.name();
+            if s.light_positions.is_none() {
+                return Err(ApiError::bad(format!(
+                    "{name} is a scene file: it has no built-in light positions; send vertices"
+                )));
+            }
+            let description = builtin::description(name, k).map_err(|e| ApiError::bad(e.to_string()))?;
+            Ok(Relight {
+                description,
+                position: Some(k),
+            })
+        }
+        (None, Some(vertices)) => {
+            let vertices = vertices
+                .into_iter()
+                .enumerate()
+                .map(|(k, v)| finite(&format!("vertex {k}"), v))
+                .collect::<Result<Vec<_>, _>>()?;
+            let radiance = req.radiance.unwrap_or(s.scene.light().radiance);
+            let mut description = source.description.clone();
+            description.lights = vec![Light::new(vertices, radiance)];
+            Ok(Relight {
+                description,
+                position: None,
+            })
+        }
+        _ => Err(ApiError::bad(
+            "give either \"position\" (a built-in light position) or \"vertices\" (and optionally \"radiance\")",
+        )),
+    }
+}
