@@ -121,16 +121,13 @@ fn scene_and_mesh_match_the_library() {
         assert_eq!(r["faces"].as_array().unwrap().len(), lib.faces.len());
         // The drawn triangles cover the receiver exactly once, wound
         // counter-clockwise seen from the light's side.
-        let pos: Vec<f64> = r["positions"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect();
+        let pos = numbers(&r["vertices"]);
+        let tri = numbers(&r["triangles"]);
+        let vertex = |k: f64| DVec3::from_slice(&pos[3 * k as usize..3 * k as usize + 3]);
         let n = lib.receiver.plane.normal;
         let mut area = 0.0;
-        for t in pos.chunks(9) {
-            let [a, b, c] = [0, 3, 6].map(|k| DVec3::new(t[k], t[k + 1], t[k + 2]));
+        for t in tri.chunks(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| vertex(t[k]));
             let twice = (b - a).cross(c - a).dot(n);
             assert!(
                 twice >= -1e-9,
@@ -145,18 +142,70 @@ fn scene_and_mesh_match_the_library() {
             "{}: triangles cover {area}, faces {polygon_area}",
             r["name"]
         );
-        assert_eq!(
-            r["triangle_face"].as_array().unwrap().len() * 9,
-            pos.len(),
-            "one face per triangle"
-        );
-        for e in r["irradiance"].as_array().unwrap() {
-            let e = e.as_f64().unwrap();
+        let faces = numbers(&r["triangle_face"]);
+        assert_eq!(faces.len() * 3, tri.len(), "one face per triangle");
+        for e in numbers(&r["irradiance"]) {
             assert!(e >= 0.0);
             peak = peak.max(e);
         }
     }
     assert!((m["irradiance_max"].as_f64().unwrap() - peak).abs() <= 1e-6 * peak);
+
+    // At the vertices inside their face: the exact irradiance is the
+    // from-point oracle's, the interpolant's value the library's.
+    let floor = &receivers[0];
+    let lib = &library.receivers[0];
+    assert_eq!(floor["polygon"], 0);
+    let interpolant = penumbra::interpolation::build(
+        &scene,
+        &library,
+        &penumbra::interpolation::Options::default(),
+    )
+    .0;
+    let (pos, tri, faces) = (
+        numbers(&floor["vertices"]),
+        numbers(&floor["triangles"]),
+        numbers(&floor["triangle_face"]),
+    );
+    let (exact, interpolated) = (
+        numbers(&floor["irradiance"]),
+        numbers(&floor["interpolant"]),
+    );
+    let mut checked = 0;
+    for (t, corner) in tri.chunks(3).zip(&faces).step_by(7) {
+        let k = t[0] as usize;
+        let lifted = DVec3::from_slice(&pos[3 * k..3 * k + 3]);
+        let plane = lib.receiver.plane;
+        let p = lifted - plane.normal * plane.signed_distance(lifted);
+        let local = lib.receiver.frame.to_local(p);
+        if lib.locate(local) != Some(*corner as usize) {
+            continue; // on a face boundary: its value is its own face's limit
+        }
+        let q = penumbra::backprojection::Query::on_polygon(&scene, 0, p);
+        let oracle = penumbra::irradiance::value_at_point(&scene, &q);
+        let tol = 1e-5 * oracle.abs() + 1e-9;
+        assert!(
+            (exact[k] - oracle).abs() <= tol,
+            "exact {} vs from-point {oracle} at {p}",
+            exact[k]
+        );
+        let i = interpolant.irradiance_value(&scene, &library, &q);
+        assert!(
+            (interpolated[k] - i).abs() <= 1e-5 * i.abs() + 1e-9,
+            "interpolant {} vs library {i} at {p}",
+            interpolated[k]
+        );
+        checked += 1;
+    }
+    assert!(checked > 50, "only {checked} vertices checked");
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
 }
 
 #[test]

@@ -30,7 +30,7 @@ function inferno(t) {
 const state = {
   scene: null, mesh: null, generation: -1,
   colouring: 'irradiance', edges: { EV: true, EEE: true, D0: true, other: false },
-  lineTool: false, linePoints: [], picked: null,
+  lineTool: false, linePoints: [], picked: null, line: null,
   meshLoadMs: null, ready: false,
 };
 
@@ -107,12 +107,15 @@ function polygonGeometry(vertices, normal) {
   return g;
 }
 
+// Polygons are drawn dark and flat-shaded under the mesh: what shows of them
+// is a side no light reaches (or a polygon seen from behind).
 function drawPolygons() {
   clear(groups.polygons);
+  const key = new THREE.Vector3(0.3, 0.8, 0.5).normalize();
   for (const p of state.scene.polygons) {
-    const [r, g, b] = p.reflectance.map((x) => 0.25 + 0.35 * x);
+    const shade = 0.12 + 0.14 * Math.abs(v3(p.normal).normalize().dot(key));
     const material = new THREE.MeshBasicMaterial({
-      color: new THREE.Color(r, g, b), side: THREE.DoubleSide,
+      color: new THREE.Color(shade, shade, shade * 1.08), side: THREE.DoubleSide,
       polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 2,
     });
     const mesh = new THREE.Mesh(polygonGeometry(p.vertices, p.normal), material);
@@ -120,6 +123,36 @@ function drawPolygons() {
     groups.polygons.add(mesh);
   }
 }
+
+// The top of the irradiance colour scale: the value that 99.5% of the lit
+// area stays below (a few hot spots near the light would darken the rest).
+function scaleTop() {
+  const tris = [];
+  let total = 0;
+  const a = new THREE.Vector3(), b = new THREE.Vector3(), c = new THREE.Vector3();
+  for (const r of state.mesh.receivers) {
+    const p = r.vertices, t = r.triangles;
+    for (let k = 0; k < t.length; k += 3) {
+      a.fromArray(p, 3 * t[k]);
+      b.fromArray(p, 3 * t[k + 1]).sub(a);
+      c.fromArray(p, 3 * t[k + 2]).sub(a);
+      const area = 0.5 * b.cross(c).length();
+      const e = (r.irradiance[t[k]] + r.irradiance[t[k + 1]] + r.irradiance[t[k + 2]]) / 3;
+      if (e > 0) { tris.push([e, area]); total += area; }
+    }
+  }
+  tris.sort((x, y) => x[0] - y[0]);
+  let seen = 0;
+  for (const [e, area] of tris) {
+    seen += area;
+    if (seen >= 0.995 * total) return e;
+  }
+  return state.mesh.irradiance_max || 1;
+}
+
+// Irradiance to a colour: square-root scale, so that the dim end of a
+// penumbra keeps its detail.
+const irradianceColour = (e) => inferno(Math.sqrt(Math.max(0, e) / state.top));
 
 function drawLight() {
   clear(groups.light);
@@ -142,23 +175,37 @@ function faceColour(face) {
 function colours(r) {
   const n = r.irradiance.length;
   const out = new Float32Array(3 * n);
-  const peak = state.mesh.irradiance_max || 1;
   for (let k = 0; k < n; k++) {
     let c;
-    if (state.colouring === 'irradiance') c = inferno(r.irradiance[k] / peak);
-    else if (state.colouring === 'class') c = faceColour(r.faces[r.triangle_face[Math.floor(k / 3)]]).toArray();
+    if (state.colouring === 'irradiance') c = irradianceColour(r.irradiance[k]);
+    else if (state.colouring === 'interpolant') c = irradianceColour(r.interpolant[k]);
+    else if (state.colouring === 'class') c = faceColour(r.faces[r.vertexFace[k]]).toArray();
     else c = [0.78, 0.78, 0.76];
     out.set(c, 3 * k);
   }
   return out;
 }
 
+// Typed arrays for the drawing, and the face of every vertex (vertices are
+// not shared between faces).
+function prepare(r) {
+  r.vertices = new Float32Array(r.vertices);
+  r.irradiance = new Float32Array(r.irradiance);
+  r.interpolant = new Float32Array(r.interpolant);
+  r.triangles = new Uint32Array(r.triangles);
+  r.vertexFace = new Uint32Array(r.irradiance.length);
+  r.triangle_face.forEach((f, t) => {
+    for (let k = 0; k < 3; k++) r.vertexFace[r.triangles[3 * t + k]] = f;
+  });
+}
+
 function drawFaces() {
   clear(groups.faces);
   state.mesh.receivers.forEach((r, index) => {
     const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.Float32BufferAttribute(r.positions, 3));
+    g.setAttribute('position', new THREE.BufferAttribute(r.vertices, 3));
     g.setAttribute('color', new THREE.Float32BufferAttribute(colours(r), 3));
+    g.setIndex(new THREE.BufferAttribute(r.triangles, 1));
     const mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.FrontSide }));
     mesh.userData.receiver = index;
     groups.faces.add(mesh);
@@ -190,15 +237,16 @@ function drawEdges() {
 function drawLegend() {
   const bar = $('legend-bar');
   const ctx = bar.getContext('2d');
-  if (state.colouring === 'irradiance') {
+  if (state.colouring === 'irradiance' || state.colouring === 'interpolant') {
     for (let x = 0; x < bar.width; x++) {
-      const [r, g, b] = inferno(x / (bar.width - 1)).map((c) => Math.round(255 * c));
+      const t = x / (bar.width - 1);
+      const [r, g, b] = irradianceColour(t * t * state.top).map((c) => Math.round(255 * c));
       ctx.fillStyle = `rgb(${r},${g},${b})`;
       ctx.fillRect(x, 0, 1, bar.height);
     }
     $('legend-lo').textContent = '0';
-    $('legend-hi').textContent = (state.mesh.irradiance_max || 0).toPrecision(4);
-    $('legend-title').textContent = 'irradiance (W/m²)';
+    $('legend-hi').textContent = `≥ ${state.top.toPrecision(3)}`;
+    $('legend-title').textContent = `${state.colouring === 'interpolant' ? 'interpolant' : 'irradiance'}, √ scale`;
   } else if (state.colouring === 'class') {
     const keys = ['umbra', 'simple-convex', 'simple-concave', 'disconnected', 'light'];
     keys.forEach((k, i) => {
@@ -241,8 +289,10 @@ async function load() {
   const [scene, mesh] = await Promise.all([api('/api/scene'), api('/api/mesh')]);
   const firstLoad = state.scene === null;
   state.scene = scene;
+  mesh.receivers.forEach(prepare);
   state.mesh = mesh;
   state.generation = mesh.generation;
+  state.top = scaleTop();
   $('scene-name').textContent = scene.name;
   drawPolygons();
   drawLight();
@@ -257,8 +307,9 @@ async function load() {
   renderer.render(world, camera);
   state.meshLoadMs = performance.now() - start;
   const faces = mesh.receivers.reduce((n, r) => n + r.faces.length, 0);
-  $('status').textContent = `${faces} faces on ${mesh.receivers.length} receivers` +
+  state.summary = `${faces} faces on ${mesh.receivers.length} receivers` +
     (mesh.failures.length ? `; meshing failed on ${mesh.failures.length}` : '');
+  $('status').textContent = state.summary;
   state.ready = true;
   document.body.dataset.generation = String(mesh.generation);
 }
@@ -403,9 +454,13 @@ function drawBackprojection(a) {
       ctx.beginPath();
       ctx.arc(x, y, 2.5, 0, 2 * Math.PI);
       ctx.fill();
-      ctx.fillText(loop.labels[k], x + 4, y - 4);
+      // Labels on the right half are written to the left of their vertex.
+      const right = x > canvas.width / 2;
+      ctx.textAlign = right ? 'right' : 'left';
+      ctx.fillText(loop.labels[k], right ? x - 4 : x + 4, y > canvas.height / 2 ? y + 12 : y - 4);
     });
   }
+  ctx.textAlign = 'left';
   if (!a.backprojection.length) {
     ctx.fillStyle = '#fff';
     ctx.font = '13px system-ui';
@@ -415,12 +470,13 @@ function drawBackprojection(a) {
 
 // ---- the line tool ---------------------------------------------------------
 
-async function lineProfile(from, to) {
-  const answer = await api('/api/line', { from, to, samples: 400 });
+async function lineProfile(from, to, receiver) {
+  const answer = await api('/api/line', { from, to, samples: 400, receiver });
   clear(groups.marks);
   const size = state.scene.diameter * 0.003;
   groups.marks.add(marker(answer.from, 0x00e5ff, size), marker(answer.to, 0x00e5ff, size));
   groups.marks.add(rod(answer.from, answer.to, 0x00e5ff, size * 0.3));
+  state.line = answer;
   drawLine(answer);
   $('point-panel').classList.add('hidden');
   $('line-panel').classList.remove('hidden');
@@ -550,7 +606,8 @@ renderer.domElement.addEventListener('pointerup', async (e) => {
         const [a, b] = state.linePoints;
         state.linePoints = [];
         setLineTool(false);
-        await lineProfile(a.point, b.point);
+        if (a.surface.receiver !== b.surface.receiver) throw new Error('pick both ends of the line on one receiver');
+        await lineProfile(a.point, b.point, a.surface.receiver);
       }
     } else {
       await queryPoint(point, surface);
@@ -564,7 +621,7 @@ function setLineTool(on) {
   state.lineTool = on;
   state.linePoints = [];
   $('line-tool').classList.toggle('active', on);
-  $('status').textContent = on ? 'line profile: click two points on one receiver' : $('status').textContent;
+  $('status').textContent = on ? 'line profile: click two points on one receiver' : state.summary;
 }
 
 $('colouring').addEventListener('change', (e) => { state.colouring = e.target.value; recolour(); });
@@ -587,6 +644,11 @@ window.__viewer = {
     const v = v3(p).project(camera);
     const rect = renderer.domElement.getBoundingClientRect();
     return [rect.left + ((v.x + 1) / 2) * rect.width, rect.top + ((1 - v.y) / 2) * rect.height];
+  },
+  // The receiver polygon drawn at viewport pixel (x, y), if any.
+  surfaceAt(x, y) {
+    const hit = pick({ clientX: x, clientY: y }, [...groups.faces.children, ...groups.polygons.children]);
+    return hit ? { point: hit.point.toArray(), ...surfaceOf(hit) } : null;
   },
   queryPoint, lineProfile, relight,
 };

@@ -10,6 +10,7 @@ use glam::{DVec2, DVec3};
 use penumbra::backprojection::{Instance, Label, Query, QueryError};
 use penumbra::events::Event;
 use penumbra::interpolation::triangulation::ear_clipping;
+use penumbra::interpolation::{self, Interpolant, Options, ReceiverInterpolant};
 use penumbra::mesh::{ReceiverMesh, SceneMesh};
 use penumbra::scene::{builtin, Light, Scene, SceneDescription};
 use penumbra::{irradiance, plot};
@@ -65,8 +66,12 @@ impl Snapshot {
         light_position: Option<usize>,
         light_positions: Option<usize>,
     ) -> Snapshot {
-        let mesh_body = serde_json::to_vec(&mesh_json(&scene, &mesh, generation))
-            .expect("JSON of plain values");
+        // The paper's combined interpolant (quadratic elements with structured
+        // sampling, Table III), for the page's second colouring.
+        let (interpolant, _) = interpolation::build(&scene, &mesh, &Options::default());
+        let mesh_body =
+            serde_json::to_vec(&mesh_json(&scene, &mesh, Some(&interpolant), generation))
+                .expect("JSON of plain values");
         Snapshot {
             scene,
             mesh,
@@ -141,20 +146,28 @@ fn edge_family(events: &[Event]) -> &'static str {
     }
 }
 
-/// `GET /api/mesh`: per receiver its faces as triangles (flat world
-/// positions, exact irradiance at every corner from the face's own
-/// backprojection, the face of each triangle), each face's class,
-/// backprojection type and outline, and the edges as flat segment lists per
-/// family. Corners are not shared between faces, so discontinuities stay
+/// `GET /api/mesh`: per receiver its faces as indexed triangles (flat world
+/// positions; at every vertex the exact irradiance from its face's own
+/// backprojection and the interpolant's value; the face of each triangle),
+/// each face's class, backprojection type and outline, and the edges as
+/// flat segment lists per family. Each face is cut into triangles no longer
+/// than [`SAMPLE_SPACING`] so that the picture follows the irradiance inside
+/// it; vertices are not shared between faces, so discontinuities stay
 /// sharp; the triangles wind counter-clockwise seen from the light's side.
-pub fn mesh_json(scene: &Scene, mesh: &SceneMesh, generation: u64) -> Value {
+pub fn mesh_json(
+    scene: &Scene,
+    mesh: &SceneMesh,
+    interpolant: Option<&Interpolant>,
+    generation: u64,
+) -> Value {
     let mut peak: f64 = 0.0;
     let receivers: Vec<Value> = mesh
         .receivers
         .iter()
         .filter(|m| !m.faces.is_empty())
         .map(|m| {
-            let r = receiver_json(scene, m);
+            let i = interpolant.map(|i| &i.receivers[m.receiver.polygon as usize]);
+            let r = receiver_json(scene, m, i);
             peak = peak.max(r.1);
             r.0
         })
@@ -171,8 +184,19 @@ pub fn mesh_json(scene: &Scene, mesh: &SceneMesh, generation: u64) -> Value {
 /// polygon: enough for a 24-bit depth buffer at the default camera distance.
 const VIEW_LIFT: f64 = 1e-4;
 
+/// Longest side (share of the scene's diameter) of the triangles drawn:
+/// colours are interpolated linearly between their vertices, so this is how
+/// finely the exact irradiance is sampled for the picture.
+const SAMPLE_SPACING: f64 = 1.0 / 120.0;
+/// Most pieces a face triangle's side is cut into for drawing.
+const MAX_SPLIT: usize = 24;
+
 /// One receiver's part of [`mesh_json`], with its largest irradiance.
-fn receiver_json(scene: &Scene, m: &ReceiverMesh) -> (Value, f64) {
+fn receiver_json(
+    scene: &Scene,
+    m: &ReceiverMesh,
+    interpolant: Option<&ReceiverInterpolant>,
+) -> (Value, f64) {
     // Lift the drawing off the polygon a hair towards the light, so the mesh
     // and the polygon under it do not fight in the depth buffer.
     let normal = m.receiver.plane.normal;
@@ -180,8 +204,8 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh) -> (Value, f64) {
     let lift = normal * (VIEW_LIFT * scene.tolerance().diameter);
     let at = |p: DVec2| scene.to_world(m.receiver.frame.to_world(p) + lift);
     let above = |p: DVec2| scene.to_world(m.receiver.frame.to_world(p) + 2.0 * lift);
-    let (mut positions, mut values, mut triangle_face) = (Vec::new(), Vec::new(), Vec::new());
-    let mut peak: f64 = 0.0;
+    let spacing = SAMPLE_SPACING * scene.tolerance().diameter;
+    let mut d = Drawn::default();
     let mut faces = Vec::with_capacity(m.faces.len());
     for (f, face) in m.faces.iter().enumerate() {
         for t in ear_clipping(m, f) {
@@ -190,13 +214,16 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh) -> (Value, f64) {
             if (b - a).cross(c - a).dot(normal) < 0.0 {
                 corners.swap(1, 2);
             }
-            for p in corners {
+            let first = d.values.len() as u32;
+            for p in grid_points(corners, spacing, &mut d.triangles, first) {
                 let e = m.face_irradiance::<f64>(scene, f, p).max(0.0);
-                peak = peak.max(e);
-                positions.extend(at(p).to_array().map(|x| x as f32));
-                values.push(e as f32);
+                d.peak = d.peak.max(e);
+                d.positions.extend(at(p).to_array().map(|x| x as f32));
+                d.values.push(e as f32);
+                let i = interpolant.and_then(|i| i.value(p)).unwrap_or(e);
+                d.interpolated.push(i as f32);
             }
-            triangle_face.push(f as u32);
+            d.triangle_face.resize(d.triangles.len() / 3, f as u32);
         }
         let outline: Vec<f32> = m.face_rings(f)[0]
             .iter()
@@ -227,13 +254,65 @@ fn receiver_json(scene: &Scene, m: &ReceiverMesh) -> (Value, f64) {
         "polygon": m.receiver.polygon,
         "name": scene.polygon_label(m.receiver.polygon as usize),
         "normal": normal.to_array(),
-        "positions": positions,
-        "irradiance": values,
-        "triangle_face": triangle_face,
+        "vertices": d.positions,
+        "irradiance": d.values,
+        "interpolant": d.interpolated,
+        "triangles": d.triangles,
+        "triangle_face": d.triangle_face,
         "faces": faces,
         "edges": edges,
     });
-    (v, peak)
+    (v, d.peak)
+}
+
+/// One receiver's drawn triangles, as [`mesh_json`] lists them.
+#[derive(Default)]
+struct Drawn {
+    /// Flat world positions of the vertices.
+    positions: Vec<f32>,
+    /// Exact irradiance at each vertex.
+    values: Vec<f32>,
+    /// The interpolant's value at each vertex.
+    interpolated: Vec<f32>,
+    /// Vertex indices, three per triangle.
+    triangles: Vec<u32>,
+    /// The mesh face of each triangle.
+    triangle_face: Vec<u32>,
+    /// The largest exact irradiance.
+    peak: f64,
+}
+
+/// The points of a regular grid on triangle `corners` fine enough that no
+/// side of its small triangles is longer than `spacing` (at most
+/// [`MAX_SPLIT`] per side), with the small triangles (indices from `first`)
+/// appended to `triangles`, wound as the corners are.
+fn grid_points(
+    corners: [DVec2; 3],
+    spacing: f64,
+    triangles: &mut Vec<u32>,
+    first: u32,
+) -> Vec<DVec2> {
+    let [a, b, c] = corners;
+    let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
+    let n = ((longest / spacing).ceil() as usize).clamp(1, MAX_SPLIT);
+    // Row i holds n + 1 - i points: (i, j) for j in 0..=n - i.
+    let index =
+        |i: usize, j: usize| first + (i * (n + 1) - i * (i.saturating_sub(1)) / 2 + j) as u32;
+    let mut points = Vec::with_capacity((n + 1) * (n + 2) / 2);
+    for i in 0..=n {
+        for j in 0..=n - i {
+            points.push(a + (b - a) * (i as f64 / n as f64) + (c - a) * (j as f64 / n as f64));
+        }
+    }
+    for i in 0..n {
+        for j in 0..n - i {
+            triangles.extend([index(i, j), index(i + 1, j), index(i, j + 1)]);
+            if i + j + 1 < n {
+                triangles.extend([index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)]);
+            }
+        }
+    }
+    points
 }
 
 /// Parse a request body as `T`, naming the endpoint on error.
@@ -270,17 +349,11 @@ struct PointRequest {
 pub fn point(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
     let req: PointRequest = body("/api/point", bytes)?;
     let scene = &s.scene;
-    let mut local = scene.to_local(finite("point", req.point)?);
-    if let Some(id) = req.receiver {
-        if id >= scene.polygons().len() {
-            return Err(ApiError::bad(format!(
-                "receiver {id} does not exist: the scene has polygons 0..{}",
-                scene.polygons().len() - 1
-            )));
-        }
-        let plane = &scene.geometry(id).plane;
-        local -= plane.normal * plane.signed_distance(local);
-    }
+    let local = onto(
+        scene,
+        req.receiver,
+        scene.to_local(finite("point", req.point)?),
+    )?;
     let q = Query::on_scene(scene, local).map_err(|e| match e {
         QueryError::NotOnSurface { x, y, z, hint, .. } => ApiError::bad(format!(
             "point ({x}, {y}, {z}) lies on no polygon{hint}; pick a point on a polygon"
@@ -303,6 +376,20 @@ pub fn point(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
         v["generators"] = generators(scene, &light.instance).into();
     }
     Ok(v)
+}
+
+/// A local point projected onto the plane of polygon `receiver`, if one is
+/// named (a pick on the drawn mesh lies a hair above its polygon).
+fn onto(scene: &Scene, receiver: Option<usize>, p: DVec3) -> Result<DVec3, ApiError> {
+    let Some(id) = receiver else { return Ok(p) };
+    if id >= scene.polygons().len() {
+        return Err(ApiError::bad(format!(
+            "receiver {id} does not exist: the scene has polygons 0..{}",
+            scene.polygons().len() - 1
+        )));
+    }
+    let plane = &scene.geometry(id).plane;
+    Ok(p - plane.normal * plane.signed_distance(p))
 }
 
 /// The scene features behind the labels of an instance, once each: the
@@ -369,12 +456,16 @@ struct LineRequest {
     from: [f64; 3],
     to: [f64; 3],
     samples: Option<usize>,
+    /// The polygon both ends were picked on: they are first projected onto
+    /// its plane, as a point query's is.
+    receiver: Option<usize>,
 }
 
 /// Most samples a line profile may ask for.
 const MAX_LINE_SAMPLES: usize = 20_000;
 
-/// `POST /api/line` `{"from": [x,y,z], "to": [x,y,z], "samples": n?}`:
+/// `POST /api/line` `{"from": [x,y,z], "to": [x,y,z], "samples": n?,
+/// "receiver": id?}`:
 /// irradiance and its first three derivatives along a segment of one
 /// receiver, with the mesh edges it crosses (as `penumbra plot-line`).
 pub fn line(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
@@ -386,8 +477,12 @@ pub fn line(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
             "samples {n}: give 3 to {MAX_LINE_SAMPLES}"
         )));
     }
-    let a = scene.to_local(finite("from", req.from)?);
-    let b = scene.to_local(finite("to", req.to)?);
+    let a = onto(
+        scene,
+        req.receiver,
+        scene.to_local(finite("from", req.from)?),
+    )?;
+    let b = onto(scene, req.receiver, scene.to_local(finite("to", req.to)?))?;
     if a == b {
         return Err(ApiError::bad("from and to are the same point"));
     }

@@ -120,24 +120,56 @@ pub fn request(port: u16, method: &str, path: &str, body: Option<&[u8]>) -> (u16
     );
     stream.write_all(head.as_bytes()).expect("request sent");
     stream.write_all(body).expect("body sent");
+    // Read the head, then exactly the body it announces: a server may keep
+    // the connection open despite `Connection: close` (ChromeDriver does).
     let mut raw = Vec::new();
-    stream.read_to_end(&mut raw).expect("response read");
-    let split = raw
-        .windows(4)
-        .position(|w| w == b"\r\n\r\n")
-        .unwrap_or_else(|| panic!("{method} {path}: no header end in the response"));
-    let head = String::from_utf8_lossy(&raw[..split]).to_string();
+    let mut buf = [0u8; 65536];
+    let split = loop {
+        if let Some(k) = raw.windows(4).position(|w| w == b"\r\n\r\n") {
+            break k;
+        }
+        let n = stream.read(&mut buf).expect("response read");
+        assert!(
+            n > 0,
+            "{method} {path}: connection closed before the response's head ended"
+        );
+        raw.extend_from_slice(&buf[..n]);
+    };
+    let head = String::from_utf8_lossy(&raw[..split]).to_ascii_lowercase();
     let status: u16 = head
         .split_whitespace()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("{method} {path}: bad status line in {head:?}"));
-    let rest = raw[split + 4..].to_vec();
-    let chunked = head.lines().any(|l| {
-        l.to_ascii_lowercase()
-            .starts_with("transfer-encoding: chunked")
-    });
-    (status, if chunked { dechunk(&rest) } else { rest })
+    let header = |name: &str| {
+        head.lines()
+            .find_map(|l| l.strip_prefix(name).map(|v| v.trim().to_string()))
+    };
+    let mut body = raw[split + 4..].to_vec();
+    if let Some(len) = header("content-length:").and_then(|v| v.parse::<usize>().ok()) {
+        while body.len() < len {
+            let n = stream.read(&mut buf).expect("response body read");
+            assert!(
+                n > 0,
+                "{method} {path}: body shorter than its Content-Length"
+            );
+            body.extend_from_slice(&buf[..n]);
+        }
+        body.truncate(len);
+        return (status, body);
+    }
+    if header("transfer-encoding:").is_some_and(|v| v.contains("chunked")) {
+        while !body.ends_with(b"0\r\n\r\n") {
+            let n = stream.read(&mut buf).expect("response body read");
+            if n == 0 {
+                break;
+            }
+            body.extend_from_slice(&buf[..n]);
+        }
+        return (status, dechunk(&body));
+    }
+    stream.read_to_end(&mut body).expect("response body read");
+    (status, body)
 }
 
 fn dechunk(mut data: &[u8]) -> Vec<u8> {
