@@ -171,6 +171,39 @@ fn scene_and_mesh_match_the_library() {
         numbers(&floor["irradiance"]),
         numbers(&floor["interpolant"]),
     );
+    // Every drawn triangle's centroid lies in the face it is listed under.
+    let mut located = 0;
+    for (t, &f) in tri.chunks(3).zip(&faces) {
+        let c = t
+            .iter()
+            .map(|&k| DVec3::from_slice(&pos[3 * k as usize..3 * k as usize + 3]))
+            .sum::<DVec3>()
+            / 3.0;
+        let plane = lib.receiver.plane;
+        let local = lib
+            .receiver
+            .frame
+            .to_local(c - plane.normal * plane.signed_distance(c));
+        let [a, b, d] =
+            [0, 1, 2].map(|k| DVec3::from_slice(&pos[3 * t[k] as usize..3 * t[k] as usize + 3]));
+        // A sliver's centroid may be within the vertices' single-precision
+        // rounding of its sides: only triangles at least 10 um thick count.
+        let longest = (b - a).length().max((d - b).length()).max((a - d).length());
+        if (b - a).cross(d - a).length() / longest < 1e-5 {
+            continue;
+        }
+        assert_eq!(
+            lib.locate(local),
+            Some(f as usize),
+            "triangle at {c} listed under face {f}"
+        );
+        located += 1;
+    }
+    assert!(
+        located * 2 > faces.len(),
+        "only {located} of {} triangles located",
+        faces.len()
+    );
     let mut checked = 0;
     for (t, corner) in tri.chunks(3).zip(&faces).step_by(7) {
         let k = t[0] as usize;
@@ -449,7 +482,21 @@ fn bad_requests_get_a_4xx_with_a_message_and_the_server_goes_on() {
             "/api/light",
             r#"{"vertices": [[0,2,0],[1,2,0]]}"#.into(),
             400,
-            "light",
+            "at least 3",
+        ),
+        (
+            "POST",
+            "/api/line",
+            r#"{"from": [0,0,0.2], "to": [1e-12,0,0.2]}"#.into(),
+            400,
+            "same point",
+        ),
+        (
+            "POST",
+            "/api/point",
+            r#"{"point": [0.5, -5, 0.5], "receiver": 0}"#.into(),
+            400,
+            "from the plane of receiver 0",
         ),
         ("POST", "/api/light", l_shape.to_string(), 400, "not convex"),
         ("GET", "/api/nothing", String::new(), 404, "no such"),
@@ -473,9 +520,39 @@ fn bad_requests_get_a_4xx_with_a_message_and_the_server_goes_on() {
             "{method} {path}: message {message:?} does not say {says:?}"
         );
     }
+    // Requests another site could make: refused before they are read.
+    let light = r#"{"position": 2}"#.as_bytes();
+    type Headers<'a> = &'a [(&'a str, &'a str)];
+    let foreign: [(Headers, u16, &str); 4] = [
+        (&[("Host", "evil.example:80")], 403, "is not this viewer"),
+        (&[("Origin", "http://evil.example")], 403, "are refused"),
+        (&[("Content-Type", "text/plain")], 415, "application/json"),
+        (&[("Content-Type", "")], 415, "application/json"),
+    ];
+    for (headers, status, says) in foreign {
+        let (got, bytes) =
+            viewer::request_with(server.port, "POST", "/api/light", Some(light), headers);
+        let v: Value = serde_json::from_slice(&bytes).expect("JSON error");
+        assert_eq!(got, status, "{headers:?}: {v}");
+        assert!(
+            v["error"].as_str().unwrap().contains(says),
+            "{headers:?}: {v}"
+        );
+    }
+    let origin = format!("http://localhost:{}", server.port);
+    let (got, _) = viewer::request_with(
+        server.port,
+        "GET",
+        "/api/status",
+        None,
+        &[("Origin", &origin)],
+    );
+    assert_eq!(got, 200, "the viewer's own origin is served");
+
     let (status, s) = server.get_json("/api/status");
     assert_eq!(status, 200);
     assert_eq!(s["generation"], 0, "no bad request re-meshed");
+    assert_eq!(s["meshing"], false);
     let (status, page) = server.get("/");
     assert_eq!(status, 200);
     assert!(String::from_utf8_lossy(&page).contains("/viewer.js"));

@@ -258,8 +258,8 @@ fn differing_pixels(a: &RgbaImage, b: &RgbaImage) -> usize {
 }
 
 /// Centroids of the drawn triangles of penumbra faces on receiver polygon
-/// `polygon`, largest faces first.
-fn penumbra_targets(mesh: &Value, polygon: u64) -> Vec<[f64; 3]> {
+/// `polygon`, with their face, largest faces first.
+fn penumbra_targets(mesh: &Value, polygon: u64) -> Vec<([f64; 3], u64)> {
     let r = mesh["receivers"]
         .as_array()
         .unwrap()
@@ -275,7 +275,7 @@ fn penumbra_targets(mesh: &Value, polygon: u64) -> Vec<[f64; 3]> {
             .collect()
     };
     let (pos, tri) = (numbers(&r["vertices"]), numbers(&r["triangles"]));
-    let mut targets: Vec<(f64, [f64; 3])> = r["triangle_face"]
+    let mut targets: Vec<(f64, [f64; 3], u64)> = r["triangle_face"]
         .as_array()
         .unwrap()
         .iter()
@@ -286,18 +286,19 @@ fn penumbra_targets(mesh: &Value, polygon: u64) -> Vec<[f64; 3]> {
             let area = faces[f.as_u64().unwrap() as usize]["area"]
                 .as_f64()
                 .unwrap();
-            (area, [0, 1, 2].map(|k| (v(0, k) + v(1, k) + v(2, k)) / 3.0))
+            let centroid = [0, 1, 2].map(|k| (v(0, k) + v(1, k) + v(2, k)) / 3.0);
+            (area, centroid, f.as_u64().unwrap())
         })
         .collect();
     targets.sort_by(|a, b| b.0.total_cmp(&a.0));
-    targets.into_iter().map(|t| t.1).collect()
+    targets.into_iter().map(|t| (t.1, t.2)).collect()
 }
 
 /// Click each target until one is answered on its receiver in the
 /// penumbra (a target may be hidden behind something from this view);
 /// returns the page's answer.
-fn click_penumbra(browser: &Browser, targets: &[[f64; 3]], diameter: f64) -> Value {
-    for (k, p) in targets.iter().take(40).enumerate() {
+fn click_penumbra(browser: &Browser, targets: &[([f64; 3], u64)], diameter: f64) -> Value {
+    for (k, (p, face)) in targets.iter().take(40).enumerate() {
         let at = browser.exec("return window.__viewer.screenOf(arguments[0])", json!([p]));
         let (x, y) = (at[0].as_f64().unwrap(), at[1].as_f64().unwrap());
         // Inside the window and clear of the toolbar, legend and side panel.
@@ -323,7 +324,12 @@ fn click_penumbra(browser: &Browser, targets: &[[f64; 3]], diameter: f64) -> Val
             .map(|x| x.as_f64().unwrap())
             .collect();
         let d = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)).sqrt();
-        if picked["class"] == "penumbra" && d < 0.01 * diameter {
+        // The click lands where it was aimed (within a pixel's width or so,
+        // and the drawing's lift), in the face of the triangle aimed at.
+        if d < 2e-3 * diameter {
+            assert_eq!(picked["class"], "penumbra", "{picked}");
+            assert_eq!(picked["face"], *face, "the face clicked: {picked}");
+            assert_eq!(picked["receiver"], 0);
             return picked;
         }
     }
@@ -452,6 +458,16 @@ fn the_page_draws_answers_a_click_and_toggles_edges() {
         s["receiver"] == 0 && x > 360.0 && x < 900.0 && y > 40.0 && y < 600.0
     })
     .expect("a second floor point near the first");
+    let aimed = |x: f64, y: f64| -> [f64; 3] {
+        let s = browser.exec(
+            "return window.__viewer.surfaceAt(arguments[0], arguments[1]).point",
+            json!([x, y]),
+        );
+        [0, 1, 2].map(|k| s[k].as_f64().unwrap())
+    };
+    // Clicks land on whole pixels.
+    let (x0, y0, end) = (x0.round(), y0.round(), (end.0.round(), end.1.round()));
+    let (a, b) = (aimed(x0, y0), aimed(end.0, end.1));
     browser.click_css("#line-tool");
     browser.click_at(x0, y0);
     browser.click_at(end.0, end.1);
@@ -461,6 +477,28 @@ fn the_page_draws_answers_a_click_and_toggles_edges() {
         Duration::from_secs(60),
     );
     let line = browser.exec("return window.__viewer.state.line", json!([]));
+    // Its ends are the points clicked, projected onto the floor.
+    for (end, clicked) in [(&line["from"], a), (&line["to"], b)] {
+        let e: Vec<f64> = (0..3).map(|k| end[k].as_f64().unwrap()).collect();
+        let gap = ((e[0] - clicked[0]).powi(2) + (e[2] - clicked[2]).powi(2)).sqrt();
+        assert!(
+            gap < 1e-5 * diameter && e[1] == 0.0,
+            "line end {end} for a click at {clicked:?}"
+        );
+    }
+    // The plot is drawn: its curves' colours are on the canvas.
+    let curve = browser.exec(
+        "const c = document.getElementById('line-canvas');
+         const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+         let n = 0;
+         for (let i = 0; i < d.length; i += 4) if (d[i] < 80 && d[i+1] > 70 && d[i+1] < 130 && d[i+2] > 160) n++;
+         return n",
+        json!([]),
+    );
+    assert!(
+        curve.as_u64().unwrap() > 50,
+        "no curve of I on the plot ({curve} pixels)"
+    );
     let (status, api) = server.post_json(
         "/api/line",
         &json!({"from": line["from"], "to": line["to"], "samples": 400}),

@@ -48,7 +48,7 @@ controls.addEventListener('change', render);
 
 const groups = {
   polygons: new THREE.Group(), faces: new THREE.Group(), light: new THREE.Group(),
-  edges: new THREE.Group(), marks: new THREE.Group(),
+  edges: new THREE.Group(), marks: new THREE.Group(), hover: new THREE.Group(),
 };
 Object.values(groups).forEach((g) => world.add(g));
 
@@ -75,7 +75,9 @@ function clear(group) {
 // ---- API -------------------------------------------------------------------
 
 async function api(path, body) {
-  const init = body === undefined ? {} : { method: 'POST', body: JSON.stringify(body) };
+  const init = body === undefined ? {} : {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body),
+  };
   const response = await fetch(path, init);
   const json = await response.json();
   if (!response.ok) throw new Error(json.error || `${path}: HTTP ${response.status}`);
@@ -153,6 +155,13 @@ function scaleTop() {
 // Irradiance to a colour: square-root scale, so that the dim end of a
 // penumbra keeps its detail.
 const irradianceColour = (e) => inferno(Math.sqrt(Math.max(0, e) / state.top));
+// The scale's sRGB colours as the linear values three.js shades with, from
+// a table of 1024 steps (one Color per vertex is slow on Big Scene).
+const LINEAR = Array.from({ length: 1024 }, (_, k) => {
+  const [r, g, b] = inferno(k / 1023);
+  return new THREE.Color().setRGB(r, g, b, THREE.SRGBColorSpace).toArray();
+});
+const linearColour = (e) => LINEAR[Math.round(1023 * Math.min(1, Math.sqrt(Math.max(0, e) / state.top)))];
 
 function drawLight() {
   clear(groups.light);
@@ -177,8 +186,8 @@ function colours(r) {
   const out = new Float32Array(3 * n);
   for (let k = 0; k < n; k++) {
     let c;
-    if (state.colouring === 'irradiance') c = irradianceColour(r.irradiance[k]);
-    else if (state.colouring === 'interpolant') c = irradianceColour(r.interpolant[k]);
+    if (state.colouring === 'irradiance') c = linearColour(r.irradiance[k]);
+    else if (state.colouring === 'interpolant') c = linearColour(r.interpolant[k]);
     else if (state.colouring === 'class') c = faceColour(r.faces[r.vertexFace[k]]).toArray();
     else c = [0.78, 0.78, 0.76];
     out.set(c, 3 * k);
@@ -215,7 +224,9 @@ function drawFaces() {
 function recolour() {
   groups.faces.children.forEach((mesh) => {
     const r = state.mesh.receivers[mesh.userData.receiver];
-    mesh.geometry.setAttribute('color', new THREE.Float32BufferAttribute(colours(r), 3));
+    const attribute = mesh.geometry.getAttribute('color');
+    attribute.array.set(colours(r));
+    attribute.needsUpdate = true;
   });
   drawLegend();
   render();
@@ -276,17 +287,26 @@ function setView(view) {
     camera.position.copy(centre).add(new THREE.Vector3(0.6, 0.5, 1).multiplyScalar(box.getSize(new THREE.Vector3()).length()));
     controls.target.copy(centre);
   }
-  const d = state.scene.diameter;
-  camera.near = d * 1e-3;
-  camera.far = d * 20;
-  camera.updateProjectionMatrix();
+  fitDepthRange();
   controls.update();
   render();
 }
 
+function fitDepthRange() {
+  const d = state.scene.diameter;
+  camera.near = d * 1e-3;
+  camera.far = d * 20;
+  camera.updateProjectionMatrix();
+}
+
 async function load() {
   const start = performance.now();
-  const [scene, mesh] = await Promise.all([api('/api/scene'), api('/api/mesh')]);
+  let scene, mesh;
+  // The scene and its mesh of one generation (a re-mesh may land between).
+  for (let attempt = 0; ; attempt++) {
+    [scene, mesh] = await Promise.all([api('/api/scene'), api('/api/mesh')]);
+    if (scene.generation === mesh.generation || attempt >= 5) break;
+  }
   const firstLoad = state.scene === null;
   state.scene = scene;
   mesh.receivers.forEach(prepare);
@@ -300,9 +320,14 @@ async function load() {
   drawEdges();
   drawLegend();
   clearPick();
+  clear(groups.hover);
+  hovered = null;
+  state.linePoints = [];
   if (firstLoad) {
     setView(scene.views[0]);
     fillLightPositions();
+  } else {
+    fitDepthRange();
   }
   renderer.render(world, camera);
   state.meshLoadMs = performance.now() - start;
@@ -363,18 +388,45 @@ function rod(a, b, colour, radius) {
   return m;
 }
 
-function outlineFace(meshIndex, face) {
-  if (meshIndex === null || face === null) return;
+function faceOutline(meshIndex, face, colour) {
   const flat = state.mesh.receivers[meshIndex].faces[face].outline;
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.Float32BufferAttribute(flat, 3));
-  const loop = new THREE.LineLoop(g, new THREE.LineBasicMaterial({ color: 0xff2bd6, depthTest: false }));
+  const loop = new THREE.LineLoop(g, new THREE.LineBasicMaterial({ color: colour, depthTest: false }));
   loop.renderOrder = 8;
-  groups.marks.add(loop);
+  return loop;
 }
 
+function outlineFace(meshIndex, face) {
+  if (meshIndex === null || face === null) return;
+  groups.marks.add(faceOutline(meshIndex, face, 0xff2bd6));
+}
+
+// The mesh face under the cursor, outlined (white) as the pointer moves.
+let hovered = null;
+let hoverFrame = null;
+function hover(event) {
+  if (hoverFrame !== null || event.buttons !== 0 || !state.ready) return;
+  hoverFrame = requestAnimationFrame(() => {
+    hoverFrame = null;
+    const hit = pick(event, groups.faces.children);
+    const s = hit ? surfaceOf(hit) : null;
+    const key = s ? `${s.mesh}/${s.face}` : null;
+    if (key === hovered) return;
+    hovered = key;
+    clear(groups.hover);
+    if (s) groups.hover.add(faceOutline(s.mesh, s.face, 0xffffff));
+    render();
+  });
+}
+
+// Whether the mesh an answer was asked of is still the one drawn.
+const stale = (generation) => generation !== state.generation;
+
 async function queryPoint(point, surface) {
+  const generation = state.generation;
   const answer = await api('/api/point', { point, receiver: surface.receiver });
+  if (stale(generation)) return null;
   clear(groups.marks);
   state.picked = answer;
   const size = state.scene.diameter * 0.004;
@@ -395,6 +447,7 @@ async function queryPoint(point, surface) {
   return answer;
 }
 
+const escape = (text) => String(text).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
 const fmt = (x) => (Math.abs(x) >= 1e-3 || x === 0 ? x.toFixed(6) : x.toExponential(4));
 const fmt3 = (v) => `(${v.map(fmt).join(', ')})`;
 
@@ -405,10 +458,10 @@ function showPoint(a) {
     ['gradient', fmt3(a.gradient)], ['face class', a.class ?? '—'],
     ['mesh face', a.face ?? '—'],
   ];
-  $('point-table').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`).join('');
+  $('point-table').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${escape(v)}</td></tr>`).join('');
   $('bp-type').textContent = a.backprojection_type ? `(${a.backprojection_type})` : '';
   drawBackprojection(a);
-  $('generators').innerHTML = a.generators.map((g) => `${g.kind} ${g.id}: ${g.labels.join(' ')}`).join('<br>');
+  $('generators').innerHTML = a.generators.map((g) => escape(`${g.kind} ${g.id}: ${g.labels.join(' ')}`)).join('<br>');
   $('point-panel').classList.remove('hidden');
   $('side').classList.remove('hidden');
 }
@@ -471,7 +524,9 @@ function drawBackprojection(a) {
 // ---- the line tool ---------------------------------------------------------
 
 async function lineProfile(from, to, receiver) {
+  const generation = state.generation;
   const answer = await api('/api/line', { from, to, samples: 400, receiver });
+  if (stale(generation)) return null;
   clear(groups.marks);
   const size = state.scene.diameter * 0.003;
   groups.marks.add(marker(answer.from, 0x00e5ff, size), marker(answer.to, 0x00e5ff, size));
@@ -533,25 +588,30 @@ function fillLightPositions() {
   select.value = String(state.scene.light_position ?? 0);
 }
 
+// Ask for a new light, then follow the re-mesh until it is served.
 async function relight(body) {
   try {
     await api('/api/light', body);
+    const start = performance.now();
+    for (;;) {
+      await new Promise((r) => setTimeout(r, 250));
+      const s = await api('/api/status');
+      if (s.error) throw new Error(s.error);
+      $('status').textContent = s.meshing ? `meshing: ${s.done} / ${s.total} receivers` : 'loading the new mesh';
+      if (!s.meshing && s.generation === s.target_generation) break;
+      if (performance.now() - start > 3600e3) throw new Error('the re-mesh takes over an hour; reload the page later');
+    }
+    await load();
   } catch (e) {
     toast(e.message);
-    return;
+    $('status').textContent = state.summary;
+    $('light-position').value = state.scene.light_position ?? '';
   }
-  for (;;) {
-    await new Promise((r) => setTimeout(r, 250));
-    const s = await api('/api/status');
-    $('status').textContent = s.meshing ? `meshing: ${s.done} / ${s.total} receivers` : 'loading the new mesh';
-    if (!s.meshing && s.generation === s.target_generation) break;
-  }
-  await load();
 }
 
 let drag = null;
 function startDrag(event) {
-  if (!$('drag-light').checked) return false;
+  if (!$('drag-light').checked || event.button !== 0) return false;
   const hit = pick(event, groups.light.children.filter((o) => o.userData.light));
   if (!hit) return false;
   const l = state.scene.light;
@@ -570,12 +630,15 @@ function moveDrag(event) {
     render();
   }
 }
-function endDrag() {
+function endDrag(cancelled) {
   if (!drag) return;
   const o = drag.offset;
   drag = null;
   controls.enabled = true;
   groups.light.position.set(0, 0, 0);
+  render();
+  // A click on the light, or a cancelled drag, moves nothing.
+  if (cancelled || o.length() <= 1e-9 * state.scene.diameter) return;
   const vertices = state.scene.light.vertices.map((v) => [v[0] + o.x, v[1] + o.y, v[2] + o.z]);
   $('light-position').value = '';
   relight({ vertices });
@@ -587,9 +650,10 @@ let down = null;
 renderer.domElement.addEventListener('pointerdown', (e) => {
   down = { x: e.clientX, y: e.clientY, dragging: startDrag(e) };
 });
-renderer.domElement.addEventListener('pointermove', moveDrag);
+renderer.domElement.addEventListener('pointermove', (e) => { moveDrag(e); hover(e); });
+renderer.domElement.addEventListener('pointercancel', () => { endDrag(true); down = null; });
 renderer.domElement.addEventListener('pointerup', async (e) => {
-  if (down?.dragging) { endDrag(); down = null; return; }
+  if (down?.dragging) { endDrag(false); down = null; return; }
   const moved = down && Math.hypot(e.clientX - down.x, e.clientY - down.y) > 4;
   down = null;
   if (moved || !state.ready) return;
@@ -597,6 +661,7 @@ renderer.domElement.addEventListener('pointerup', async (e) => {
   if (!hit) return;
   const point = hit.point.toArray();
   const surface = surfaceOf(hit);
+  const lining = state.lineTool;
   try {
     if (state.lineTool) {
       state.linePoints.push({ point, surface });
@@ -604,9 +669,8 @@ renderer.domElement.addEventListener('pointerup', async (e) => {
       render();
       if (state.linePoints.length === 2) {
         const [a, b] = state.linePoints;
-        state.linePoints = [];
-        setLineTool(false);
         if (a.surface.receiver !== b.surface.receiver) throw new Error('pick both ends of the line on one receiver');
+        setLineTool(false);
         await lineProfile(a.point, b.point, a.surface.receiver);
       }
     } else {
@@ -614,6 +678,11 @@ renderer.domElement.addEventListener('pointerup', async (e) => {
     }
   } catch (err) {
     toast(err.message);
+    if (lining) {
+      setLineTool(false);
+      clear(groups.marks);
+      render();
+    }
   }
 });
 

@@ -6,6 +6,8 @@
 //! shapes are listed in the README (*Viewer*). Positions are world
 //! coordinates throughout.
 
+use std::sync::Arc;
+
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::{Instance, Label, Query, QueryError};
 use penumbra::events::Event;
@@ -53,8 +55,9 @@ pub struct Snapshot {
     pub light_position: Option<usize>,
     /// How many built-in light positions the scene offers (`None`: a file).
     pub light_positions: Option<usize>,
-    /// `GET /api/mesh`, built once (Big Scene's is megabytes).
-    pub mesh_body: Vec<u8>,
+    /// `GET /api/mesh`, built once and shared by every answer (Big Scene's
+    /// is megabytes).
+    pub mesh_body: Arc<[u8]>,
 }
 
 impl Snapshot {
@@ -71,7 +74,8 @@ impl Snapshot {
         let (interpolant, _) = interpolation::build(&scene, &mesh, &Options::default());
         let mesh_body =
             serde_json::to_vec(&mesh_json(&scene, &mesh, Some(&interpolant), generation))
-                .expect("JSON of plain values");
+                .expect("JSON of plain values")
+                .into();
         Snapshot {
             scene,
             mesh,
@@ -211,7 +215,13 @@ fn receiver_json(
         for t in ear_clipping(m, f) {
             let mut corners = t.nodes.map(|n| m.nodes[n as usize]);
             let [a, b, c] = corners.map(|p| m.receiver.frame.to_world(p));
-            if (b - a).cross(c - a).dot(normal) < 0.0 {
+            let twice_area = (b - a).cross(c - a).dot(normal);
+            let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+            if twice_area.abs() <= 1e-12 * longest * longest {
+                // An ear of collinear boundary nodes: it draws nothing.
+                continue;
+            }
+            if twice_area < 0.0 {
                 corners.swap(1, 2);
             }
             let first = d.values.len() as u32;
@@ -389,7 +399,17 @@ fn onto(scene: &Scene, receiver: Option<usize>, p: DVec3) -> Result<DVec3, ApiEr
         )));
     }
     let plane = &scene.geometry(id).plane;
-    Ok(p - plane.normal * plane.signed_distance(p))
+    let d = plane.signed_distance(p);
+    // A pick on the drawing lies VIEW_LIFT above its polygon, an edge twice that.
+    let reach = 4.0 * VIEW_LIFT * scene.tolerance().diameter;
+    if d.abs() > reach {
+        return Err(ApiError::bad(format!(
+            "point {} is {:.3e} from the plane of receiver {id}; pick a point on it (within {reach:.1e})",
+            scene.to_world(p),
+            d.abs()
+        )));
+    }
+    Ok(p - plane.normal * d)
 }
 
 /// The scene features behind the labels of an instance, once each: the
@@ -483,8 +503,10 @@ pub fn line(s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
         scene.to_local(finite("from", req.from)?),
     )?;
     let b = onto(scene, req.receiver, scene.to_local(finite("to", req.to)?))?;
-    if a == b {
-        return Err(ApiError::bad("from and to are the same point"));
+    if a.distance(b) <= scene.tolerance().point_on_polygon {
+        return Err(ApiError::bad(
+            "from and to are the same point (within the scene's tolerance)",
+        ));
     }
     let id = plot::segment_receiver(scene, a, b).map_err(ApiError::bad)?;
     let profile = plot::line_profile(scene, &s.mesh.receivers[id as usize], a, b, n);

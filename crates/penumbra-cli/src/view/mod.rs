@@ -32,7 +32,7 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         .context("--light")?;
     let first = api::Snapshot::new(scene, mesh, 0, position, source.light_positions);
     let name = first.scene.name().to_string();
-    let viewer = server::Viewer::new(source, first);
+    let viewer = server::Viewer::new(source, port, first);
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))

@@ -1,22 +1,24 @@
-//! The viewer's HTTP server: a few worker threads on one `tiny_http`
-//! listener (127.0.0.1 only), routing each request to a page asset or to an
-//! endpoint of [`super::api`], and re-meshing in the background when the
-//! light moves.
+//! The viewer's HTTP server: one `tiny_http` listener on 127.0.0.1, each
+//! request answered on a thread of its own (so a slow client holds up no
+//! other), routed to a page asset or to an endpoint of [`super::api`], and
+//! re-meshing in the background when the light moves.
 //!
 //! A request never takes the server down: malformed input gets a 4xx with a
-//! JSON message, and a panic inside a handler is caught and answered with a
-//! 500, the workers serving on.
+//! JSON message; a panic inside a handler, or inside a re-mesh, is caught
+//! and reported (a 500, or `error` in `/api/status`), and the server goes on.
+//! Requests naming another host, or sent by a page of another origin, are
+//! refused, so that no web page can drive the viewer.
 
-use std::io::Read;
+use std::io::{Cursor, Read};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, RwLock};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
 use anyhow::{bail, Result};
 use penumbra::mesh;
 use serde_json::{json, Value};
-use tiny_http::{Header, Method, Request, Response, Server};
+use tiny_http::{Header, Method, Request, Response, Server, StatusCode};
 
 use super::api::{self, ApiError, Snapshot};
 use super::assets;
@@ -26,8 +28,8 @@ use crate::scene_arg::SceneSource;
 const MAX_BODY: u64 = 1 << 20;
 /// Most of an oversized body read (and dropped) before answering it.
 const DRAIN: u64 = 64 << 20;
-/// Worker threads answering requests (re-meshing runs on its own thread).
-const WORKERS: usize = 4;
+/// Most requests answered at once; more get a 503.
+const MAX_IN_FLIGHT: usize = 64;
 
 /// Where a background re-mesh stands.
 #[derive(Default)]
@@ -39,35 +41,48 @@ struct Job {
     /// Receivers meshed so far, and in all.
     done: Arc<AtomicU64>,
     total: u64,
+    /// Why the last re-mesh failed, if it did.
+    error: Option<String>,
 }
 
-/// The viewer's state, shared by the workers.
+/// What the server serves, behind one lock: the snapshot and the re-mesh
+/// job change together, so `/api/status` never reports a finished job with
+/// the old mesh.
+struct State {
+    current: Arc<Snapshot>,
+    job: Job,
+}
+
+/// The viewer's state, shared by the request threads.
 pub struct Viewer {
     source: SceneSource,
-    current: RwLock<Arc<Snapshot>>,
-    job: Mutex<Job>,
+    port: u16,
+    state: Mutex<State>,
 }
 
 impl Viewer {
-    /// A viewer serving `first`, relighting `source` on request.
-    pub fn new(source: SceneSource, first: Snapshot) -> Arc<Viewer> {
+    /// A viewer on `port` serving `first`, relighting `source` on request.
+    pub fn new(source: SceneSource, port: u16, first: Snapshot) -> Arc<Viewer> {
         let generation = first.generation;
         Arc::new(Viewer {
             source,
-            current: RwLock::new(Arc::new(first)),
-            job: Mutex::new(Job {
-                generation,
-                ..Job::default()
+            port,
+            state: Mutex::new(State {
+                current: Arc::new(first),
+                job: Job {
+                    generation,
+                    ..Job::default()
+                },
             }),
         })
     }
 
-    fn snapshot(&self) -> Arc<Snapshot> {
-        Arc::clone(&self.current.read().unwrap_or_else(|e| e.into_inner()))
+    fn state(&self) -> MutexGuard<'_, State> {
+        self.state.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    fn job(&self) -> std::sync::MutexGuard<'_, Job> {
-        self.job.lock().unwrap_or_else(|e| e.into_inner())
+    fn snapshot(&self) -> Arc<Snapshot> {
+        Arc::clone(&self.state().current)
     }
 }
 
@@ -94,25 +109,33 @@ pub fn bind(port: u16) -> Result<(Server, u16)> {
     Ok((server, bound))
 }
 
-/// Serve until `stop` is set (by Ctrl-C), then return.
+/// Serve until `stop` is set (by Ctrl-C), then return without waiting for
+/// requests under way (the process ends with them).
 pub fn serve(server: Server, viewer: Arc<Viewer>, stop: Arc<AtomicBool>) {
-    let server = Arc::new(server);
-    let workers: Vec<_> = (0..WORKERS)
-        .map(|_| {
-            let (server, viewer, stop) = (server.clone(), viewer.clone(), stop.clone());
-            std::thread::spawn(move || {
-                while !stop.load(Ordering::SeqCst) {
-                    match server.recv_timeout(Duration::from_millis(200)) {
-                        Ok(Some(request)) => answer(&viewer, request),
-                        Ok(None) => {}
-                        Err(e) => eprintln!("warning: view: receiving a request: {e}"),
-                    }
-                }
-            })
-        })
-        .collect();
-    for w in workers {
-        let _ = w.join();
+    let in_flight = Arc::new(AtomicUsize::new(0));
+    while !stop.load(Ordering::SeqCst) {
+        let request = match server.recv_timeout(Duration::from_millis(200)) {
+            Ok(Some(r)) => r,
+            Ok(None) => continue,
+            Err(e) => {
+                eprintln!("warning: view: receiving a request: {e}");
+                continue;
+            }
+        };
+        if in_flight.fetch_add(1, Ordering::SeqCst) >= MAX_IN_FLIGHT {
+            in_flight.fetch_sub(1, Ordering::SeqCst);
+            let busy = ApiError {
+                status: 503,
+                message: format!("over {MAX_IN_FLIGHT} requests under way; retry"),
+            };
+            respond(request, Reply::error(&busy));
+            continue;
+        }
+        let (viewer, in_flight) = (viewer.clone(), in_flight.clone());
+        std::thread::spawn(move || {
+            answer(&viewer, request);
+            in_flight.fetch_sub(1, Ordering::SeqCst);
+        });
     }
 }
 
@@ -120,7 +143,8 @@ pub fn serve(server: Server, viewer: Arc<Viewer>, stop: Arc<AtomicBool>) {
 struct Reply {
     status: u16,
     content_type: &'static str,
-    body: Vec<u8>,
+    body: Arc<[u8]>,
+    allow: Option<&'static str>,
 }
 
 impl Reply {
@@ -128,7 +152,8 @@ impl Reply {
         Reply {
             status,
             content_type: "application/json",
-            body: serde_json::to_vec(v).expect("JSON of plain values"),
+            body: serde_json::to_vec(v).expect("JSON of plain values").into(),
+            allow: None,
         }
     }
     fn error(e: &ApiError) -> Reply {
@@ -136,16 +161,45 @@ impl Reply {
     }
 }
 
+fn header(name: &str, value: &str) -> Header {
+    Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("plain ASCII header")
+}
+
+fn respond(request: Request, reply: Reply) {
+    let (method, path) = (request.method().clone(), request.url().to_string());
+    let mut headers = vec![
+        header("Content-Type", reply.content_type),
+        header("Cache-Control", "no-store"),
+    ];
+    if let Some(allow) = reply.allow {
+        headers.push(header("Allow", allow));
+    }
+    let length = reply.body.len();
+    let response = Response::new(
+        StatusCode(reply.status),
+        headers,
+        Cursor::new(reply.body),
+        Some(length),
+        None,
+    );
+    if let Err(e) = request.respond(response) {
+        eprintln!("warning: view: answering {method} {path}: {e}");
+    }
+}
+
 fn answer(viewer: &Arc<Viewer>, mut request: Request) {
     let method = request.method().clone();
     let path = request.url().split('?').next().unwrap_or("").to_string();
+    let refused = foreign(viewer.port, &request);
     let mut bytes = Vec::new();
     let reader = request.as_reader();
     let read = reader.take(MAX_BODY + 1).read_to_end(&mut bytes);
     // Drain (a bounded amount of) what is left of an oversized body, so the
     // client reads our 413 rather than a reset connection.
     let _ = std::io::copy(&mut reader.take(DRAIN), &mut std::io::sink());
-    let reply = if read.is_err() {
+    let reply = if let Some(e) = refused {
+        Reply::error(&e)
+    } else if read.is_err() {
         Reply::error(&ApiError::bad("could not read the request body"))
     } else if bytes.len() as u64 > MAX_BODY {
         Reply::error(&ApiError {
@@ -162,17 +216,48 @@ fn answer(viewer: &Arc<Viewer>, mut request: Request) {
             },
         )
     };
-    let header = Header::from_bytes(&b"Content-Type"[..], reply.content_type.as_bytes())
-        .expect("static header");
-    let response = Response::from_data(reply.body)
-        .with_status_code(reply.status)
-        .with_header(header)
-        .with_header(
-            Header::from_bytes(&b"Cache-Control"[..], &b"no-store"[..]).expect("static header"),
-        );
-    if let Err(e) = request.respond(response) {
-        eprintln!("warning: view: answering {method} {path}: {e}");
+    respond(request, reply);
+}
+
+/// Why a request is refused before it is read, if it is: a `Host` that is
+/// not this server (a DNS-rebinding page), an `Origin` of another site, or a
+/// POST that is not JSON (a cross-site form or `text/plain` fetch, which a
+/// browser sends without asking first).
+fn foreign(port: u16, request: &Request) -> Option<ApiError> {
+    let value = |name: &'static str| {
+        request
+            .headers()
+            .iter()
+            .find(|h| h.field.equiv(name))
+            .map(|h| h.value.as_str().to_ascii_lowercase())
+    };
+    let ours = |host: &str| {
+        [format!("127.0.0.1:{port}"), format!("localhost:{port}")].contains(&host.to_string())
+    };
+    let forbidden = |message: String| {
+        Some(ApiError {
+            status: 403,
+            message,
+        })
+    };
+    if let Some(host) = value("Host").filter(|h| !ours(h)) {
+        return forbidden(format!("Host {host} is not this viewer (127.0.0.1:{port})"));
     }
+    if let Some(origin) = value("Origin") {
+        if !origin.strip_prefix("http://").is_some_and(ours) {
+            return forbidden(format!(
+                "requests from {origin} are refused; open the viewer at http://127.0.0.1:{port}/"
+            ));
+        }
+    }
+    let json = value("Content-Type").is_some_and(|t| t.starts_with("application/json"));
+    if *request.method() == Method::Post && !json {
+        return Some(ApiError {
+            status: 415,
+            message: "send the request body as Content-Type: application/json".into(),
+        });
+    }
+    None
 }
 
 fn route(viewer: &Arc<Viewer>, method: &Method, path: &str, bytes: &[u8]) -> Reply {
@@ -181,27 +266,29 @@ fn route(viewer: &Arc<Viewer>, method: &Method, path: &str, bytes: &[u8]) -> Rep
             Method::Get | Method::Head => Reply {
                 status: 200,
                 content_type: asset.content_type,
-                body: asset.bytes.to_vec(),
+                body: asset.bytes.into(),
+                allow: None,
             },
-            _ => not_allowed(method, path, "GET"),
+            _ => not_allowed(method, path, "GET, HEAD"),
         };
     }
     let s = viewer.snapshot();
     let result = match (method, path) {
-        (Method::Get, "/api/scene") => Ok(api::scene_json(&s)),
-        (Method::Get, "/api/mesh") => {
+        (Method::Get | Method::Head, "/api/scene") => Ok(api::scene_json(&s)),
+        (Method::Get | Method::Head, "/api/mesh") => {
             return Reply {
                 status: 200,
                 content_type: "application/json",
                 body: s.mesh_body.clone(),
+                allow: None,
             }
         }
-        (Method::Get, "/api/status") => Ok(status(viewer, &s)),
+        (Method::Get | Method::Head, "/api/status") => Ok(status(viewer)),
         (Method::Post, "/api/point") => api::point(&s, bytes),
         (Method::Post, "/api/line") => api::line(&s, bytes),
         (Method::Post, "/api/light") => relight(viewer, &s, bytes),
         (_, "/api/scene" | "/api/mesh" | "/api/status") => {
-            return not_allowed(method, path, "GET")
+            return not_allowed(method, path, "GET, HEAD")
         }
         (_, "/api/point" | "/api/line" | "/api/light") => {
             return not_allowed(method, path, "POST")
@@ -218,36 +305,47 @@ fn route(viewer: &Arc<Viewer>, method: &Method, path: &str, bytes: &[u8]) -> Rep
     }
 }
 
-fn not_allowed(method: &Method, path: &str, allowed: &str) -> Reply {
-    Reply::error(&ApiError {
-        status: 405,
-        message: format!("{method} {path}: use {allowed}"),
-    })
+fn not_allowed(method: &Method, path: &str, allowed: &'static str) -> Reply {
+    Reply {
+        allow: Some(allowed),
+        ..Reply::error(&ApiError {
+            status: 405,
+            message: format!("{method} {path}: use {allowed}"),
+        })
+    }
 }
 
-/// `GET /api/status`: the generation served, and the re-mesh under way if any.
-fn status(viewer: &Viewer, s: &Snapshot) -> Value {
-    let job = viewer.job();
+/// `GET /api/status`: the generation served, the re-mesh under way if any,
+/// and why the last one failed if it did.
+fn status(viewer: &Viewer) -> Value {
+    let state = viewer.state();
+    let job = &state.job;
     json!({
-        "generation": s.generation,
+        "generation": state.current.generation,
         "meshing": job.running,
         "target_generation": job.generation,
         "done": job.done.load(Ordering::SeqCst),
         "total": job.total,
+        "error": job.error,
     })
+}
+
+fn busy() -> ApiError {
+    ApiError {
+        status: 409,
+        message: "a mesh is being built already; poll /api/status until it is done".into(),
+    }
 }
 
 /// `POST /api/light`: check the new light, then mesh the relit scene on a
 /// thread of its own; the old mesh is served until the new one is ready.
 fn relight(viewer: &Arc<Viewer>, s: &Snapshot, bytes: &[u8]) -> Result<Value, ApiError> {
     let relit = api::relight(s, &viewer.source, bytes)?;
-    let mut job = viewer.job();
-    if job.running {
-        return Err(ApiError {
-            status: 409,
-            message: "a mesh is being built already; poll /api/status until it is done".into(),
-        });
+    if viewer.state().job.running {
+        return Err(busy());
     }
+    // Building validates the light; done outside the lock, which status
+    // requests take.
     let scene = viewer
         .source
         .build(relit.description)
@@ -258,24 +356,44 @@ fn relight(viewer: &Arc<Viewer>, s: &Snapshot, bytes: &[u8]) -> Result<Value, Ap
             "the viewer meshes one convex light, and this light is {pieces} convex pieces (it is not convex)"
         )));
     }
-    job.running = true;
-    job.generation += 1;
-    job.done = Arc::new(AtomicU64::new(0));
-    job.total = scene.polygons().len() as u64;
-    let (generation, done) = (job.generation, job.done.clone());
+    let (generation, done) = {
+        let mut state = viewer.state();
+        let job = &mut state.job;
+        if job.running {
+            return Err(busy());
+        }
+        *job = Job {
+            running: true,
+            generation: job.generation + 1,
+            done: Arc::new(AtomicU64::new(0)),
+            total: scene.polygons().len() as u64,
+            error: None,
+        };
+        (job.generation, job.done.clone())
+    };
     let (position, positions) = (relit.position, s.light_positions);
-    drop(job);
     let viewer = Arc::clone(viewer);
     std::thread::spawn(move || {
-        let m = mesh::mesh_scene_with_progress(&scene, &|| {
-            done.fetch_add(1, Ordering::SeqCst);
-        });
-        for f in &m.failures {
-            eprintln!("error: {}: {f}", scene.name());
+        let built = catch_unwind(AssertUnwindSafe(|| {
+            let m = mesh::mesh_scene_with_progress(&scene, &|| {
+                done.fetch_add(1, Ordering::SeqCst);
+            });
+            for f in &m.failures {
+                eprintln!("error: {}: {f}", scene.name());
+            }
+            Snapshot::new(scene, m, generation, position, positions)
+        }));
+        let mut state = viewer.state();
+        match built {
+            Ok(next) => state.current = Arc::new(next),
+            Err(_) => {
+                state.job.error = Some(format!(
+                    "meshing for generation {generation} failed (reported on the server's terminal); the previous mesh is still served"
+                ));
+                state.job.generation = state.current.generation;
+            }
         }
-        let next = Snapshot::new(scene, m, generation, position, positions);
-        *viewer.current.write().unwrap_or_else(|e| e.into_inner()) = Arc::new(next);
-        viewer.job().running = false;
+        state.job.running = false;
     });
     Ok(json!({"generation": generation}))
 }

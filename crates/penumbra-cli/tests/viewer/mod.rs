@@ -108,16 +108,41 @@ fn parse(what: &str, body: &[u8]) -> Value {
 /// One HTTP/1.1 request to 127.0.0.1:`port` (connection closed after it):
 /// the status and the body (chunked bodies decoded).
 pub fn request(port: u16, method: &str, path: &str, body: Option<&[u8]>) -> (u16, Vec<u8>) {
+    request_with(port, method, path, body, &[])
+}
+
+/// [`request`] with `headers` added, or replacing the default `Host` and
+/// `Content-Type` (an empty value leaves the header out).
+pub fn request_with(
+    port: u16,
+    method: &str,
+    path: &str,
+    body: Option<&[u8]>,
+    headers: &[(&str, &str)],
+) -> (u16, Vec<u8>) {
     let mut stream = TcpStream::connect(("127.0.0.1", port)).expect("connects");
     stream
         .set_read_timeout(Some(Duration::from_secs(600)))
         .expect("timeout set");
     let body = body.unwrap_or(b"");
-    let head = format!(
-        "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\n\
-         Content-Type: application/json\r\nContent-Length: {}\r\n\r\n",
-        body.len()
-    );
+    let host = format!("127.0.0.1:{port}");
+    let mut fields: Vec<(String, String)> = vec![
+        ("Host".into(), host),
+        ("Connection".into(), "close".into()),
+        ("Content-Type".into(), "application/json".into()),
+        ("Content-Length".into(), body.len().to_string()),
+    ];
+    for (name, value) in headers {
+        fields.retain(|(n, _)| !n.eq_ignore_ascii_case(name));
+        if !value.is_empty() {
+            fields.push((name.to_string(), value.to_string()));
+        }
+    }
+    let mut head = format!("{method} {path} HTTP/1.1\r\n");
+    for (name, value) in fields {
+        head.push_str(&format!("{name}: {value}\r\n"));
+    }
+    head.push_str("\r\n");
     stream.write_all(head.as_bytes()).expect("request sent");
     stream.write_all(body).expect("body sent");
     // Read the head, then exactly the body it announces: a server may keep
