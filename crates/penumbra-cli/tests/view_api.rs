@@ -593,3 +593,44 @@ fn ctrl_c_stops_the_server_cleanly() {
         "the port is closed"
     );
 }
+
+#[cfg(unix)]
+#[test]
+fn a_stalled_client_holds_up_no_other_request_nor_ctrl_c() {
+    use std::io::Write;
+    let mut server = ViewServer::start(&["--scene", "cornell-box"], START);
+    // Clients that announce a large body and stop sending it.
+    let stalled: Vec<std::net::TcpStream> = (0..8)
+        .map(|_| {
+            let mut s = std::net::TcpStream::connect(("127.0.0.1", server.port)).unwrap();
+            let head = format!(
+                "POST /api/point HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Type: application/json\r\n\
+                 Content-Length: 100000\r\n\r\n{{",
+                server.port
+            );
+            s.write_all(head.as_bytes()).unwrap();
+            s
+        })
+        .collect();
+    std::thread::sleep(Duration::from_millis(300));
+    let start = Instant::now();
+    let (status, _) = server.get("/api/status");
+    assert_eq!(status, 200);
+    assert!(
+        start.elapsed() < Duration::from_secs(10),
+        "a status request waited {:?} behind stalled clients",
+        start.elapsed()
+    );
+    let pid = server.child().id() as i32;
+    // SAFETY: sending a signal to our own child process.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    let start = Instant::now();
+    while server.child().try_wait().unwrap().is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "Ctrl-C did not stop a server with stalled clients"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    drop(stalled);
+}
