@@ -350,10 +350,12 @@ fn events_dropped_before_tracing_change_no_structure_along_their_traces() {
 fn carriers_the_whole_source_sees_from_one_side_propose_only_hidden_events() {
     // Discovery pairs a structure's labels with the carriers the whole
     // source sees from one side of both their polygons
-    // (`events::fold_hidden_from_source`) only where they share a vertex.
-    // What it leaves out must be hidden along all of its trace: by the
-    // fold test before tracing, or by what is cut from the trace after.
-    let mut left_out = 0;
+    // (`events::fold_hidden_from_source`) only where they share a vertex,
+    // and proposes no EV event whose vertex lies beyond one side of both
+    // planes of its edge's fold. What it leaves out must be hidden along
+    // all of its trace: by the fold test before tracing, or by what is cut
+    // from the trace after.
+    let (mut left_out, mut by_fold_planes) = (0, 0);
     for (name, light) in [
         ("ball-200", 0),
         ("ball-200", 2),
@@ -365,7 +367,8 @@ fn carriers_the_whole_source_sees_from_one_side_propose_only_hidden_events() {
         let r = Receiver::new(&scene, 0);
         let merge = 1e-10 * receiver_size(&r);
         let mesh = penumbra::mesh::mesh_receiver(&scene, 0);
-        let (mut all, mut kept) = (BTreeSet::new(), BTreeSet::new());
+        let (mut all, mut kept, mut carrier_only) =
+            (BTreeSet::new(), BTreeSet::new(), BTreeSet::new());
         for face in &mesh.faces {
             let inst = from_point(&scene, &r.query(face.sample));
             let st = inst.structure();
@@ -376,8 +379,19 @@ fn carriers_the_whole_source_sees_from_one_side_propose_only_hidden_events() {
                 .collect();
             let none = vec![false; hidden.len()];
             let (mut a, mut k) = (Vec::new(), Vec::new());
+            let source_edges = r.source.as_ref().map_or(0, |s| s.vertices.len()) as u32;
+            events::candidate_events(topo, &st, source_edges, &mut a);
             events::candidate_events_with_carriers(topo, &st, &inst.carriers, &none, &mut a);
-            events::candidate_events_with_carriers(topo, &st, &inst.carriers, &hidden, &mut k);
+            events::proposed_events(&scene, &r, &st, &inst.carriers, &mut k);
+            let mut fold_only = Vec::new();
+            events::candidate_events_with_carriers(
+                topo,
+                &st,
+                &inst.carriers,
+                &hidden,
+                &mut fold_only,
+            );
+            carrier_only.extend(fold_only);
             all.extend(a);
             kept.extend(k);
         }
@@ -400,8 +414,15 @@ fn carriers_the_whole_source_sees_from_one_side_propose_only_hidden_events() {
             );
         }
         left_out += all.len() - kept.len();
+        // Beyond the carriers hidden from the whole source, the fold
+        // planes leave out EV events of their own.
+        by_fold_planes += carrier_only.difference(&kept).count();
     }
     assert!(left_out > 10_000, "only {left_out} events left out");
+    assert!(
+        by_fold_planes > 1_000,
+        "only {by_fold_planes} EV events left out by their edge's fold planes"
+    );
 }
 
 #[test]

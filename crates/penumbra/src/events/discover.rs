@@ -16,6 +16,7 @@ use super::Event;
 use super::Receiver;
 use crate::backprojection::{Label, Structure};
 use crate::geometry::predicates::{parallel, segments_meet};
+use crate::geometry::Plane;
 use crate::scene::Scene;
 use crate::topology::Topology;
 
@@ -179,6 +180,46 @@ pub fn candidate_events_with_carriers(
     hidden: &[bool],
     out: &mut Vec<Event>,
 ) {
+    carrier_events(topo, structure, carriers, hidden, None, out);
+}
+
+/// What the folds of a receiver's scene say about EV events before they are
+/// proposed: an EV event whose vertex lies beyond one side of both planes of
+/// its edge's fold is hidden along all of its trace
+/// ([`super::hidden_everywhere`]'s test for EV, without its buried-vertex
+/// case), so discovery does not propose it.
+#[derive(Clone, Copy)]
+struct Folds<'a> {
+    scene: &'a Scene,
+    r: &'a Receiver,
+}
+
+impl Folds<'_> {
+    /// The fold planes of `e` if they can hide anything from `r`'s source.
+    fn planes(&self, e: u32) -> Option<[Plane; 2]> {
+        self.r.source.as_ref()?;
+        super::silhouette::fold_planes(self.scene, self.r, e)
+    }
+}
+
+/// [`candidate_events_with_carriers`], leaving out, with `folds`, the EV
+/// events a fold hides everywhere.
+fn carrier_events(
+    topo: &Topology,
+    structure: &Structure,
+    carriers: &[u32],
+    hidden: &[bool],
+    folds: Option<Folds<'_>>,
+    out: &mut Vec<Event>,
+) {
+    let margin = folds.map_or(0.0, |f| f.scene.tolerance().point_on_polygon);
+    let planes = |e: u32| folds.and_then(|f| f.planes(e));
+    // Whether EV(v, e) is hidden by e's fold planes `p`.
+    let fold_hides = |p: &Option<[Plane; 2]>, v: u32| {
+        p.as_ref()
+            .is_some_and(|p| super::silhouette::beyond_one_side(p, &[topo.vertex(v)], margin))
+    };
+    let carrier_planes: Vec<Option<[Plane; 2]>> = carriers.iter().map(|&c| planes(c)).collect();
     let dir = |e: u32| {
         let [p, q] = topo.edge(e);
         topo.vertex(q) - topo.vertex(p)
@@ -191,9 +232,11 @@ pub fn candidate_events_with_carriers(
     boundary.dedup();
     for lp in structure {
         for &l in lp {
-            for (&c, &hidden) in carriers.iter().zip(hidden) {
+            for ((&c, &hidden), fold) in carriers.iter().zip(hidden).zip(&carrier_planes) {
                 match l {
-                    Label::V(v) if !hidden && !topo.edge(c).contains(&v) => {
+                    Label::V(v)
+                        if !hidden && !topo.edge(c).contains(&v) && !fold_hides(fold, v) =>
+                    {
                         out.push(Event::VertexEdge { vertex: v, edge: c })
                     }
                     Label::EE(a, b)
@@ -218,10 +261,11 @@ pub fn candidate_events_with_carriers(
     }
     for &b in &boundary {
         let db = dir(b);
+        let fold = planes(b);
         for &c in carriers.iter().filter(|&&c| c != b) {
             let [c0, c1] = topo.edge(c);
             for v in [c0, c1] {
-                if !topo.edge(b).contains(&v) {
+                if !topo.edge(b).contains(&v) && !fold_hides(&fold, v) {
                     out.push(Event::VertexEdge { vertex: v, edge: b });
                 }
             }
@@ -248,7 +292,9 @@ pub fn candidate_events_with_carriers(
 /// structure's loops can meet ([`candidate_events`]) and those with its
 /// hidden `carriers` ([`candidate_events_with_carriers`], leaving out the
 /// folds the whole effective source of `r` sees from one side,
-/// [`super::fold_hidden_from_source`]), handed to `out` with repeats.
+/// [`super::fold_hidden_from_source`], and the EV events whose vertex lies
+/// beyond one side of both planes of their edge's fold), handed to `out`
+/// with repeats.
 pub fn proposed_events(
     scene: &Scene,
     r: &Receiver,
@@ -263,5 +309,6 @@ pub fn proposed_events(
         .iter()
         .map(|&c| super::fold_hidden_from_source(scene, r, c))
         .collect();
-    candidate_events_with_carriers(topo, structure, carriers, &hidden, out);
+    let folds = Folds { scene, r };
+    carrier_events(topo, structure, carriers, &hidden, Some(folds), out);
 }

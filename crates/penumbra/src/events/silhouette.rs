@@ -182,7 +182,7 @@ fn clear_of_receiver(
 
 /// The planes of edge `e`'s two polygons if it is a fold clear of the
 /// receiver ([`clear_of_receiver`]).
-fn fold_planes(scene: &Scene, r: &Receiver, e: u32) -> Option<[Plane; 2]> {
+pub(super) fn fold_planes(scene: &Scene, r: &Receiver, e: u32) -> Option<[Plane; 2]> {
     let topo = scene.topology();
     let polygons = topo.fold(e)?;
     let ends = topo.edge(e).map(|v| topo.vertex(v));
@@ -456,7 +456,7 @@ pub fn hidden_everywhere(scene: &Scene, r: &Receiver, event: &Event) -> bool {
 
 /// Whether every one of `points` lies beyond `margin` on one common side of
 /// both `planes`.
-fn beyond_one_side(planes: &[Plane; 2], points: &[DVec3], margin: f64) -> bool {
+pub(super) fn beyond_one_side(planes: &[Plane; 2], points: &[DVec3], margin: f64) -> bool {
     [1.0, -1.0].into_iter().any(|sign| {
         points.iter().all(|&x| {
             planes
