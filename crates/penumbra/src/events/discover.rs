@@ -214,76 +214,96 @@ fn carrier_events(
 ) {
     let margin = folds.map_or(0.0, |f| f.scene.tolerance().point_on_polygon);
     let planes = |e: u32| folds.and_then(|f| f.planes(e));
-    // Whether EV(v, e) is hidden by e's fold planes `p`.
-    let fold_hides = |p: &Option<[Plane; 2]>, v: u32| {
-        p.as_ref()
+    // Whether EV(v, e) is hidden by e's fold planes `fold`.
+    let hides = |fold: &Option<[Plane; 2]>, v: u32| {
+        fold.as_ref()
             .is_some_and(|p| super::silhouette::beyond_one_side(p, &[topo.vertex(v)], margin))
     };
     let carrier_planes: Vec<Option<[Plane; 2]>> = carriers.iter().map(|&c| planes(c)).collect();
+    let mut boundary = Vec::new();
+    for &l in structure.iter().flatten() {
+        scene_carriers(topo, l, &mut boundary);
+        for ((&c, &hidden), fold) in carriers.iter().zip(hidden).zip(&carrier_planes) {
+            label_carrier_event(topo, l, c, hidden, &|v| hides(fold, v), out);
+        }
+    }
+    boundary.sort_unstable();
+    boundary.dedup();
+    for &b in &boundary {
+        let fold = planes(b);
+        boundary_carrier_events(topo, b, carriers, &|v| hides(&fold, v), out);
+    }
+}
+
+/// The event of label `l` of a structure with carrier `c` (`hidden`: a fold
+/// the whole source sees from one side; `fold_hides(v)`: EV(v, c) is hidden
+/// by `c`'s fold planes).
+fn label_carrier_event(
+    topo: &Topology,
+    l: Label,
+    c: u32,
+    hidden: bool,
+    fold_hides: &dyn Fn(u32) -> bool,
+    out: &mut Vec<Event>,
+) {
+    match l {
+        Label::V(v) if !hidden && !topo.edge(c).contains(&v) && !fold_hides(v) => {
+            out.push(Event::VertexEdge { vertex: v, edge: c })
+        }
+        Label::EE(a, b)
+            if c != a
+                && c != b
+                && (!hidden || topo.edges_touch(a, c) || topo.edges_touch(b, c)) =>
+        {
+            out.push(Event::EdgeEdgeEdge {
+                edges: sorted3(a, b, c),
+            })
+        }
+        Label::SE(j, a) if c != a && (!hidden || topo.edges_touch(a, c)) => {
+            out.push(Event::SourceEdgeEdgeEdge {
+                source_edge: j,
+                edges: sorted2(a, c),
+            })
+        }
+        _ => {}
+    }
+}
+
+/// The events of boundary edge `b` of a structure with every carrier: EV
+/// of the carrier's vertices and `b` (but those `fold_hides`, by `b`'s fold
+/// planes) and the swing of the two edges in their common plane.
+fn boundary_carrier_events(
+    topo: &Topology,
+    b: u32,
+    carriers: &[u32],
+    fold_hides: &dyn Fn(u32) -> bool,
+    out: &mut Vec<Event>,
+) {
     let dir = |e: u32| {
         let [p, q] = topo.edge(e);
         topo.vertex(q) - topo.vertex(p)
     };
-    let mut boundary = Vec::new();
-    for l in structure.iter().flatten() {
-        scene_carriers(topo, *l, &mut boundary);
-    }
-    boundary.sort_unstable();
-    boundary.dedup();
-    for lp in structure {
-        for &l in lp {
-            for ((&c, &hidden), fold) in carriers.iter().zip(hidden).zip(&carrier_planes) {
-                match l {
-                    Label::V(v)
-                        if !hidden && !topo.edge(c).contains(&v) && !fold_hides(fold, v) =>
-                    {
-                        out.push(Event::VertexEdge { vertex: v, edge: c })
-                    }
-                    Label::EE(a, b)
-                        if c != a
-                            && c != b
-                            && (!hidden || topo.edges_touch(a, c) || topo.edges_touch(b, c)) =>
-                    {
-                        out.push(Event::EdgeEdgeEdge {
-                            edges: sorted3(a, b, c),
-                        })
-                    }
-                    Label::SE(j, a) if c != a && (!hidden || topo.edges_touch(a, c)) => {
-                        out.push(Event::SourceEdgeEdgeEdge {
-                            source_edge: j,
-                            edges: sorted2(a, c),
-                        })
-                    }
-                    _ => {}
-                }
+    let db = dir(b);
+    for &c in carriers.iter().filter(|&&c| c != b) {
+        let [c0, c1] = topo.edge(c);
+        for v in [c0, c1] {
+            if !topo.edge(b).contains(&v) && !fold_hides(v) {
+                out.push(Event::VertexEdge { vertex: v, edge: b });
             }
         }
-    }
-    for &b in &boundary {
-        let db = dir(b);
-        let fold = planes(b);
-        for &c in carriers.iter().filter(|&&c| c != b) {
-            let [c0, c1] = topo.edge(c);
-            for v in [c0, c1] {
-                if !topo.edge(b).contains(&v) && !fold_hides(&fold, v) {
-                    out.push(Event::VertexEdge { vertex: v, edge: b });
-                }
-            }
-            let dc = dir(c);
-            // Parallel edges, edges meeting at a point that is no common
-            // vertex, and edges at a common vertex with no polygon between
-            // them (an open or non-manifold surface, where no face plane
-            // covers the switch) lie in one plane: crossing it, their
-            // projections swap sides.
-            let ends = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
-            let ([b0, b1], [c0p, c1p]) = (ends(b), ends(c));
-            let apart = !topo.edge(b).contains(&c0) && !topo.edge(b).contains(&c1);
-            let unspanned = !apart && !share_polygon(topo, b, c) && !closed_fan_at(topo, b, c);
-            if parallel(db, dc) || unspanned || (apart && segments_meet(b0, b1, c0p, c1p)) {
-                out.push(Event::ParallelEdges {
-                    edges: sorted2(b, c),
-                });
-            }
+        // Parallel edges, edges meeting at a point that is no common
+        // vertex, and edges at a common vertex with no polygon between
+        // them (an open or non-manifold surface, where no face plane
+        // covers the switch) lie in one plane: crossing it, their
+        // projections swap sides.
+        let ends = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
+        let ([b0, b1], [c0p, c1p]) = (ends(b), ends(c));
+        let apart = !topo.edge(b).contains(&c0) && !topo.edge(b).contains(&c1);
+        let unspanned = !apart && !share_polygon(topo, b, c) && !closed_fan_at(topo, b, c);
+        if parallel(db, dir(c)) || unspanned || (apart && segments_meet(b0, b1, c0p, c1p)) {
+            out.push(Event::ParallelEdges {
+                edges: sorted2(b, c),
+            });
         }
     }
 }
