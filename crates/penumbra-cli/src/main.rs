@@ -2,6 +2,7 @@
 
 mod args;
 mod commands;
+mod describe;
 mod interpolating;
 mod meshing;
 mod output;

@@ -3,7 +3,7 @@
 use crate::output;
 use anyhow::{bail, Context, Result};
 use glam::DVec3;
-use penumbra::backprojection::{Instance, Loop, Query};
+use penumbra::backprojection::{Instance, Query};
 use penumbra::interpolation::Interpolant;
 use penumbra::mesh::{LightsMesh, SceneMesh};
 use penumbra::scene::Scene;
@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::args::{IrradianceArgs, PointMethod};
+use crate::describe::{describe_instance, world_loops};
 use crate::scene_arg::{self, parse_vec3};
 use crate::{interpolating, meshing};
 
@@ -259,25 +260,6 @@ fn single_json(scene: &Scene, eval: &Evaluation) -> serde_json::Value {
         }
     }
     v
-}
-
-/// The class, backprojection type and loops of one light's instance, into `v`.
-pub(crate) fn describe_instance(scene: &Scene, inst: &Instance, v: &mut serde_json::Value) {
-    v["class"] = serde_json::to_value(inst.class).unwrap_or_default();
-    v["backprojection_type"] =
-        serde_json::to_value(inst.backprojection_type(scene)).unwrap_or_default();
-    v["backprojection"] = serde_json::to_value(world_loops(scene, &inst.loops)).unwrap_or_default();
-}
-
-/// The loops of an instance with their positions in world coordinates.
-fn world_loops(scene: &Scene, loops: &[Loop]) -> Vec<Loop> {
-    loops
-        .iter()
-        .map(|l| Loop {
-            labels: l.labels.clone(),
-            positions: l.positions.iter().map(|&p| scene.to_world(p)).collect(),
-        })
-        .collect()
 }
 
 fn fmt3(v: DVec3) -> String {

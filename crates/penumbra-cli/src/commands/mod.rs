@@ -15,8 +15,6 @@ mod verify;
 
 use anyhow::Result;
 
-pub(crate) use irradiance::describe_instance;
-
 use crate::args::{BenchCommand, Cli, Command};
 
 /// Run the parsed command line.

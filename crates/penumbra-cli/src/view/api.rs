@@ -19,7 +19,7 @@ use penumbra::{irradiance, plot};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::commands::describe_instance;
+use crate::describe::describe_instance;
 use crate::scene_arg::SceneSource;
 
 /// A refused request: its HTTP status and what is wrong.
