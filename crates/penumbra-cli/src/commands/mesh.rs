@@ -7,8 +7,9 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use glam::DVec2;
 use penumbra::export::{self, drawing::Drawing, View};
-use penumbra::mesh::SceneMesh;
+use penumbra::mesh::{ReceiverMesh, SceneMesh};
 use penumbra::reduction;
+use penumbra::scene::Scene;
 
 use crate::args::MeshArgs;
 use crate::{meshing, output, scene_arg};
@@ -89,87 +90,7 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     let start = Instant::now();
     let m = meshing::build(&scene);
     let t_total = start.elapsed().as_secs_f64();
-    let mut stats_extra = serde_json::Map::new();
-    let mut drawings: Vec<(String, Drawing)> = Vec::new();
-    if !m.receivers.is_empty() {
-        let d = detail_receiver(&m, args.detail_receiver)?;
-        let rm = &m.receivers[d];
-        let window = window.unwrap_or_else(|| export::detail_window(rm));
-        let (lo, hi) = rm
-            .receiver
-            .local
-            .iter()
-            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), &p| {
-                (a.min(p), b.max(p))
-            });
-        let [a, b] = window;
-        eprintln!(
-            "detail: {}, window --detail {:.4},{:.4},{:.4},{:.4} (its frame spans [{:.4}, {:.4}] x [{:.4}, {:.4}])",
-            scene.polygon_label(rm.receiver.polygon as usize),
-            a.x,
-            a.y,
-            b.x,
-            b.y,
-            lo.x,
-            hi.x,
-            lo.y,
-            hi.y
-        );
-        stats_extra.insert(
-            "detail".into(),
-            serde_json::json!({"receiver": rm.receiver.polygon, "window": [a.x, a.y, b.x, b.y],
-                               "frame_bounds": [lo.x, lo.y, hi.x, hi.y]}),
-        );
-        let name = |dir: &str, r: &penumbra::mesh::ReceiverMesh| {
-            format!("{dir}/receiver-{:04}", r.receiver.polygon)
-        };
-        for (k, r) in m.receivers.iter().enumerate() {
-            let mark = (k == d).then_some(window);
-            drawings.push((
-                name("receivers", r),
-                export::mesh_drawing(&scene, r, View::Whole, mark),
-            ));
-        }
-        drawings.push((
-            name("detail", rm),
-            export::mesh_drawing(&scene, rm, View::Detail(window), None),
-        ));
-        if let Some(t) = args.area_tol {
-            let (reduced, r) = reduction::reduce_scene(&m, t);
-            eprintln!(
-                "reduced: {} faces to {} ({:.1}%) in {:.3} s",
-                r.n_f,
-                r.n_f_reduced,
-                r.percent(),
-                r.t_r
-            );
-            for (k, (e, rr)) in m.receivers.iter().zip(&reduced.receivers).enumerate() {
-                let mark = (k == d).then_some(window);
-                let n = e.faces.len();
-                drawings.push((
-                    name("reduced", rr),
-                    export::reduced_drawing(&scene, rr, n, t, View::Whole, mark),
-                ));
-            }
-            let n = rm.faces.len();
-            drawings.push((
-                name("reduced-detail", rm),
-                export::reduced_drawing(
-                    &scene,
-                    &reduced.receivers[d],
-                    n,
-                    t,
-                    View::Detail(window),
-                    None,
-                ),
-            ));
-            stats_extra.insert(
-                "reduction".into(),
-                serde_json::json!({"area_tol": t, "faces_before": r.n_f, "faces_after": r.n_f_reduced,
-                                   "percent": r.percent(), "edges_removed": r.edges_removed, "t_r_s": r.t_r}),
-            );
-        }
-    }
+    let (drawings, stats_extra) = drawings(&scene, &m, args, window)?;
     output::write_drawings(&out, &drawings, args.png)?;
     out.write("mesh.glb", &export::scene_glb(&scene, &m))?;
     out.write(
@@ -207,10 +128,125 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     meshing::check(&scene, &m)
 }
 
+/// Named drawings, as `output::write_drawings` writes them.
+type Drawings = Vec<(String, Drawing)>;
+/// Entries added to `stats.json`.
+type StatsExtra = serde_json::Map<String, serde_json::Value>;
+
+/// The drawings of a single light's mesh: every receiver (the detail window
+/// marked on the detail receiver), the detail window, and with `--area-tol`
+/// the same of the reduced mesh; with what goes into `stats.json` about them.
+fn drawings(
+    scene: &Scene,
+    m: &SceneMesh,
+    args: &MeshArgs,
+    window: Option<[DVec2; 2]>,
+) -> Result<(Drawings, StatsExtra)> {
+    let mut stats_extra = serde_json::Map::new();
+    let mut drawings: Drawings = Vec::new();
+    if m.receivers.is_empty() {
+        return Ok((drawings, stats_extra));
+    }
+    let d = detail_receiver(m, args.detail_receiver)?;
+    let rm = &m.receivers[d];
+    let window = window.unwrap_or_else(|| export::detail_window(rm));
+    stats_extra.insert("detail".into(), detail_note(scene, rm, window));
+    for (k, r) in m.receivers.iter().enumerate() {
+        let mark = (k == d).then_some(window);
+        drawings.push((
+            drawing_name("receivers", r),
+            export::mesh_drawing(scene, r, View::Whole, mark),
+        ));
+    }
+    drawings.push((
+        drawing_name("detail", rm),
+        export::mesh_drawing(scene, rm, View::Detail(window), None),
+    ));
+    if let Some(t) = args.area_tol {
+        let note = reduced_drawings(scene, m, d, window, t, &mut drawings);
+        stats_extra.insert("reduction".into(), note);
+    }
+    Ok((drawings, stats_extra))
+}
+
+/// Where a receiver's drawing goes in directory `dir`.
+fn drawing_name(dir: &str, r: &ReceiverMesh) -> String {
+    format!("{dir}/receiver-{:04}", r.receiver.polygon)
+}
+
+/// Say which detail window is drawn (and how the receiver's frame spans,
+/// to help choose another); its `stats.json` entry.
+fn detail_note(scene: &Scene, rm: &ReceiverMesh, window: [DVec2; 2]) -> serde_json::Value {
+    let (lo, hi) = rm
+        .receiver
+        .local
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), &p| {
+            (a.min(p), b.max(p))
+        });
+    let [a, b] = window;
+    eprintln!(
+        "detail: {}, window --detail {:.4},{:.4},{:.4},{:.4} (its frame spans [{:.4}, {:.4}] x [{:.4}, {:.4}])",
+        scene.polygon_label(rm.receiver.polygon as usize),
+        a.x,
+        a.y,
+        b.x,
+        b.y,
+        lo.x,
+        hi.x,
+        lo.y,
+        hi.y
+    );
+    serde_json::json!({"receiver": rm.receiver.polygon, "window": [a.x, a.y, b.x, b.y],
+                       "frame_bounds": [lo.x, lo.y, hi.x, hi.y]})
+}
+
+/// The drawings of the mesh reduced at area tolerance `t` (Sec. V-B.1,
+/// Fig. 14), appended to `drawings`; the reduction's `stats.json` entry.
+fn reduced_drawings(
+    scene: &Scene,
+    m: &SceneMesh,
+    d: usize,
+    window: [DVec2; 2],
+    t: f64,
+    drawings: &mut Drawings,
+) -> serde_json::Value {
+    let (reduced, r) = reduction::reduce_scene(m, t);
+    eprintln!(
+        "reduced: {} faces to {} ({:.1}%) in {:.3} s",
+        r.n_f,
+        r.n_f_reduced,
+        r.percent(),
+        r.t_r
+    );
+    for (k, (e, rr)) in m.receivers.iter().zip(&reduced.receivers).enumerate() {
+        let mark = (k == d).then_some(window);
+        let n = e.faces.len();
+        drawings.push((
+            drawing_name("reduced", rr),
+            export::reduced_drawing(scene, rr, n, t, View::Whole, mark),
+        ));
+    }
+    let n = m.receivers[d].faces.len();
+    drawings.push((
+        drawing_name("reduced-detail", &m.receivers[d]),
+        export::reduced_drawing(
+            scene,
+            &reduced.receivers[d],
+            n,
+            t,
+            View::Detail(window),
+            None,
+        ),
+    ));
+    serde_json::json!({"area_tol": t, "faces_before": r.n_f, "faces_after": r.n_f_reduced,
+                       "percent": r.percent(), "edges_removed": r.edges_removed, "t_r_s": r.t_r})
+}
+
 /// A scene with several lights: one mesh per light, and the overlays of
 /// every lit receiver side drawn (`overlay/`) and written (`overlay.json`),
 /// with each light's statistics in `stats.json`.
-fn run_lights(scene: &penumbra::scene::Scene, args: &MeshArgs) -> Result<()> {
+fn run_lights(scene: &Scene, args: &MeshArgs) -> Result<()> {
     if args.area_tol.is_some() || args.detail.is_some() || args.detail_receiver.is_some() {
         meshing::single_light(
             scene,
