@@ -4,8 +4,10 @@ use std::time::Instant;
 
 use anyhow::{anyhow, bail, Context, Result};
 use glam::DVec3;
+use penumbra::interpolation::{Interpolant, Options};
+use penumbra::mesh::{LightsMesh, SceneMesh};
 use penumbra::render::{self, Camera, Method, RenderOptions};
-use penumbra::scene::View;
+use penumbra::scene::{Scene, View};
 use serde::Deserialize;
 
 use crate::args::{PointMethod, RenderArgs};
@@ -42,7 +44,8 @@ fn camera_view(path: &std::path::Path) -> Result<View> {
     })
 }
 
-pub fn run(args: &RenderArgs) -> Result<()> {
+/// Refuse image sizes, sampling and exposure out of range.
+fn check_args(args: &RenderArgs) -> Result<()> {
     if args.width == 0 || args.height == 0 || args.width > 16384 || args.height > 16384 {
         bail!("--width and --height must be between 1 and 16384");
     }
@@ -57,10 +60,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if args.method == PointMethod::Montecarlo && args.spp < 2 {
         bail!("--spp must be at least 2");
     }
-    let interpolation = interpolating::options(&args.interpolant)?;
-    // Fail before rendering if the output cannot be written.
-    output::check_writable(&args.output)?;
-    let scene = scene_arg::load(&args.scene)?;
+    Ok(())
+}
+
+/// The view asked for (`--camera` file, `--view` name, or the scene's
+/// first) in the scene's local frame, and its camera.
+fn view_and_camera(args: &RenderArgs, scene: &Scene) -> Result<(View, Camera)> {
     let view = match (&args.camera, &args.view) {
         (Some(path), _) => {
             // The camera file is in world coordinates; the scene is local.
@@ -77,39 +82,86 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             Some(path) => anyhow!("{}: {}", path.display(), e.problem),
             None => anyhow!("{}: {e}", args.scene.scene),
         })?;
-    let mesh_start = Instant::now();
-    let several = scene.lights().len() > 1;
-    if args.method == PointMethod::Interpolant || (several && args.interpolant.area_tol.is_some()) {
-        meshing::single_light(&scene, "the interpolant (and --area-tol)")?;
-    }
-    let lights_mesh =
-        (several && args.method == PointMethod::Mesh).then(|| meshing::build_lights(&scene));
-    let needs_mesh =
-        !several && matches!(args.method, PointMethod::Mesh | PointMethod::Interpolant);
-    let mesh = needs_mesh.then(|| interpolating::mesh_for(&scene, &args.interpolant).0);
-    let interpolation = interpolating::for_scene(&interpolation, &args.interpolant, &scene);
-    if mesh.is_some() || lights_mesh.is_some() {
-        eprintln!(
-            "meshed {} in {:.3} s",
-            scene.name(),
-            mesh_start.elapsed().as_secs_f64()
-        );
-    }
-    let interpolant = match (&mesh, args.method) {
-        (Some(m), PointMethod::Interpolant) => {
-            Some(interpolating::build(&scene, m, &interpolation).0)
+    Ok((view, camera))
+}
+
+/// What the method renders through, built before rendering: the mesh (and
+/// its interpolant), or every light's mesh in a scene with several.
+struct Through {
+    mesh: Option<SceneMesh>,
+    lights_mesh: Option<LightsMesh>,
+    interpolant: Option<Interpolant>,
+}
+
+impl Through {
+    fn build(args: &RenderArgs, scene: &Scene, interpolation: &Options) -> Result<Through> {
+        let mesh_start = Instant::now();
+        let several = scene.lights().len() > 1;
+        if args.method == PointMethod::Interpolant
+            || (several && args.interpolant.area_tol.is_some())
+        {
+            meshing::single_light(scene, "the interpolant (and --area-tol)")?;
         }
-        _ => None,
-    };
-    let method = match (args.method, &mesh, &interpolant) {
-        (PointMethod::Montecarlo, _, _) => Method::MonteCarlo { spp: args.spp },
-        (PointMethod::Mesh, None, _) if lights_mesh.is_some() => {
-            Method::Meshes(lights_mesh.as_ref().expect("meshed"))
+        let lights_mesh =
+            (several && args.method == PointMethod::Mesh).then(|| meshing::build_lights(scene));
+        let needs_mesh =
+            !several && matches!(args.method, PointMethod::Mesh | PointMethod::Interpolant);
+        let mesh = needs_mesh.then(|| interpolating::mesh_for(scene, &args.interpolant).0);
+        let interpolation = interpolating::for_scene(interpolation, &args.interpolant, scene);
+        if mesh.is_some() || lights_mesh.is_some() {
+            eprintln!(
+                "meshed {} in {:.3} s",
+                scene.name(),
+                mesh_start.elapsed().as_secs_f64()
+            );
         }
-        (PointMethod::Mesh, Some(m), _) => Method::Mesh(m),
-        (PointMethod::Interpolant, Some(m), Some(i)) => Method::Interpolant(m, i),
-        _ => Method::Exact,
-    };
+        let interpolant = match (&mesh, args.method) {
+            (Some(m), PointMethod::Interpolant) => {
+                Some(interpolating::build(scene, m, &interpolation).0)
+            }
+            _ => None,
+        };
+        Ok(Through {
+            mesh,
+            lights_mesh,
+            interpolant,
+        })
+    }
+
+    /// The renderer's method for `--method`, through what was built.
+    fn method(&self, args: &RenderArgs) -> Method<'_> {
+        match (args.method, &self.mesh, &self.interpolant) {
+            (PointMethod::Montecarlo, _, _) => Method::MonteCarlo { spp: args.spp },
+            (PointMethod::Mesh, None, _) if self.lights_mesh.is_some() => {
+                Method::Meshes(self.lights_mesh.as_ref().expect("meshed"))
+            }
+            (PointMethod::Mesh, Some(m), _) => Method::Mesh(m),
+            (PointMethod::Interpolant, Some(m), Some(i)) => Method::Interpolant(m, i),
+            _ => Method::Exact,
+        }
+    }
+
+    /// Fail (after the image is written) if the mesh failed somewhere.
+    fn check(&self, scene: &Scene) -> Result<()> {
+        if let Some(m) = &self.mesh {
+            meshing::check(scene, m)?;
+        }
+        if let Some(m) = &self.lights_mesh {
+            meshing::check_lights(scene, m)?;
+        }
+        Ok(())
+    }
+}
+
+pub fn run(args: &RenderArgs) -> Result<()> {
+    check_args(args)?;
+    let interpolation = interpolating::options(&args.interpolant)?;
+    // Fail before rendering if the output cannot be written.
+    output::check_writable(&args.output)?;
+    let scene = scene_arg::load(&args.scene)?;
+    let (view, camera) = view_and_camera(args, &scene)?;
+    let through = Through::build(args, &scene, &interpolation)?;
+    let method = through.method(args);
     let bar = progress::bar(args.height as u64, "render");
     let start = Instant::now();
     let options = RenderOptions {
@@ -137,11 +189,5 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         seconds,
         exposure
     );
-    if let Some(m) = &mesh {
-        meshing::check(&scene, m)?;
-    }
-    if let Some(m) = &lights_mesh {
-        meshing::check_lights(&scene, m)?;
-    }
-    Ok(())
+    through.check(&scene)
 }
