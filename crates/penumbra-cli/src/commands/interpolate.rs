@@ -6,6 +6,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
+use penumbra::export::drawing::Drawing;
+use penumbra::interpolation::{Interpolant, Options};
+use penumbra::mesh::SceneMesh;
+use penumbra::scene::Scene;
 use penumbra::{evaluation, export};
 
 use crate::args::InterpolateArgs;
@@ -33,33 +37,7 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     let options = interpolating::for_scene(&options, &args.interpolant, &scene);
     let (i, timings, bound) = interpolating::build_reporting(&scene, &m, &options);
     let t_total = start.elapsed().as_secs_f64();
-    let mut drawings = Vec::new();
-    for (rm, ri) in m.receivers.iter().zip(&i.receivers) {
-        let name = |dir: &str| format!("{dir}/receiver-{:04}", rm.receiver.polygon);
-        drawings.push((
-            name("triangulation"),
-            export::interpolant::triangulation_drawing(&scene, rm, ri),
-        ));
-        // Degree selection (Sec. VI-A, Fig. 15): linear sides red, quadratic green.
-        if options.degree_selection.is_some() {
-            drawings.push((
-                name("degrees"),
-                export::interpolant::degree_drawing(&scene, rm, ri, export::View::Whole),
-            ));
-        }
-    }
-    // And a detail of the receiver with the most faces (the first of them).
-    let detail = (0..m.receivers.len())
-        .rev()
-        .max_by_key(|&k| m.receivers[k].faces.len());
-    if let (Some(k), Some(_)) = (detail, options.degree_selection) {
-        let (rm, ri) = (&m.receivers[k], &i.receivers[k]);
-        let view = export::View::Detail(export::detail_window(rm));
-        drawings.push((
-            format!("degrees-detail/receiver-{:04}", rm.receiver.polygon),
-            export::interpolant::degree_drawing(&scene, rm, ri, view),
-        ));
-    }
+    let drawings = drawings(&scene, &m, &i, &options);
     output::write_drawings(&out, &drawings, args.png)?;
     out.write(
         "interpolant.glb",
@@ -72,18 +50,7 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
     let stats = export::interpolant::interpolant_stats(&scene, &m, &i);
     let error = evaluation::object_space(&scene, &m, &i, EPS_OS_POINTS);
     let mut value = serde_json::to_value(&stats)?;
-    value["options"] = serde_json::json!({
-        "degree": options.degree,
-        "eps": options.subdivision.map(|s| s.eps),
-        "max_passes": options.subdivision.map(|s| s.max_passes),
-        "structured": options.structured,
-        "singular": options.singular,
-        "structured_tol": options.structured_tol,
-        "area_tol": args.interpolant.area_tol,
-        "linear_tol": args.interpolant.linear_tol,
-        "linear_tol_absolute": options.degree_selection.map(|d| d.linear_tol),
-        "max_error": options.max_error,
-    });
+    value["options"] = options_json(&options, args);
     // Mesh reduction (Sec. V-B.1): faces before and after, t_r.
     value["faces_before"] = serde_json::json!(reduction.as_ref().map_or_else(
         || m.receivers.iter().map(|r| r.faces.len()).sum(),
@@ -125,4 +92,59 @@ pub fn run(args: &InterpolateArgs) -> Result<()> {
         }
     );
     meshing::check(&scene, &m)
+}
+
+/// The drawings of an interpolant: every receiver's triangulation (Fig. 10)
+/// and, with degree selection, its sides' degrees (Sec. VI-A, Fig. 15) and a
+/// detail of them on the receiver with the most faces.
+fn drawings(
+    scene: &Scene,
+    m: &SceneMesh,
+    i: &Interpolant,
+    options: &Options,
+) -> Vec<(String, Drawing)> {
+    let mut drawings = Vec::new();
+    for (rm, ri) in m.receivers.iter().zip(&i.receivers) {
+        let name = |dir: &str| format!("{dir}/receiver-{:04}", rm.receiver.polygon);
+        drawings.push((
+            name("triangulation"),
+            export::interpolant::triangulation_drawing(scene, rm, ri),
+        ));
+        // Degree selection (Sec. VI-A, Fig. 15): linear sides red, quadratic green.
+        if options.degree_selection.is_some() {
+            drawings.push((
+                name("degrees"),
+                export::interpolant::degree_drawing(scene, rm, ri, export::View::Whole),
+            ));
+        }
+    }
+    // And a detail of the receiver with the most faces (the first of them).
+    let detail = (0..m.receivers.len())
+        .rev()
+        .max_by_key(|&k| m.receivers[k].faces.len());
+    if let (Some(k), Some(_)) = (detail, options.degree_selection) {
+        let (rm, ri) = (&m.receivers[k], &i.receivers[k]);
+        let view = export::View::Detail(export::detail_window(rm));
+        drawings.push((
+            format!("degrees-detail/receiver-{:04}", rm.receiver.polygon),
+            export::interpolant::degree_drawing(scene, rm, ri, view),
+        ));
+    }
+    drawings
+}
+
+/// The options the interpolant was built with, for `stats.json`.
+fn options_json(options: &Options, args: &InterpolateArgs) -> serde_json::Value {
+    serde_json::json!({
+        "degree": options.degree,
+        "eps": options.subdivision.map(|s| s.eps),
+        "max_passes": options.subdivision.map(|s| s.max_passes),
+        "structured": options.structured,
+        "singular": options.singular,
+        "structured_tol": options.structured_tol,
+        "area_tol": args.interpolant.area_tol,
+        "linear_tol": args.interpolant.linear_tol,
+        "linear_tol_absolute": options.degree_selection.map(|d| d.linear_tol),
+        "max_error": options.max_error,
+    })
 }
