@@ -109,7 +109,8 @@ fn record(run: &RunEvaluation) -> serde_json::Value {
     })
 }
 
-pub fn run(args: &EvaluateArgs) -> Result<()> {
+/// Refuse argument combinations `evaluate` cannot run.
+fn check_args(args: &EvaluateArgs) -> Result<()> {
     if args.suite.is_some() && (args.light.is_some() || args.radiance.is_some()) {
         bail!("--light and --radiance apply with --scene, not with --suite paper (which uses the paper's light positions)");
     }
@@ -122,24 +123,30 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     if args.interpolant.area_tol.is_some() || args.interpolant.linear_tol.is_some() {
         bail!("evaluate runs the paper's tolerances (--area-tol 0.01 and 0.09, --linear-tol 0.001 and 0.008) for Tables IV-VII: leave --area-tol and --linear-tol out");
     }
-    let options = interpolating::options(&args.interpolant)?;
-    let out = AtomicDir::create(&args.output, &owned)?;
-    let mut settings = Settings {
-        points: args.points,
-        size: (args.width, args.height),
-        keep_images: args.images,
-        ..Settings::default()
-    };
-    let groups = suite();
-    let mut evaluated: Vec<(String, Vec<RunEvaluation>, Option<&Group>)> = Vec::new();
+    Ok(())
+}
+
+/// A row of Table III being built: its label, its runs and the paper's group.
+type Evaluated<'a> = (String, Vec<RunEvaluation>, Option<&'a Group>);
+
+/// Evaluate the paper's suite (`--suite paper`, every group's runs, with a
+/// progress bar) or one scene (`--scene`, its images kept).
+fn evaluate_all<'a>(
+    args: &EvaluateArgs,
+    groups: &'a [Group],
+    options: &Options,
+    settings: &mut Settings,
+    out: &AtomicDir,
+) -> Result<Vec<Evaluated<'a>>> {
+    let mut evaluated: Vec<Evaluated<'a>> = Vec::new();
     match (&args.suite, &args.scene) {
         (Some(_), _) => {
             let bar = progress::bar(groups.iter().map(|g| g.runs.len() as u64).sum(), "evaluate");
-            for g in &groups {
+            for g in groups {
                 let mut runs = Vec::new();
                 for (name, k) in &g.runs {
                     let scene = penumbra::scene::builtin::load(name, *k)?;
-                    runs.push(evaluate(&scene, &options, &settings, &out)?);
+                    runs.push(evaluate(&scene, options, settings, out)?);
                     bar.inc(1);
                 }
                 evaluated.push((g.label.to_string(), runs, Some(g)));
@@ -155,11 +162,26 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             })?;
             crate::meshing::single_light(&scene, "evaluate")?;
             settings.keep_images = true;
-            let run = evaluate(&scene, &options, &settings, &out)?;
+            let run = evaluate(&scene, options, settings, out)?;
             evaluated.push((scene.name().to_string(), vec![run], None));
         }
         (None, None) => bail!("give --suite paper or --scene NAME"),
     }
+    Ok(evaluated)
+}
+
+pub fn run(args: &EvaluateArgs) -> Result<()> {
+    check_args(args)?;
+    let options = interpolating::options(&args.interpolant)?;
+    let out = AtomicDir::create(&args.output, &owned)?;
+    let mut settings = Settings {
+        points: args.points,
+        size: (args.width, args.height),
+        keep_images: args.images,
+        ..Settings::default()
+    };
+    let groups = suite();
+    let evaluated = evaluate_all(args, &groups, &options, &mut settings, &out)?;
     let rows: Vec<ErrorRow> = evaluated
         .iter()
         .map(|(label, runs, g)| row(label, runs, g.map(|g| g.paper_errors)))
