@@ -13,6 +13,7 @@
 
 use serde::Serialize;
 
+use super::table::{Column, Format, Row, Table};
 use super::{difference_image, image_space_views, object_space, object_space_against, ViewRenders};
 use crate::interpolation::{
     self, structured, DegreeSelection, DegreeStats, Interpolant, Options, Timings,
@@ -274,141 +275,160 @@ fn roman(k: usize) -> &'static str {
 /// (`table8`, whose `t_r` columns need the paper's area tolerances among
 /// the settings'). The paper's values stand beside ours where a tolerance
 /// is the paper's.
-pub fn tables(rows: &[RowRuns], settings: &Settings) -> Vec<(String, super::table::Table)> {
-    use super::table::{Column, Format, Row, Table};
-    let variant = |r: &RunEvaluation, slug: &str| -> Variant {
-        r.variants
-            .iter()
-            .find(|v| v.slug == slug)
-            .cloned()
-            .expect("every run has every variant of the settings")
-    };
-    let errors = |runs: &[RunEvaluation], slug: &str| -> [f64; 4] {
-        let vs: Vec<Variant> = runs.iter().map(|r| variant(r, slug)).collect();
-        let n = vs.len().max(1) as f64;
-        [
-            vs.iter().map(|v| v.eps_os_full).sum::<f64>() / n,
-            mean_views(vs.iter().map(|v| v.eps_is_full.clone())),
-            vs.iter().map(|v| v.eps_os).sum::<f64>() / n,
-            mean_views(vs.iter().map(|v| v.eps_is.clone())),
-        ]
-    };
-    let error_columns = [
+pub fn tables(rows: &[RowRuns], settings: &Settings) -> Vec<(String, Table)> {
+    let mut out = Vec::new();
+    for (k, &tol) in settings.area_tols.iter().enumerate() {
+        out.push((format!("table{}", 4 + k), reduction_table(rows, 4 + k, tol)));
+    }
+    for (k, &tol) in settings.linear_tols.iter().enumerate() {
+        out.push((format!("table{}", 6 + k), degree_table(rows, 6 + k, tol)));
+    }
+    out.push(("table8".to_string(), timing_table(rows)));
+    out
+}
+
+/// The variant `slug` of a run.
+fn variant(r: &RunEvaluation, slug: &str) -> Variant {
+    r.variants
+        .iter()
+        .find(|v| v.slug == slug)
+        .cloned()
+        .expect("every run has every variant of the settings")
+}
+
+/// Mean `eps_os`, `eps_is` against the interpolant of Table III, then
+/// against the exact irradiance, of variant `slug` over `runs`.
+fn errors(runs: &[RunEvaluation], slug: &str) -> [f64; 4] {
+    let vs: Vec<Variant> = runs.iter().map(|r| variant(r, slug)).collect();
+    let n = vs.len().max(1) as f64;
+    [
+        vs.iter().map(|v| v.eps_os_full).sum::<f64>() / n,
+        mean_views(vs.iter().map(|v| v.eps_is_full.clone())),
+        vs.iter().map(|v| v.eps_os).sum::<f64>() / n,
+        mean_views(vs.iter().map(|v| v.eps_is.clone())),
+    ]
+}
+
+/// The error columns of Tables IV-VII, in [`errors`]' order.
+fn error_columns() -> [Column; 4] {
+    [
         Column::paper("eps_os", Format::Scientific, Format::Fixed(3)),
         Column::paper("eps_is", Format::Fixed(3), Format::Fixed(3)),
         Column::ours("eps_os exact", Format::Scientific),
         Column::ours("eps_is exact", Format::Fixed(3)),
+    ]
+}
+
+/// What Tables IV-VII's captions begin with.
+const ERROR_CAPTION: &str = "Ours, with the paper's value in parentheses, averaged over the runs \
+    (`eps_is` over their views). `eps_os` (Eq. 7, W/m^2) and `eps_is` (Eq. 8, 8-bit levels) \
+    against the interpolant of Table III, as the paper's values read; `exact`: against the \
+    exact irradiance.";
+
+/// Table IV or V (`number`): mesh reduction at area tolerance `tol` (Sec. V-B.1).
+fn reduction_table(rows: &[RowRuns], number: usize, tol: f64) -> Table {
+    let slug = format!("reduced-{tol}");
+    let paper_row = PAPER_AREA_TOLS.iter().position(|&t| t == tol);
+    let table_rows = rows
+        .iter()
+        .map(|row| {
+            let faces = |f: fn(&VariantKind) -> f64| mean(row.runs, |r| f(&variant(r, &slug).kind));
+            let n_f = faces(|k| match k {
+                VariantKind::Reduced { n_f, .. } => *n_f as f64,
+                _ => 0.0,
+            });
+            let n_f_reduced = faces(|k| match k {
+                VariantKind::Reduced { n_f_reduced, .. } => *n_f_reduced as f64,
+                _ => 0.0,
+            });
+            let red = 100.0 * (1.0 - n_f_reduced / n_f.max(1.0));
+            let e = errors(row.runs, &slug);
+            let nodes = mean(row.runs, |r| variant(r, &slug).nodes as f64);
+            Row {
+                label: row.label.clone(),
+                values: vec![n_f, n_f_reduced, red, e[0], e[1], e[2], e[3], nodes],
+                paper: row
+                    .paper
+                    .zip(paper_row)
+                    .map(|(g, j)| g.paper_reduction[j].to_vec()),
+            }
+        })
+        .collect();
+    let mut columns = vec![
+        Column::paper("n_f", Format::Fixed(1), Format::Fixed(1)),
+        Column::paper("n'_f", Format::Fixed(1), Format::Fixed(1)),
+        Column::paper("%Red.", Format::Fixed(1), Format::Fixed(1)),
     ];
-    let caption = "Ours, with the paper's value in parentheses, averaged over the runs (`eps_is` \
-                   over their views). `eps_os` (Eq. 7, W/m^2) and `eps_is` (Eq. 8, 8-bit levels) \
-                   against the interpolant of Table III, as the paper's values read; `exact`: \
-                   against the exact irradiance.";
-    let mut out = Vec::new();
-    for (k, &tol) in settings.area_tols.iter().enumerate() {
-        let slug = format!("reduced-{tol}");
-        let paper_row = PAPER_AREA_TOLS.iter().position(|&t| t == tol);
-        let table_rows = rows
-            .iter()
-            .map(|row| {
-                let faces =
-                    |f: fn(&VariantKind) -> f64| mean(row.runs, |r| f(&variant(r, &slug).kind));
-                let n_f = faces(|k| match k {
-                    VariantKind::Reduced { n_f, .. } => *n_f as f64,
-                    _ => 0.0,
-                });
-                let n_f_reduced = faces(|k| match k {
-                    VariantKind::Reduced { n_f_reduced, .. } => *n_f_reduced as f64,
-                    _ => 0.0,
-                });
-                let red = 100.0 * (1.0 - n_f_reduced / n_f.max(1.0));
-                let e = errors(row.runs, &slug);
-                let nodes = mean(row.runs, |r| variant(r, &slug).nodes as f64);
-                Row {
-                    label: row.label.clone(),
-                    values: vec![n_f, n_f_reduced, red, e[0], e[1], e[2], e[3], nodes],
-                    paper: row
-                        .paper
-                        .zip(paper_row)
-                        .map(|(g, j)| g.paper_reduction[j].to_vec()),
-                }
-            })
-            .collect();
-        let mut columns = vec![
-            Column::paper("n_f", Format::Fixed(1), Format::Fixed(1)),
-            Column::paper("n'_f", Format::Fixed(1), Format::Fixed(1)),
-            Column::paper("%Red.", Format::Fixed(1), Format::Fixed(1)),
-        ];
-        columns.extend(error_columns);
-        columns.push(Column::ours("nodes", Format::Fixed(1)));
-        out.push((
-            format!("table{}", 4 + k),
-            Table {
-                title: format!(
-                    "Table {}: mesh reduction, area tolerance {tol}",
-                    roman(4 + k)
-                ),
-                caption: format!(
-                    "{caption} `n_f`, `n'_f`: faces before and after reduction (Sec. V-B.1)."
-                ),
-                columns,
-                rows: table_rows,
-            },
-        ));
+    columns.extend(error_columns());
+    columns.push(Column::ours("nodes", Format::Fixed(1)));
+    Table {
+        title: format!(
+            "Table {}: mesh reduction, area tolerance {tol}",
+            roman(number)
+        ),
+        caption: format!(
+            "{ERROR_CAPTION} `n_f`, `n'_f`: faces before and after reduction (Sec. V-B.1)."
+        ),
+        columns,
+        rows: table_rows,
     }
-    for (k, &tol) in settings.linear_tols.iter().enumerate() {
-        let slug = format!("degrees-{tol}");
-        let paper_row = PAPER_LINEAR_TOLS.iter().position(|&t| t == tol);
-        let table_rows = rows
-            .iter()
-            .map(|row| {
-                let stats = |f: fn(&DegreeStats) -> f64| {
-                    mean(row.runs, |r| match &variant(r, &slug).kind {
-                        VariantKind::Degrees { stats, .. } => f(stats),
-                        _ => 0.0,
-                    })
-                };
-                let n_eq = stats(|s| s.n_eq as f64);
-                let n_el = stats(|s| s.n_el as f64);
-                let lin = 100.0 * n_el / (n_eq + n_el).max(1.0);
-                let e = errors(row.runs, &slug);
-                let nodes = mean(row.runs, |r| variant(r, &slug).nodes as f64);
-                Row {
-                    label: row.label.clone(),
-                    values: vec![n_eq, n_el, lin, e[0], e[1], e[2], e[3], nodes],
-                    paper: row
-                        .paper
-                        .zip(paper_row)
-                        .map(|(g, j)| g.paper_degrees[j].to_vec()),
-                }
-            })
-            .collect();
-        let mut columns = vec![
-            Column::paper("n_eq", Format::Fixed(1), Format::Fixed(1)),
-            Column::paper("n_el", Format::Fixed(1), Format::Fixed(1)),
-            Column::paper("%Lin.", Format::Fixed(1), Format::Fixed(1)),
-        ];
-        columns.extend(error_columns);
-        columns.push(Column::ours("nodes", Format::Fixed(1)));
-        out.push((
-            format!("table{}", 6 + k),
-            Table {
-                title: format!(
-                    "Table {}: degree selection, linear tolerance {tol}",
-                    roman(6 + k)
-                ),
-                caption: format!(
-                    "{caption} `n_eq`, `n_el`: triangle sides with quadratic and with linear \
-                     interpolation (constant ones counted linear; Sec. VI-A); the tolerance is a \
-                     share of the scene's largest unoccluded irradiance."
-                ),
-                columns,
-                rows: table_rows,
-            },
-        ));
+}
+
+/// Table VI or VII (`number`): degree selection at linear tolerance `tol` (Sec. VI-A).
+fn degree_table(rows: &[RowRuns], number: usize, tol: f64) -> Table {
+    let slug = format!("degrees-{tol}");
+    let paper_row = PAPER_LINEAR_TOLS.iter().position(|&t| t == tol);
+    let table_rows = rows
+        .iter()
+        .map(|row| {
+            let stats = |f: fn(&DegreeStats) -> f64| {
+                mean(row.runs, |r| match &variant(r, &slug).kind {
+                    VariantKind::Degrees { stats, .. } => f(stats),
+                    _ => 0.0,
+                })
+            };
+            let n_eq = stats(|s| s.n_eq as f64);
+            let n_el = stats(|s| s.n_el as f64);
+            let lin = 100.0 * n_el / (n_eq + n_el).max(1.0);
+            let e = errors(row.runs, &slug);
+            let nodes = mean(row.runs, |r| variant(r, &slug).nodes as f64);
+            Row {
+                label: row.label.clone(),
+                values: vec![n_eq, n_el, lin, e[0], e[1], e[2], e[3], nodes],
+                paper: row
+                    .paper
+                    .zip(paper_row)
+                    .map(|(g, j)| g.paper_degrees[j].to_vec()),
+            }
+        })
+        .collect();
+    let mut columns = vec![
+        Column::paper("n_eq", Format::Fixed(1), Format::Fixed(1)),
+        Column::paper("n_el", Format::Fixed(1), Format::Fixed(1)),
+        Column::paper("%Lin.", Format::Fixed(1), Format::Fixed(1)),
+    ];
+    columns.extend(error_columns());
+    columns.push(Column::ours("nodes", Format::Fixed(1)));
+    Table {
+        title: format!(
+            "Table {}: degree selection, linear tolerance {tol}",
+            roman(number)
+        ),
+        caption: format!(
+            "{ERROR_CAPTION} `n_eq`, `n_el`: triangle sides with quadratic and with linear \
+             interpolation (constant ones counted linear; Sec. VI-A); the tolerance is a \
+             share of the scene's largest unoccluded irradiance."
+        ),
+        columns,
+        rows: table_rows,
     }
+}
+
+/// Table VIII: the stages' timings, and mesh reduction's at the paper's two
+/// area tolerances (NaN where the settings lack one).
+fn timing_table(rows: &[RowRuns]) -> Table {
     let t_r = |runs: &[RunEvaluation], tol: f64| {
         let slug = format!("reduced-{tol}");
-        // NaN where the settings lack the paper's tolerance.
         mean(runs, |r| {
             let v = r.variants.iter().find(|v| v.slug == slug);
             match v.map(|v| &v.kind) {
@@ -434,29 +454,22 @@ pub fn tables(rows: &[RowRuns], settings: &Settings) -> Vec<(String, super::tabl
             }
         })
         .collect();
-    let mut columns = vec![
+    let columns = vec![
         Column::paper("t_tot", Format::Fixed(3), Format::Fixed(2)),
         Column::paper("t_m", Format::Fixed(3), Format::Fixed(2)),
         Column::paper("t_bp", Format::Fixed(3), Format::Fixed(2)),
         Column::paper("t_ss", Format::Fixed(3), Format::Fixed(2)),
-    ];
-    columns.extend([
         Column::paper("t_r^0.01", Format::Fixed(4), Format::Fixed(2)),
         Column::paper("t_r^0.09", Format::Fixed(4), Format::Fixed(2)),
-    ]);
-    out.push((
-        "table8".to_string(),
-        Table {
-            title: "Table VIII: timings".into(),
-            caption:
-                "Seconds on this machine (wall clock of each stage summed over receivers, which \
-                 run in parallel); the paper's in CPU seconds on a 150 MHz R5000. `t_tot`: mesh, \
-                 backprojections, structured sampling, domains and elements; `t_r`: mesh \
-                 reduction at area tolerance 0.01 and 0.09."
-                    .into(),
-            columns,
-            rows: timing_rows,
-        },
-    ));
-    out
+    ];
+    Table {
+        title: "Table VIII: timings".into(),
+        caption: "Seconds on this machine (wall clock of each stage summed over receivers, which \
+                  run in parallel); the paper's in CPU seconds on a 150 MHz R5000. `t_tot`: mesh, \
+                  backprojections, structured sampling, domains and elements; `t_r`: mesh \
+                  reduction at area tolerance 0.01 and 0.09."
+            .into(),
+        columns,
+        rows: timing_rows,
+    }
 }
