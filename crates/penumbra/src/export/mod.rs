@@ -254,15 +254,80 @@ pub(crate) const LEGEND_SIZE: f64 = 14.0;
 /// The drawing of a receiver's faces, `overlay` and edges (in that order)
 /// and the legend under them, of the whole receiver or a detail.
 fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: View) -> Drawing {
-    let (lo, hi) = match view {
-        View::Whole => receiver_bounds(m),
-        View::Detail([a, b]) => (a, b),
-    };
-    let size = (hi - lo).max(DVec2::splat(TINY));
-    let scale = 1000.0 / size.max_element();
-    // Drawing y points down: flip.
-    let map = |p: DVec2| [(p.x - lo.x) * scale, (hi.y - p.y) * scale];
-    let (w, h) = (size.x * scale, size.y * scale);
+    let vp = Viewport::new(m, view);
+    let (mut d, legend, margin) = canvas(scene, m, overlay, view, &vp);
+    for (k, f) in m.faces.iter().enumerate() {
+        d.items.push(Item::Fill {
+            class: "face",
+            rings: m.face_rings(k).iter().map(|r| vp.ring(r)).collect(),
+            colour: face_colour(f),
+        });
+    }
+    overlay_items(&mut d, m, overlay, &vp);
+    if !overlay.no_edges {
+        for e in &m.edges {
+            let [a, b] = e.nodes.map(|n| vp.map(m.nodes[n as usize]));
+            d.items.push(Item::Line {
+                class: "edge",
+                from: a,
+                to: b,
+                stroke: Stroke::solid(edge_colour(&e.events), 1.2),
+            });
+        }
+    }
+    decorations(&mut d, overlay, view, &vp, &legend, margin);
+    d
+}
+
+/// The part of a receiver's frame a drawing shows, mapped to 1000 units
+/// across (drawing y points down: flipped).
+struct Viewport {
+    lo: DVec2,
+    hi: DVec2,
+    scale: f64,
+    /// Width and height in drawing units.
+    w: f64,
+    h: f64,
+}
+
+impl Viewport {
+    fn new(m: &ReceiverMesh, view: View) -> Viewport {
+        let (lo, hi) = match view {
+            View::Whole => receiver_bounds(m),
+            View::Detail([a, b]) => (a, b),
+        };
+        let size = (hi - lo).max(DVec2::splat(TINY));
+        let scale = 1000.0 / size.max_element();
+        Viewport {
+            lo,
+            hi,
+            scale,
+            w: size.x * scale,
+            h: size.y * scale,
+        }
+    }
+
+    fn map(&self, p: DVec2) -> [f64; 2] {
+        [
+            (p.x - self.lo.x) * self.scale,
+            (self.hi.y - p.y) * self.scale,
+        ]
+    }
+
+    fn ring(&self, r: &[DVec2]) -> Vec<[f64; 2]> {
+        r.iter().map(|&p| self.map(p)).collect()
+    }
+}
+
+/// An empty drawing of a receiver with its title, room for its legend (the
+/// overlay's lines and, for a detail, its window), and its margin.
+fn canvas(
+    scene: &Scene,
+    m: &ReceiverMesh,
+    overlay: &Overlay,
+    view: View,
+    vp: &Viewport,
+) -> (Drawing, Vec<String>, f64) {
     let margin = match view {
         View::Whole => 10.0,
         View::Detail(_) => 0.0,
@@ -287,8 +352,8 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: Vi
         [
             -margin,
             -margin,
-            w + 2.0 * margin,
-            h + 2.0 * margin + legend_height,
+            vp.w + 2.0 * margin,
+            vp.h + 2.0 * margin + legend_height,
         ],
         format!(
             "{} {}: {} faces, {} edges{}{what}",
@@ -300,31 +365,30 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: Vi
         ),
     );
     if let View::Detail(_) = view {
-        d.clip = Some([0.0, 0.0, w, h]);
+        d.clip = Some([0.0, 0.0, vp.w, vp.h]);
     }
-    let ring = |r: &[DVec2]| r.iter().map(|&p| map(p)).collect::<Vec<_>>();
-    for (k, f) in m.faces.iter().enumerate() {
-        d.items.push(Item::Fill {
-            class: "face",
-            rings: m.face_rings(k).iter().map(|r| ring(r)).collect(),
-            colour: face_colour(f),
-        });
-    }
-    let grey = Rgb([0x8a, 0x8a, 0x8a]);
+    (d, legend, margin)
+}
+
+/// What an overlay adds under the mesh edges: removed edges (dashed),
+/// merged faces, the triangulation's sides, sampling and inserted lines,
+/// and sides coloured by class.
+fn overlay_items(d: &mut Drawing, m: &ReceiverMesh, overlay: &Overlay, vp: &Viewport) {
     for r in &overlay.removed_rings {
         d.items.push(Item::Outline {
             class: "removed-edge",
-            rings: vec![ring(r)],
+            rings: vec![vp.ring(r)],
             stroke: Stroke::dashed(Rgb([0x30, 0x30, 0x30]), 0.8, [3.0, 2.0]).faint(0.6),
         });
     }
     for &f in &overlay.merged_faces {
         d.items.push(Item::Outline {
             class: "merged-face",
-            rings: m.face_rings(f).iter().map(|r| ring(r)).collect(),
+            rings: m.face_rings(f).iter().map(|r| vp.ring(r)).collect(),
             stroke: Stroke::solid(MERGED, 3.0),
         });
     }
+    let grey = Rgb([0x8a, 0x8a, 0x8a]);
     let styles: [(&[[DVec2; 2]], &str, Stroke); 3] = [
         (
             &overlay.triangle_sides,
@@ -346,8 +410,8 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: Vi
         for [a, b] in segments {
             d.items.push(Item::Line {
                 class,
-                from: map(*a),
-                to: map(*b),
+                from: vp.map(*a),
+                to: vp.map(*b),
                 stroke,
             });
         }
@@ -355,30 +419,32 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: Vi
     for ([a, b], class, stroke) in &overlay.classed_sides {
         d.items.push(Item::Line {
             class,
-            from: map(*a),
-            to: map(*b),
+            from: vp.map(*a),
+            to: vp.map(*b),
             stroke: *stroke,
         });
     }
-    if !overlay.no_edges {
-        for e in &m.edges {
-            let [a, b] = e.nodes.map(|n| map(m.nodes[n as usize]));
-            d.items.push(Item::Line {
-                class: "edge",
-                from: a,
-                to: b,
-                stroke: Stroke::solid(edge_colour(&e.events), 1.2),
-            });
-        }
-    }
+}
+
+/// What goes over the mesh: the detail window marked on a whole receiver,
+/// a detail's frame, and the legend's lines.
+fn decorations(
+    d: &mut Drawing,
+    overlay: &Overlay,
+    view: View,
+    vp: &Viewport,
+    legend: &[String],
+    margin: f64,
+) {
     if let Some([a, b]) = overlay.window {
-        let ([x0, y1], [x1, y0]) = (map(a), map(b));
+        let ([x0, y1], [x1, y0]) = (vp.map(a), vp.map(b));
         d.items.push(Item::Outline {
             class: "detail-window",
             rings: vec![vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]],
             stroke: Stroke::dashed(Rgb([0, 0, 0]), 2.5, [10.0, 6.0]),
         });
     }
+    let (w, h) = (vp.w, vp.h);
     if let View::Detail(_) = view {
         d.items.push(Item::Outline {
             class: "frame",
@@ -393,7 +459,6 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: Vi
             text: line.clone(),
         });
     }
-    d
 }
 
 /// Triangles of a face (ear clipping over its outer ring and holes), as local points.
