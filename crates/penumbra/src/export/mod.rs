@@ -129,10 +129,14 @@ pub fn detail_window(m: &ReceiverMesh) -> [DVec2; 2] {
 
 /// The bounding box of a receiver (receiver frame).
 fn receiver_bounds(m: &ReceiverMesh) -> (DVec2, DVec2) {
-    let pts = &m.receiver.local;
+    bounds(&m.receiver.local)
+}
+
+/// The corners of the bounding box of `points`.
+fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
     (
-        pts.iter().fold(DVec2::INFINITY, |a, &p| a.min(p)),
-        pts.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p)),
+        points.iter().fold(DVec2::INFINITY, |a, &p| a.min(p)),
+        points.iter().fold(DVec2::NEG_INFINITY, |a, &p| a.max(p)),
     )
 }
 
@@ -281,21 +285,31 @@ fn receiver_drawing(scene: &Scene, m: &ReceiverMesh, overlay: &Overlay, view: Vi
 
 /// The part of a receiver's frame a drawing shows, mapped to 1000 units
 /// across (drawing y points down: flipped).
-struct Viewport {
+pub(crate) struct Viewport {
     lo: DVec2,
     hi: DVec2,
     scale: f64,
     /// Width and height in drawing units.
-    w: f64,
-    h: f64,
+    pub(crate) w: f64,
+    pub(crate) h: f64,
 }
 
 impl Viewport {
     fn new(m: &ReceiverMesh, view: View) -> Viewport {
-        let (lo, hi) = match view {
-            View::Whole => receiver_bounds(m),
-            View::Detail([a, b]) => (a, b),
-        };
+        match view {
+            View::Whole => Viewport::around(&m.receiver.local),
+            View::Detail([a, b]) => Viewport::of(a, b),
+        }
+    }
+
+    /// The bounding box of `points` (a receiver's outline).
+    pub(crate) fn around(points: &[DVec2]) -> Viewport {
+        let (lo, hi) = bounds(points);
+        Viewport::of(lo, hi)
+    }
+
+    /// The box from `lo` to `hi`.
+    fn of(lo: DVec2, hi: DVec2) -> Viewport {
         let size = (hi - lo).max(DVec2::splat(TINY));
         let scale = 1000.0 / size.max_element();
         Viewport {

@@ -6,7 +6,7 @@ use glam::DVec2;
 use serde_json::json;
 
 use super::drawing::{Drawing, Item, Rgb, Stroke, TEXT_LINE};
-use super::{edge_colour, LEGEND_SIZE};
+use super::{edge_colour, Viewport, LEGEND_SIZE};
 use crate::events::Event;
 use crate::geometry::tolerance::{EXPORT_LIFT, TINY};
 use crate::mesh::{LightsMesh, Overlay};
@@ -53,17 +53,8 @@ pub fn overlay_name(meshes: &LightsMesh, o: &Overlay) -> String {
 /// assert_eq!(svg.matches("class=\"face\"").count(), floor.faces.len());
 /// ```
 pub fn overlay_drawing(scene: &Scene, meshes: &LightsMesh, o: &Overlay) -> Drawing {
-    let (lo, hi) = o
-        .receiver
-        .local
-        .iter()
-        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), &p| {
-            (a.min(p), b.max(p))
-        });
-    let size = (hi - lo).max(DVec2::splat(TINY));
-    let scale = 1000.0 / size.max_element();
-    let map = |p: DVec2| [(p.x - lo.x) * scale, (hi.y - p.y) * scale];
-    let (w, h) = (size.x * scale, size.y * scale);
+    let vp = Viewport::around(&o.receiver.local);
+    let (w, h) = (vp.w, vp.h);
     let artefacts = o.edges.iter().filter(|e| e.artefact).count();
     let legend = [
         format!(
@@ -99,13 +90,27 @@ pub fn overlay_drawing(scene: &Scene, meshes: &LightsMesh, o: &Overlay) -> Drawi
             rings: face
                 .rings
                 .iter()
-                .map(|r| r.iter().map(|&n| map(o.nodes[n as usize])).collect())
+                .map(|r| r.iter().map(|&n| vp.map(o.nodes[n as usize])).collect())
                 .collect(),
             colour: Rgb([g, g, g]),
         });
     }
+    overlay_edges(&mut d, meshes, o, &vp);
+    for (k, line) in legend.iter().enumerate() {
+        d.items.push(Item::Text {
+            at: [4.0, h + 16.0 + TEXT_LINE * k as f64],
+            size: LEGEND_SIZE,
+            text: line.clone(),
+        });
+    }
+    d
+}
+
+/// An overlay's edges: coloured by the events of the light meshes' edges
+/// they lie on, dashed grey where they only come from cutting an emitter.
+fn overlay_edges(d: &mut Drawing, meshes: &LightsMesh, o: &Overlay, vp: &Viewport) {
     for (k, e) in o.edges.iter().enumerate() {
-        let [a, b] = e.nodes.map(|n| map(o.nodes[n as usize]));
+        let [a, b] = e.nodes.map(|n| vp.map(o.nodes[n as usize]));
         let (class, stroke) = if e.artefact {
             (
                 "artefact-edge",
@@ -124,14 +129,6 @@ pub fn overlay_drawing(scene: &Scene, meshes: &LightsMesh, o: &Overlay) -> Drawi
             stroke,
         });
     }
-    for (k, line) in legend.iter().enumerate() {
-        d.items.push(Item::Text {
-            at: [4.0, h + 16.0 + TEXT_LINE * k as f64],
-            size: LEGEND_SIZE,
-            text: line.clone(),
-        });
-    }
-    d
 }
 
 /// The overlays as JSON (world coordinates): per overlay its receiver,
