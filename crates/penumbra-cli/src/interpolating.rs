@@ -78,18 +78,25 @@ pub fn mesh_for(scene: &Scene, args: &InterpolantArgs) -> (SceneMesh, Option<Red
 pub fn reduce(mesh: SceneMesh, args: &InterpolantArgs) -> (SceneMesh, Option<Reduction>) {
     match args.area_tol {
         Some(t) => {
-            let (m, r) = reduction::reduce_scene(&mesh, t);
-            eprintln!(
-                "reduced: {} faces to {} ({:.1}%) in {:.3} s",
-                r.n_f,
-                r.n_f_reduced,
-                r.percent(),
-                r.t_r
-            );
+            let (m, r) = reduce_reporting(&mesh, t);
             (m, Some(r))
         }
         None => (mesh, None),
     }
+}
+
+/// `mesh` reduced at area tolerance `t` (Sec. V-B.1), with a line on
+/// standard error saying what was done.
+pub fn reduce_reporting(mesh: &SceneMesh, t: f64) -> (SceneMesh, Reduction) {
+    let (m, r) = reduction::reduce_scene(mesh, t);
+    eprintln!(
+        "reduced: {} faces to {} ({:.1}%) in {:.3} s",
+        r.n_f,
+        r.n_f_reduced,
+        r.percent(),
+        r.t_r
+    );
+    (m, r)
 }
 
 /// `options` with the degree selection `--linear-tol` asks for `scene`: the

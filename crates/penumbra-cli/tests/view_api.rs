@@ -14,7 +14,7 @@ use penumbra::interpolation::triangulation::ear_clipping;
 use penumbra::mesh::{mesh_receiver, mesh_scene, ReceiverMesh};
 use penumbra::scene::builtin;
 use serde_json::{json, Value};
-use viewer::ViewServer;
+use viewer::{numbers, ViewServer};
 
 const START: Duration = Duration::from_secs(300);
 
@@ -231,14 +231,6 @@ fn scene_and_mesh_match_the_library() {
         checked += 1;
     }
     assert!(checked > 50, "only {checked} vertices checked");
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
 }
 
 #[test]
@@ -573,20 +565,7 @@ fn ctrl_c_stops_the_server_cleanly() {
     let mut server = ViewServer::start(&["--scene", "cornell-box"], START);
     let (status, _) = server.get("/api/status");
     assert_eq!(status, 200);
-    let pid = server.child().id() as i32;
-    // SAFETY: sending a signal to our own child process.
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = server.child().try_wait().unwrap() {
-            break s;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "still running 20 s after Ctrl-C"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    };
+    let status = server.interrupt(Duration::from_secs(20));
     assert!(status.success(), "exit after Ctrl-C: {status}");
     assert!(
         std::net::TcpStream::connect(("127.0.0.1", server.port)).is_err(),
@@ -621,16 +600,10 @@ fn a_stalled_client_holds_up_no_other_request_nor_ctrl_c() {
         "a status request waited {:?} behind stalled clients",
         start.elapsed()
     );
-    let pid = server.child().id() as i32;
-    // SAFETY: sending a signal to our own child process.
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
-    let start = Instant::now();
-    while server.child().try_wait().unwrap().is_none() {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "Ctrl-C did not stop a server with stalled clients"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    let status = server.interrupt(Duration::from_secs(20));
+    assert!(
+        status.success(),
+        "exit after Ctrl-C with stalled clients: {status}"
+    );
     drop(stalled);
 }

@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 use base64::Engine;
 use image::RgbaImage;
 use serde_json::{json, Value};
-use viewer::{request, ViewServer};
+use viewer::{numbers, request, ViewServer};
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
@@ -143,6 +143,13 @@ impl Browser {
             .to_rgba8()
     }
 
+    /// A screenshot once the page has redrawn after a change (it renders on
+    /// the next animation frame).
+    fn settled_screenshot(&self) -> RgbaImage {
+        std::thread::sleep(Duration::from_millis(500));
+        self.screenshot()
+    }
+
     /// A real mouse click at viewport pixel (x, y).
     fn click_at(&self, x: f64, y: f64) {
         let (x, y) = (x.round() as i64, y.round() as i64);
@@ -267,13 +274,6 @@ fn penumbra_targets(mesh: &Value, polygon: u64) -> Vec<([f64; 3], u64)> {
         .find(|r| r["polygon"] == polygon)
         .expect("the receiver is meshed");
     let faces = r["faces"].as_array().unwrap();
-    let numbers = |v: &Value| -> Vec<f64> {
-        v.as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect()
-    };
     let (pos, tri) = (numbers(&r["vertices"]), numbers(&r["triangles"]));
     let mut targets: Vec<(f64, [f64; 3], u64)> = r["triangle_face"]
         .as_array()
@@ -422,13 +422,11 @@ fn the_page_draws_answers_a_click_and_toggles_edges() {
         "the EEE box unchecked",
         Duration::from_secs(10),
     );
-    std::thread::sleep(Duration::from_millis(500));
-    let after = browser.screenshot();
+    let after = browser.settled_screenshot();
     let changed = differing_pixels(&before, &after);
     assert!(changed > 20, "hiding EEE edges changed {changed} pixels");
     browser.click_css("#edges-EEE");
-    std::thread::sleep(Duration::from_millis(500));
-    let again = browser.screenshot();
+    let again = browser.settled_screenshot();
     assert!(
         differing_pixels(&before, &again) < changed / 4,
         "showing them again restores the picture"
@@ -523,8 +521,7 @@ fn the_page_draws_answers_a_click_and_toggles_edges() {
         "the mesh for light position 3",
         Duration::from_secs(300),
     );
-    std::thread::sleep(Duration::from_millis(500));
-    let after = browser.screenshot();
+    let after = browser.settled_screenshot();
     assert!(
         differing_pixels(&before, &after) > (WIDTH * HEIGHT / 20) as usize,
         "the picture changed with the light"

@@ -8,7 +8,6 @@ use anyhow::{bail, Context, Result};
 use glam::DVec2;
 use penumbra::export::{self, drawing::Drawing, View};
 use penumbra::mesh::{ReceiverMesh, SceneMesh};
-use penumbra::reduction;
 use penumbra::scene::Scene;
 
 use crate::args::MeshArgs;
@@ -211,14 +210,7 @@ fn reduced_drawings(
     t: f64,
     drawings: &mut Drawings,
 ) -> serde_json::Value {
-    let (reduced, r) = reduction::reduce_scene(m, t);
-    eprintln!(
-        "reduced: {} faces to {} ({:.1}%) in {:.3} s",
-        r.n_f,
-        r.n_f_reduced,
-        r.percent(),
-        r.t_r
-    );
+    let (reduced, r) = crate::interpolating::reduce_reporting(m, t);
     for (k, (e, rr)) in m.receivers.iter().zip(&reduced.receivers).enumerate() {
         let mark = (k == d).then_some(window);
         let n = e.faces.len();

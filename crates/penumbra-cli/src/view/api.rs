@@ -15,7 +15,7 @@ use penumbra::interpolation::triangulation::ear_clipping;
 use penumbra::interpolation::{self, Interpolant, Options, ReceiverInterpolant};
 use penumbra::mesh::{ReceiverMesh, SceneMesh};
 use penumbra::scene::{builtin, Light, Scene, SceneDescription};
-use penumbra::{irradiance, plot};
+use penumbra::{export, irradiance, plot};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
@@ -135,18 +135,13 @@ pub fn scene_json(s: &Snapshot) -> Value {
     })
 }
 
-/// The family an edge is drawn in, as in the mesh's SVGs: D0 over EEE over
-/// EV; `other` for the receiver's boundary and the light's plane.
+/// The family an edge is drawn in, as in the mesh's SVGs
+/// ([`export::edge_kind`]); `other` for the receiver's boundary and the
+/// light's plane.
 fn edge_family(events: &[Event]) -> &'static str {
-    let has = |k: &str| events.iter().any(|e| e.kind() == k);
-    if has("D0") {
-        "D0"
-    } else if has("EEE") {
-        "EEE"
-    } else if has("EV") {
-        "EV"
-    } else {
-        "other"
+    match export::edge_kind(events) {
+        k @ ("D0" | "EEE" | "EV") => k,
+        _ => "other",
     }
 }
 

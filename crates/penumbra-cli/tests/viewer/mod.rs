@@ -87,6 +87,34 @@ impl ViewServer {
     pub fn child(&mut self) -> &mut Child {
         &mut self.child
     }
+
+    /// Send Ctrl-C (SIGINT) and wait up to `within` for the server to exit.
+    #[cfg(unix)]
+    pub fn interrupt(&mut self, within: Duration) -> std::process::ExitStatus {
+        let pid = self.child.id() as i32;
+        // SAFETY: sending a signal to our own child process.
+        assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+        let start = std::time::Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().expect("child state") {
+                return status;
+            }
+            assert!(
+                start.elapsed() < within,
+                "still running {within:?} after Ctrl-C"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+/// The numbers of a JSON array.
+pub fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
 }
 
 impl Drop for ViewServer {

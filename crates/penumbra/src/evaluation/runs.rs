@@ -309,14 +309,36 @@ fn errors(runs: &[RunEvaluation], slug: &str) -> [f64; 4] {
     ]
 }
 
-/// The error columns of Tables IV-VII, in [`errors`]' order.
-fn error_columns() -> [Column; 4] {
-    [
+/// A row of Tables IV-VII: the table's own three `counts`, then the
+/// errors of variant `slug` ([`errors`]) and its nodes.
+fn error_row(row: &RowRuns, slug: &str, counts: [f64; 3], paper: Option<Vec<f64>>) -> Row {
+    let e = errors(row.runs, slug);
+    let nodes = mean(row.runs, |r| variant(r, slug).nodes as f64);
+    let mut values = counts.to_vec();
+    values.extend(e);
+    values.push(nodes);
+    Row {
+        label: row.label.clone(),
+        values,
+        paper,
+    }
+}
+
+/// The columns of Tables IV-VII, as [`error_row`] fills them: the table's
+/// own three (`own`), the errors, the nodes.
+fn error_table_columns(own: [&'static str; 3]) -> Vec<Column> {
+    let mut columns: Vec<Column> = own
+        .iter()
+        .map(|&name| Column::paper(name, Format::Fixed(1), Format::Fixed(1)))
+        .collect();
+    columns.extend([
         Column::paper("eps_os", Format::Scientific, Format::Fixed(3)),
         Column::paper("eps_is", Format::Fixed(3), Format::Fixed(3)),
         Column::ours("eps_os exact", Format::Scientific),
         Column::ours("eps_is exact", Format::Fixed(3)),
-    ]
+        Column::ours("nodes", Format::Fixed(1)),
+    ]);
+    columns
 }
 
 /// What Tables IV-VII's captions begin with.
@@ -342,25 +364,15 @@ fn reduction_table(rows: &[RowRuns], number: usize, tol: f64) -> Table {
                 _ => 0.0,
             });
             let red = 100.0 * (1.0 - n_f_reduced / n_f.max(1.0));
-            let e = errors(row.runs, &slug);
-            let nodes = mean(row.runs, |r| variant(r, &slug).nodes as f64);
-            Row {
-                label: row.label.clone(),
-                values: vec![n_f, n_f_reduced, red, e[0], e[1], e[2], e[3], nodes],
-                paper: row
-                    .paper
-                    .zip(paper_row)
-                    .map(|(g, j)| g.paper_reduction[j].to_vec()),
-            }
+            let paper = row.paper.zip(paper_row);
+            error_row(
+                row,
+                &slug,
+                [n_f, n_f_reduced, red],
+                paper.map(|(g, j)| g.paper_reduction[j].to_vec()),
+            )
         })
         .collect();
-    let mut columns = vec![
-        Column::paper("n_f", Format::Fixed(1), Format::Fixed(1)),
-        Column::paper("n'_f", Format::Fixed(1), Format::Fixed(1)),
-        Column::paper("%Red.", Format::Fixed(1), Format::Fixed(1)),
-    ];
-    columns.extend(error_columns());
-    columns.push(Column::ours("nodes", Format::Fixed(1)));
     Table {
         title: format!(
             "Table {}: mesh reduction, area tolerance {tol}",
@@ -369,7 +381,7 @@ fn reduction_table(rows: &[RowRuns], number: usize, tol: f64) -> Table {
         caption: format!(
             "{ERROR_CAPTION} `n_f`, `n'_f`: faces before and after reduction (Sec. V-B.1)."
         ),
-        columns,
+        columns: error_table_columns(["n_f", "n'_f", "%Red."]),
         rows: table_rows,
     }
 }
@@ -390,25 +402,15 @@ fn degree_table(rows: &[RowRuns], number: usize, tol: f64) -> Table {
             let n_eq = stats(|s| s.n_eq as f64);
             let n_el = stats(|s| s.n_el as f64);
             let lin = 100.0 * n_el / (n_eq + n_el).max(1.0);
-            let e = errors(row.runs, &slug);
-            let nodes = mean(row.runs, |r| variant(r, &slug).nodes as f64);
-            Row {
-                label: row.label.clone(),
-                values: vec![n_eq, n_el, lin, e[0], e[1], e[2], e[3], nodes],
-                paper: row
-                    .paper
-                    .zip(paper_row)
-                    .map(|(g, j)| g.paper_degrees[j].to_vec()),
-            }
+            let paper = row.paper.zip(paper_row);
+            error_row(
+                row,
+                &slug,
+                [n_eq, n_el, lin],
+                paper.map(|(g, j)| g.paper_degrees[j].to_vec()),
+            )
         })
         .collect();
-    let mut columns = vec![
-        Column::paper("n_eq", Format::Fixed(1), Format::Fixed(1)),
-        Column::paper("n_el", Format::Fixed(1), Format::Fixed(1)),
-        Column::paper("%Lin.", Format::Fixed(1), Format::Fixed(1)),
-    ];
-    columns.extend(error_columns());
-    columns.push(Column::ours("nodes", Format::Fixed(1)));
     Table {
         title: format!(
             "Table {}: degree selection, linear tolerance {tol}",
@@ -419,7 +421,7 @@ fn degree_table(rows: &[RowRuns], number: usize, tol: f64) -> Table {
              interpolation (constant ones counted linear; Sec. VI-A); the tolerance is a \
              share of the scene's largest unoccluded irradiance."
         ),
-        columns,
+        columns: error_table_columns(["n_eq", "n_el", "%Lin."]),
         rows: table_rows,
     }
 }

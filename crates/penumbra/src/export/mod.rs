@@ -39,19 +39,31 @@ fn face_colour(f: &MeshFace) -> Rgb {
     }
 }
 
-/// Stroke colour of an edge by the kind of its events (D0 over EEE over EV).
+/// The kind an edge is drawn as, from the kinds of its events
+/// ([`Event::kind`]): D0 over EEE over EV over the light's plane;
+/// `"boundary"` for an edge with none of those (the receiver's boundary).
+///
+/// ```
+/// use penumbra::events::Event;
+/// use penumbra::export::edge_kind;
+/// assert_eq!(edge_kind(&[Event::SourcePlane]), "source-plane");
+/// assert_eq!(edge_kind(&[]), "boundary");
+/// ```
+pub fn edge_kind(events: &[Event]) -> &'static str {
+    ["D0", "EEE", "EV", "source-plane"]
+        .into_iter()
+        .find(|&k| events.iter().any(|e| e.kind() == k))
+        .unwrap_or("boundary")
+}
+
+/// Stroke colour of an edge by its kind ([`edge_kind`]).
 pub(crate) fn edge_colour(events: &[Event]) -> Rgb {
-    let has = |k: &str| events.iter().any(|e| e.kind() == k);
-    if has("D0") {
-        Rgb([0x00, 0x00, 0x00])
-    } else if has("EEE") {
-        Rgb([0xd6, 0x27, 0x28])
-    } else if has("EV") {
-        Rgb([0x1f, 0x60, 0xc4])
-    } else if has("source-plane") {
-        Rgb([0x2c, 0xa0, 0x2c])
-    } else {
-        Rgb([0x77, 0x77, 0x77])
+    match edge_kind(events) {
+        "D0" => Rgb([0x00, 0x00, 0x00]),
+        "EEE" => Rgb([0xd6, 0x27, 0x28]),
+        "EV" => Rgb([0x1f, 0x60, 0xc4]),
+        "source-plane" => Rgb([0x2c, 0xa0, 0x2c]),
+        _ => Rgb([0x77, 0x77, 0x77]),
     }
 }
 
