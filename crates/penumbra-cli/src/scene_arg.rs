@@ -24,6 +24,8 @@ pub struct SceneSource {
     pub repair: Repair,
     /// The number of built-in light positions (`None` for a scene file).
     pub light_positions: Option<usize>,
+    /// The built-in light position it is lit from first (`None` for a scene file).
+    pub light_position: Option<usize>,
 }
 
 impl SceneSource {
@@ -76,6 +78,7 @@ pub fn describe(args: &SceneArgs) -> Result<SceneSource> {
         origin,
         repair,
         light_positions: None,
+        light_position: None,
     })
 }
 
@@ -106,6 +109,7 @@ fn describe_builtin(args: &SceneArgs) -> Result<SceneSource> {
         origin: args.scene.clone(),
         repair: Repair::Strict,
         light_positions,
+        light_position: Some(first),
     })
 }
 

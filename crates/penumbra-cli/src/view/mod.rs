@@ -25,12 +25,13 @@ pub fn run(args: &ViewArgs) -> Result<()> {
     // Bind before meshing, so that a port in use is reported at once.
     let (server, port) = server::bind(args.port)?;
     let mesh = meshing::build(&scene);
-    let position = source
-        .light_positions
-        .map(|_| args.scene.light.first().map_or(Ok(0), |s| s.trim().parse()))
-        .transpose()
-        .context("--light")?;
-    let first = api::Snapshot::new(scene, mesh, 0, position, source.light_positions);
+    let first = api::Snapshot::new(
+        scene,
+        mesh,
+        0,
+        source.light_position,
+        source.light_positions,
+    );
     let name = first.scene.name().to_string();
     let viewer = server::Viewer::new(source, port, first);
     let stop = Arc::new(AtomicBool::new(false));
