@@ -159,66 +159,15 @@ pub fn evaluate_run(
 ) -> Result<RunEvaluation, CameraError> {
     let (full, timings) = interpolation::build(scene, mesh, options);
     let scale = structured::irradiance_scale(scene);
-    let views = ViewRenders::new(scene, settings.size)?;
-    let draw = |method: Method| views.render(method);
-    let references = draw(Method::Mesh(mesh));
-    let exposures: Vec<f64> = references.iter().map(|r| r.auto_exposure).collect();
-    let full_images = draw(Method::Interpolant(mesh, &full));
-    let measure = |slug: String, kind: VariantKind, m: &SceneMesh, i: &Interpolant| {
-        let images = match kind {
-            VariantKind::Full => full_images.clone(),
-            _ => draw(Method::Interpolant(m, i)),
-        };
-        let against = |refs: &[RenderedImage]| image_space_views(refs, &images, &exposures);
-        Variant {
-            slug,
-            kind,
-            elements: i.receivers.iter().map(|r| r.elements.len()).sum(),
-            nodes: i.degree_stats().node_values,
-            eps_os: object_space(scene, m, i, settings.points).eps_os,
-            eps_os_full: object_space_against(scene, m, i, settings.points, mesh, &full).eps_os,
-            eps_is: against(&references),
-            eps_is_full: against(&full_images),
-            images: if settings.keep_images {
-                images
-            } else {
-                Vec::new()
-            },
-        }
-    };
-    let mut variants = vec![measure(
-        "interpolant".into(),
-        VariantKind::Full,
-        mesh,
-        &full,
-    )];
-    for &area_tol in &settings.area_tols {
-        let (reduced, r) = reduction::reduce_scene(mesh, area_tol);
-        let (i, _) = interpolation::build(scene, &reduced, options);
-        let kind = VariantKind::Reduced {
-            area_tol,
-            n_f: r.n_f,
-            n_f_reduced: r.n_f_reduced,
-            t_r: r.t_r,
-        };
-        variants.push(measure(format!("reduced-{area_tol}"), kind, &reduced, &i));
-    }
-    for &linear_tol in &settings.linear_tols {
-        let selection = DegreeSelection {
-            linear_tol: linear_tol * scale,
-        };
-        let with = Options {
-            degree_selection: Some(selection),
-            ..*options
-        };
-        let (i, _) = interpolation::build(scene, mesh, &with);
-        let kind = VariantKind::Degrees {
-            linear_tol,
-            linear_tol_absolute: selection.linear_tol,
-            stats: i.degree_stats(),
-        };
-        variants.push(measure(format!("degrees-{linear_tol}"), kind, mesh, &i));
-    }
+    let measurer = Measurer::new(scene, mesh, &full, settings)?;
+    let mut variants = vec![measurer.measure("interpolant".into(), VariantKind::Full, mesh, &full)];
+    variants.extend(reduced_variants(&measurer, options));
+    variants.extend(degree_variants(&measurer, options, scale));
+    let Measurer {
+        exposures,
+        references,
+        ..
+    } = measurer;
     Ok(RunEvaluation {
         scene: scene.name().to_string(),
         views: scene.views().iter().map(|v| v.name.clone()).collect(),
@@ -228,12 +177,130 @@ pub fn evaluate_run(
         timings,
         irradiance_scale: scale,
         variants,
-        references: if settings.keep_images {
-            references
-        } else {
-            Vec::new()
-        },
+        references: kept(settings, references),
     })
+}
+
+/// `images` if the settings keep renders, else nothing.
+fn kept(settings: &Settings, images: Vec<RenderedImage>) -> Vec<RenderedImage> {
+    if settings.keep_images {
+        images
+    } else {
+        Vec::new()
+    }
+}
+
+/// What every variant of a run is measured against: the exact renders
+/// (with their exposures) and the interpolant of Table III, object-space
+/// and image-space.
+struct Measurer<'a> {
+    scene: &'a Scene,
+    mesh: &'a SceneMesh,
+    full: &'a Interpolant,
+    settings: &'a Settings,
+    views: ViewRenders<'a>,
+    /// The exact renders through the mesh, per view.
+    references: Vec<RenderedImage>,
+    /// Each view's exposure, the exact render's automatic one.
+    exposures: Vec<f64>,
+    /// The renders of the Table III interpolant, per view.
+    full_images: Vec<RenderedImage>,
+}
+
+impl<'a> Measurer<'a> {
+    /// Render the references and the Table III interpolant at every view.
+    fn new(
+        scene: &'a Scene,
+        mesh: &'a SceneMesh,
+        full: &'a Interpolant,
+        settings: &'a Settings,
+    ) -> Result<Measurer<'a>, CameraError> {
+        let views = ViewRenders::new(scene, settings.size)?;
+        let references = views.render(Method::Mesh(mesh));
+        let exposures = references.iter().map(|r| r.auto_exposure).collect();
+        let full_images = views.render(Method::Interpolant(mesh, full));
+        Ok(Measurer {
+            scene,
+            mesh,
+            full,
+            settings,
+            views,
+            references,
+            exposures,
+            full_images,
+        })
+    }
+
+    /// The errors of interpolant `i` on mesh `m`: `eps_os` (Eq. 7) and
+    /// `eps_is` (Eq. 8), against the exact irradiance and against the
+    /// Table III interpolant.
+    fn measure(&self, slug: String, kind: VariantKind, m: &SceneMesh, i: &Interpolant) -> Variant {
+        let images = match kind {
+            VariantKind::Full => self.full_images.clone(),
+            _ => self.views.render(Method::Interpolant(m, i)),
+        };
+        let against = |refs: &[RenderedImage]| image_space_views(refs, &images, &self.exposures);
+        let points = self.settings.points;
+        Variant {
+            slug,
+            kind,
+            elements: i.receivers.iter().map(|r| r.elements.len()).sum(),
+            nodes: i.degree_stats().node_values,
+            eps_os: object_space(self.scene, m, i, points).eps_os,
+            eps_os_full: object_space_against(self.scene, m, i, points, self.mesh, self.full)
+                .eps_os,
+            eps_is: against(&self.references),
+            eps_is_full: against(&self.full_images),
+            images: kept(self.settings, images),
+        }
+    }
+}
+
+/// The variants of Tables IV and V: the mesh reduced at each area
+/// tolerance (Sec. V-B.1), the interpolant rebuilt on it.
+fn reduced_variants(measurer: &Measurer, options: &Options) -> Vec<Variant> {
+    let settings = measurer.settings;
+    settings
+        .area_tols
+        .iter()
+        .map(|&area_tol| {
+            let (reduced, r) = reduction::reduce_scene(measurer.mesh, area_tol);
+            let (i, _) = interpolation::build(measurer.scene, &reduced, options);
+            let kind = VariantKind::Reduced {
+                area_tol,
+                n_f: r.n_f,
+                n_f_reduced: r.n_f_reduced,
+                t_r: r.t_r,
+            };
+            measurer.measure(format!("reduced-{area_tol}"), kind, &reduced, &i)
+        })
+        .collect()
+}
+
+/// The variants of Tables VI and VII: degrees selected (Sec. VI-A) at each
+/// linear tolerance, a share of the irradiance `scale`.
+fn degree_variants(measurer: &Measurer, options: &Options, scale: f64) -> Vec<Variant> {
+    let settings = measurer.settings;
+    settings
+        .linear_tols
+        .iter()
+        .map(|&linear_tol| {
+            let selection = DegreeSelection {
+                linear_tol: linear_tol * scale,
+            };
+            let with = Options {
+                degree_selection: Some(selection),
+                ..*options
+            };
+            let (i, _) = interpolation::build(measurer.scene, measurer.mesh, &with);
+            let kind = VariantKind::Degrees {
+                linear_tol,
+                linear_tol_absolute: selection.linear_tol,
+                stats: i.degree_stats(),
+            };
+            measurer.measure(format!("degrees-{linear_tol}"), kind, measurer.mesh, &i)
+        })
+        .collect()
 }
 
 /// The runs one row of the tables averages, with the paper's row if it has one.

@@ -192,15 +192,6 @@ fn ceiling_light(x: f64, h: f64, z: f64) -> Light {
     )
 }
 
-fn described(name: &str, polygons: Vec<Polygon>, light: Light) -> SceneDescription {
-    SceneDescription {
-        name: name.into(),
-        polygons,
-        lights: vec![light],
-        views: vec![],
-    }
-}
-
 /// A thin horizontal bar at height `h` (y up), of half-length 1.5 and
 /// half-width 0.05, turned by `angle` about the vertical.
 fn bar(h: f64, angle: f64) -> Polygon {
@@ -225,111 +216,116 @@ pub const SEED_NAMES: [&str; 7] = [
     "triangle-light",
 ];
 
+/// The polygons (besides the floor) and the light of a fixed seed scene.
+type SeedContent = (Vec<Polygon>, Light);
+
+/// The builders of the fixed seed scenes, in the order of [`SEED_NAMES`].
+const SEED_BUILDERS: [fn() -> SeedContent; 7] = [
+    plate,
+    box_on_floor,
+    crossed_bars,
+    wall_through_light_plane,
+    box_on_table,
+    blade_through_light,
+    triangle_light,
+];
+
 /// Fixed seed scene `k` (see [`SEED_NAMES`]; `k` is taken modulo their number).
 /// All are y up with a floor at `y = 0`.
 pub fn seed_scene(k: usize) -> SceneDescription {
-    let floor = || floor_quad(-3.0, 3.0, -3.0, 3.0, 0.0);
-    let name = SEED_NAMES[k % SEED_NAMES.len()];
-    match k % SEED_NAMES.len() {
-        // A square plate over the floor under a square light.
-        0 => described(
-            name,
-            vec![floor(), floor_quad(-0.4, 0.4, -0.4, 0.4, 1.0)],
-            ceiling_light(0.0, 2.0, 0.0),
-        ),
-        // A box standing on the floor (no bottom face): D0 contact edges.
-        1 => {
-            let mut p = vec![floor()];
-            p.extend(boxed(DVec3::new(0.2, 0.0, -0.3), DVec3::new(0.8, 0.5, 0.3)));
-            described(name, p, ceiling_light(-0.2, 2.0, 0.1))
-        }
-        // Two bars at different heights crossing at an angle: EEE events.
-        2 => described(
-            name,
-            vec![floor(), bar(1.0, 0.3), bar(1.4, 0.3 + 1.4)],
-            ceiling_light(0.0, 2.0, 0.0),
-        ),
-        // A wall rising through the light's plane, and a plate.
-        3 => described(
-            name,
-            vec![
-                floor(),
-                Polygon::new(vec![
-                    DVec3::new(2.0, 0.0, -2.0),
-                    DVec3::new(2.0, 3.0, -2.0),
-                    DVec3::new(2.0, 3.0, 2.0),
-                    DVec3::new(2.0, 0.0, 2.0),
-                ]),
-                floor_quad(0.5, 1.0, -0.5, 0.5, 1.0),
-            ],
-            ceiling_light(0.0, 2.0, 0.0),
-        ),
-        // A table (slab on four legs) with a box standing on it.
-        4 => {
-            let mut p = vec![floor()];
-            p.extend(boxed(
-                DVec3::new(-0.8, 0.7, -0.5),
-                DVec3::new(0.8, 0.75, 0.5),
-            ));
-            for (x, z) in [(-0.75, -0.45), (0.7, -0.45), (-0.75, 0.4), (0.7, 0.4)] {
-                p.extend(boxed(
-                    DVec3::new(x, 0.0, z),
-                    DVec3::new(x + 0.05, 0.7, z + 0.05),
-                ));
-            }
-            p.extend(boxed(
-                DVec3::new(-0.2, 0.75, -0.1),
-                DVec3::new(0.1, 0.95, 0.2),
-            ));
-            described(name, p, ceiling_light(0.3, 2.2, 0.2))
-        }
-        // A blade passing through the light, above a plate.
-        5 => described(
-            name,
-            vec![
-                floor(),
-                Polygon::new(vec![
-                    DVec3::new(-0.1, 0.8, -0.6),
-                    DVec3::new(-0.1, 1.3, -0.6),
-                    DVec3::new(0.1, 1.3, 0.6),
-                    DVec3::new(0.1, 0.8, 0.6),
-                ]),
-                Polygon::new(vec![
-                    DVec3::new(-0.3, 0.5, -0.25),
-                    DVec3::new(-0.3, 0.5, 0.25),
-                    DVec3::new(0.3, 0.5, 0.3),
-                    DVec3::new(0.35, 0.5, -0.3),
-                ]),
-            ],
-            ceiling_light(0.0, 1.0, 0.0),
-        ),
-        // A tilted triangle light over a tilted plate and a box.
-        _ => {
-            let mut p = vec![
-                floor(),
-                Polygon::new(vec![
-                    DVec3::new(-0.5, 0.9, -0.3),
-                    DVec3::new(-0.4, 1.1, 0.4),
-                    DVec3::new(0.3, 1.2, 0.35),
-                    DVec3::new(0.2, 1.0, -0.35),
-                ]),
-            ];
-            p.extend(boxed(
-                DVec3::new(-1.0, 0.0, 0.5),
-                DVec3::new(-0.6, 0.3, 0.9),
-            ));
-            described(
-                name,
-                p,
-                light_ngon(
-                    DVec3::new(0.1, 2.0, 0.1),
-                    0.5,
-                    DVec3::new(0.2, -1.0, 0.1),
-                    3,
-                ),
-            )
-        }
+    let k = k % SEED_NAMES.len();
+    let (polygons, light) = SEED_BUILDERS[k]();
+    let floor = floor_quad(-3.0, 3.0, -3.0, 3.0, 0.0);
+    SceneDescription {
+        name: SEED_NAMES[k].into(),
+        polygons: std::iter::once(floor).chain(polygons).collect(),
+        lights: vec![light],
+        views: vec![],
     }
+}
+
+/// A square plate over the floor under a square light.
+fn plate() -> SeedContent {
+    let plate = floor_quad(-0.4, 0.4, -0.4, 0.4, 1.0);
+    (vec![plate], ceiling_light(0.0, 2.0, 0.0))
+}
+
+/// A box standing on the floor (no bottom face): D0 contact edges.
+fn box_on_floor() -> SeedContent {
+    let p = boxed(DVec3::new(0.2, 0.0, -0.3), DVec3::new(0.8, 0.5, 0.3));
+    (p, ceiling_light(-0.2, 2.0, 0.1))
+}
+
+/// Two bars at different heights crossing at an angle: EEE events.
+fn crossed_bars() -> SeedContent {
+    let bars = vec![bar(1.0, 0.3), bar(1.4, 0.3 + 1.4)];
+    (bars, ceiling_light(0.0, 2.0, 0.0))
+}
+
+/// A wall rising through the light's plane, and a plate.
+fn wall_through_light_plane() -> SeedContent {
+    let wall = Polygon::new(vec![
+        DVec3::new(2.0, 0.0, -2.0),
+        DVec3::new(2.0, 3.0, -2.0),
+        DVec3::new(2.0, 3.0, 2.0),
+        DVec3::new(2.0, 0.0, 2.0),
+    ]);
+    let plate = floor_quad(0.5, 1.0, -0.5, 0.5, 1.0);
+    (vec![wall, plate], ceiling_light(0.0, 2.0, 0.0))
+}
+
+/// A table (slab on four legs) with a box standing on it.
+fn box_on_table() -> SeedContent {
+    let mut p = boxed(DVec3::new(-0.8, 0.7, -0.5), DVec3::new(0.8, 0.75, 0.5));
+    for (x, z) in [(-0.75, -0.45), (0.7, -0.45), (-0.75, 0.4), (0.7, 0.4)] {
+        p.extend(boxed(
+            DVec3::new(x, 0.0, z),
+            DVec3::new(x + 0.05, 0.7, z + 0.05),
+        ));
+    }
+    p.extend(boxed(
+        DVec3::new(-0.2, 0.75, -0.1),
+        DVec3::new(0.1, 0.95, 0.2),
+    ));
+    (p, ceiling_light(0.3, 2.2, 0.2))
+}
+
+/// A blade passing through the light, above a plate.
+fn blade_through_light() -> SeedContent {
+    let blade = Polygon::new(vec![
+        DVec3::new(-0.1, 0.8, -0.6),
+        DVec3::new(-0.1, 1.3, -0.6),
+        DVec3::new(0.1, 1.3, 0.6),
+        DVec3::new(0.1, 0.8, 0.6),
+    ]);
+    let plate = Polygon::new(vec![
+        DVec3::new(-0.3, 0.5, -0.25),
+        DVec3::new(-0.3, 0.5, 0.25),
+        DVec3::new(0.3, 0.5, 0.3),
+        DVec3::new(0.35, 0.5, -0.3),
+    ]);
+    (vec![blade, plate], ceiling_light(0.0, 1.0, 0.0))
+}
+
+/// A tilted triangle light over a tilted plate and a box.
+fn triangle_light() -> SeedContent {
+    let mut p = vec![Polygon::new(vec![
+        DVec3::new(-0.5, 0.9, -0.3),
+        DVec3::new(-0.4, 1.1, 0.4),
+        DVec3::new(0.3, 1.2, 0.35),
+        DVec3::new(0.2, 1.0, -0.35),
+    ])];
+    p.extend(boxed(
+        DVec3::new(-1.0, 0.0, 0.5),
+        DVec3::new(-0.6, 0.3, 0.9),
+    ));
+    let light = light_ngon(
+        DVec3::new(0.1, 2.0, 0.1),
+        0.5,
+        DVec3::new(0.2, -1.0, 0.1),
+        3,
+    );
+    (p, light)
 }
 
 /// Every seed scene: the fixed ones, then random ones of seeds `0..random`.

@@ -4,6 +4,7 @@
 //! axes, one series per swept tolerance from the baseline (tolerance none)
 //! on, the paper's settings ringed and labelled.
 
+use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -103,7 +104,39 @@ fn label_offset(s: Series) -> (f64, f64) {
     }
 }
 
-/// One panel: `y` of every row against its nodes.
+/// A panel's log-log chart: both axes with round key points.
+type LogLogChart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<WithKeyPoints<LogCoord<f64>>, WithKeyPoints<LogCoord<f64>>>>;
+
+/// What one panel plots: `y` of the rows against their nodes, rows where
+/// either is not positive and finite left out.
+#[derive(Clone, Copy)]
+struct PanelData<'t> {
+    t: &'t Tradeoff,
+    y: fn(&Row) -> f64,
+}
+
+impl<'t> PanelData<'t> {
+    /// Whether `r` can be drawn on log axes.
+    fn drawable(&self, r: &Row) -> bool {
+        let y = (self.y)(r);
+        r.nodes > 0 && y > 0.0 && y.is_finite()
+    }
+
+    /// The drawable rows of `series`.
+    fn series(&self, series: Series) -> Vec<&'t Row> {
+        let rows = self.t.series(series).into_iter();
+        rows.filter(|r| self.drawable(r)).collect()
+    }
+
+    /// `r`'s position: nodes, value.
+    fn point(&self, r: &Row) -> (f64, f64) {
+        (r.nodes as f64, (self.y)(r))
+    }
+}
+
+/// One panel: `y` of every row against its nodes, a line per swept
+/// tolerance, the baseline and the paper's settings marked, a legend.
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     t: &Tradeoff,
@@ -114,10 +147,34 @@ fn panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let ok = |r: &&Row| r.nodes > 0 && y(r) > 0.0 && y(r).is_finite();
-    let xs = tight_range(t.rows.iter().filter(ok).map(|r| r.nodes as f64), 0.0);
-    // Head room above the points for the legend.
-    let ys = tight_range(t.rows.iter().filter(ok).map(y), 0.8);
+    let data = PanelData { t, y };
+    let mut chart = axes(area, data, caption, y_desc)?;
+    draw_sweeps(&mut chart, data)?;
+    draw_marks(&mut chart, data)?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .label_font(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// The panel's axes, fitted to the drawable rows, with head room above the
+/// points for the legend.
+fn axes<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    data: PanelData,
+    caption: &str,
+    y_desc: &str,
+) -> Result<LogLogChart<'a, DB>, String>
+where
+    DB::ErrorType: 'static,
+{
+    let rows = || data.t.rows.iter().filter(|r| data.drawable(r));
+    let xs = tight_range(rows().map(|r| r.nodes as f64), 0.0);
+    let ys = tight_range(rows().map(data.y), 0.8);
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 16))
         .margin(10)
@@ -139,16 +196,26 @@ where
         .label_style(("sans-serif", 11))
         .draw()
         .map_err(|e| e.to_string())?;
-    let point = |r: &Row| (r.nodes as f64, y(r));
+    Ok(chart)
+}
+
+/// A line with dots for every swept series of at least two rows.
+fn draw_sweeps<DB: DrawingBackend>(
+    chart: &mut LogLogChart<DB>,
+    data: PanelData,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     for (series, colour, legend) in SERIES {
         let colour = COLOURS[colour];
-        let rows: Vec<&Row> = t.series(series).into_iter().filter(ok).collect();
+        let rows = data.series(series);
         if rows.len() < 2 {
             continue;
         }
         chart
             .draw_series(LineSeries::new(
-                rows.iter().map(|r| point(r)),
+                rows.iter().map(|r| data.point(r)),
                 colour.stroke_width(2),
             ))
             .map_err(|e| e.to_string())?
@@ -157,26 +224,39 @@ where
         chart
             .draw_series(
                 rows.iter()
-                    .map(|r| Circle::new(point(r), 3, colour.filled())),
+                    .map(|r| Circle::new(data.point(r), 3, colour.filled())),
             )
             .map_err(|e| e.to_string())?;
     }
-    let baseline: Vec<&Row> = t.series(Series::Baseline).into_iter().filter(ok).collect();
+    Ok(())
+}
+
+/// The baseline as a black square; the paper's settings ringed and
+/// labelled with their tolerances.
+fn draw_marks<DB: DrawingBackend>(
+    chart: &mut LogLogChart<DB>,
+    data: PanelData,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let baseline = data.series(Series::Baseline);
     chart
-        .draw_series(
-            baseline
-                .iter()
-                .map(|r| Rectangle::new([point(r), point(r)], BLACK.stroke_width(6))),
-        )
+        .draw_series(baseline.iter().map(|r| {
+            let p = data.point(r);
+            Rectangle::new([p, p], BLACK.stroke_width(6))
+        }))
         .map_err(|e| e.to_string())?
         .label("baseline (Table III interpolant)")
         .legend(|(x, y)| Rectangle::new([(x + 5, y - 3), (x + 11, y + 3)], BLACK.filled()));
-    let paper: Vec<&Row> = t.rows.iter().filter(|r| r.paper).filter(ok).collect();
+    let paper: Vec<&Row> = (data.t.rows.iter())
+        .filter(|r| r.paper && data.drawable(r))
+        .collect();
     chart
         .draw_series(
             paper
                 .iter()
-                .map(|r| Circle::new(point(r), 7, BLACK.stroke_width(1))),
+                .map(|r| Circle::new(data.point(r), 7, BLACK.stroke_width(1))),
         )
         .map_err(|e| e.to_string())?
         .label("the paper's settings (Tables IV-VII)")
@@ -184,20 +264,9 @@ where
     chart
         .draw_series(paper.iter().map(|r| {
             let (dx, dy) = label_offset(r.series);
-            Text::new(
-                label(r),
-                (r.nodes as f64 * dx, y(r) * dy),
-                ("sans-serif", 11),
-            )
+            let (x, y) = data.point(r);
+            Text::new(label(r), (x * dx, y * dy), ("sans-serif", 11))
         }))
-        .map_err(|e| e.to_string())?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font(("sans-serif", 11))
-        .draw()
         .map_err(|e| e.to_string())?;
     Ok(())
 }

@@ -36,89 +36,118 @@ pub struct Group {
 
 /// The rows of the paper's tables, with its values.
 pub fn suite() -> Vec<Group> {
-    let nine = |s: &'static str| (0..9).map(|k| (s, k)).collect::<Vec<_>>();
     vec![
-        Group {
-            label: "Simple Desk",
-            runs: nine("simple-desk"),
-            paper_edges: [721.9, 25.1, 3.5, 23.1, 0.9, 1.1],
-            paper_diagonals: [665.3, 189.6, 28.5, 74.4, 115.1],
-            paper_errors: [0.019, 0.461],
-            paper_reduction: [
-                [344.9, 244.1, 29.2, 0.016, 0.052],
-                [344.9, 159.9, 53.6, 0.021, 0.067],
-            ],
-            paper_degrees: [
-                [1049.7, 396.0, 27.4, 0.002, 0.051],
-                [1780.2, 1111.1, 38.4, 0.019, 0.063],
-            ],
-            paper_timings: [21.40, 15.43, 2.98, 0.79, 0.16, 0.16],
-        },
-        Group {
-            label: "Desk Drawers",
-            runs: nine("desk-drawers"),
-            paper_edges: [2386.1, 157.6, 6.6, 33.7, 42.2, 81.7],
-            paper_diagonals: [2181.1, 150.0, 6.9, 43.8, 106.2],
-            paper_errors: [0.025, 0.664],
-            paper_reduction: [
-                [1025.4, 673.0, 34.4, 0.019, 0.076],
-                [1025.4, 375.0, 63.4, 0.021, 0.102],
-            ],
-            paper_degrees: [
-                [1909.2, 1526.4, 44.4, 0.004, 0.075],
-                [2982.0, 3889.3, 56.6, 0.024, 0.097],
-            ],
-            paper_timings: [116.56, 73.83, 33.68, 1.20, 1.04, 0.74],
-        },
-        Group {
-            label: "Small Source",
-            runs: vec![("simple-desk-small", 4), ("desk-drawers-small", 4)],
-            paper_edges: [906.0, 73.5, 8.1, 28.5, 12.5, 32.5],
-            paper_diagonals: [704.5, 61.0, 8.7, 13.0, 48.0],
-            paper_errors: [0.015, 0.716],
-            paper_reduction: [
-                [421.5, 260.5, 38.2, 0.018, 0.444],
-                [421.5, 187.0, 55.6, 0.028, 0.854],
-            ],
-            paper_degrees: [
-                [863.0, 993.5, 53.5, 0.012, 1.348],
-                [1702.5, 2010.5, 54.1, 0.030, 1.348],
-            ],
-            paper_timings: [23.55, 18.61, 1.88, 0.97, 0.23, 0.17],
-        },
-        Group {
-            label: "Long Source",
-            runs: vec![("simple-desk-long", 4), ("desk-drawers-long", 4)],
-            paper_edges: [1449.0, 114.5, 7.9, 27.5, 30.5, 56.5],
-            paper_diagonals: [1366.5, 219.0, 16.0, 65.0, 154.0],
-            paper_errors: [0.024, 1.623],
-            paper_reduction: [
-                [647.0, 385.0, 40.5, 0.106, 0.808],
-                [647.0, 237.0, 63.4, 0.099, 1.129],
-            ],
-            paper_degrees: [
-                [1426.5, 866.0, 37.8, 0.012, 0.813],
-                [2327.5, 2257.5, 49.2, 0.121, 1.124],
-            ],
-            paper_timings: [56.56, 40.46, 10.75, 0.80, 0.49, 0.36],
-        },
-        Group {
-            label: "Big Scene",
-            runs: vec![("big-scene", 0)],
-            paper_edges: [8661.0, 746.0, 8.6, 78.0, 374.0, 294.0],
-            paper_diagonals: [8116.0, 776.0, 9.6, 438.0, 338.0],
-            paper_errors: [0.004, 0.851],
-            paper_reduction: [
-                [3840.0, 2529.0, 34.1, 0.016, 1.260],
-                [3840.0, 1689.0, 56.0, 0.022, 3.946],
-            ],
-            paper_degrees: [
-                [4736.0, 6630.0, 58.3, 0.004, 0.865],
-                [2443.0, 8923.0, 89.3, 0.021, 0.955],
-            ],
-            paper_timings: [649.22, 440.60, 175.05, 2.14, 13.33, 9.24],
-        },
+        simple_desk(),
+        desk_drawers(),
+        small_source(),
+        long_source(),
+        big_scene(),
     ]
+}
+
+/// The nine runs of a scene with nine light positions.
+fn nine(scene: &'static str) -> Vec<(&'static str, usize)> {
+    (0..9).map(|k| (scene, k)).collect()
+}
+
+/// Simple Desk: the nine light positions of `simple-desk`.
+fn simple_desk() -> Group {
+    Group {
+        label: "Simple Desk",
+        runs: nine("simple-desk"),
+        paper_edges: [721.9, 25.1, 3.5, 23.1, 0.9, 1.1],
+        paper_diagonals: [665.3, 189.6, 28.5, 74.4, 115.1],
+        paper_errors: [0.019, 0.461],
+        paper_reduction: [
+            [344.9, 244.1, 29.2, 0.016, 0.052],
+            [344.9, 159.9, 53.6, 0.021, 0.067],
+        ],
+        paper_degrees: [
+            [1049.7, 396.0, 27.4, 0.002, 0.051],
+            [1780.2, 1111.1, 38.4, 0.019, 0.063],
+        ],
+        paper_timings: [21.40, 15.43, 2.98, 0.79, 0.16, 0.16],
+    }
+}
+
+/// Desk Drawers: the nine light positions of `desk-drawers`.
+fn desk_drawers() -> Group {
+    Group {
+        label: "Desk Drawers",
+        runs: nine("desk-drawers"),
+        paper_edges: [2386.1, 157.6, 6.6, 33.7, 42.2, 81.7],
+        paper_diagonals: [2181.1, 150.0, 6.9, 43.8, 106.2],
+        paper_errors: [0.025, 0.664],
+        paper_reduction: [
+            [1025.4, 673.0, 34.4, 0.019, 0.076],
+            [1025.4, 375.0, 63.4, 0.021, 0.102],
+        ],
+        paper_degrees: [
+            [1909.2, 1526.4, 44.4, 0.004, 0.075],
+            [2982.0, 3889.3, 56.6, 0.024, 0.097],
+        ],
+        paper_timings: [116.56, 73.83, 33.68, 1.20, 1.04, 0.74],
+    }
+}
+
+/// Small Source: both desks under the small light, at light position 4.
+fn small_source() -> Group {
+    Group {
+        label: "Small Source",
+        runs: vec![("simple-desk-small", 4), ("desk-drawers-small", 4)],
+        paper_edges: [906.0, 73.5, 8.1, 28.5, 12.5, 32.5],
+        paper_diagonals: [704.5, 61.0, 8.7, 13.0, 48.0],
+        paper_errors: [0.015, 0.716],
+        paper_reduction: [
+            [421.5, 260.5, 38.2, 0.018, 0.444],
+            [421.5, 187.0, 55.6, 0.028, 0.854],
+        ],
+        paper_degrees: [
+            [863.0, 993.5, 53.5, 0.012, 1.348],
+            [1702.5, 2010.5, 54.1, 0.030, 1.348],
+        ],
+        paper_timings: [23.55, 18.61, 1.88, 0.97, 0.23, 0.17],
+    }
+}
+
+/// Long Source: both desks under the long light, at light position 4.
+fn long_source() -> Group {
+    Group {
+        label: "Long Source",
+        runs: vec![("simple-desk-long", 4), ("desk-drawers-long", 4)],
+        paper_edges: [1449.0, 114.5, 7.9, 27.5, 30.5, 56.5],
+        paper_diagonals: [1366.5, 219.0, 16.0, 65.0, 154.0],
+        paper_errors: [0.024, 1.623],
+        paper_reduction: [
+            [647.0, 385.0, 40.5, 0.106, 0.808],
+            [647.0, 237.0, 63.4, 0.099, 1.129],
+        ],
+        paper_degrees: [
+            [1426.5, 866.0, 37.8, 0.012, 0.813],
+            [2327.5, 2257.5, 49.2, 0.121, 1.124],
+        ],
+        paper_timings: [56.56, 40.46, 10.75, 0.80, 0.49, 0.36],
+    }
+}
+
+/// Big Scene: `big-scene` at its one light position.
+fn big_scene() -> Group {
+    Group {
+        label: "Big Scene",
+        runs: vec![("big-scene", 0)],
+        paper_edges: [8661.0, 746.0, 8.6, 78.0, 374.0, 294.0],
+        paper_diagonals: [8116.0, 776.0, 9.6, 438.0, 338.0],
+        paper_errors: [0.004, 0.851],
+        paper_reduction: [
+            [3840.0, 2529.0, 34.1, 0.016, 1.260],
+            [3840.0, 1689.0, 56.0, 0.022, 3.946],
+        ],
+        paper_degrees: [
+            [4736.0, 6630.0, 58.3, 0.004, 0.865],
+            [2443.0, 8923.0, 89.3, 0.021, 0.955],
+        ],
+        paper_timings: [649.22, 440.60, 175.05, 2.14, 13.33, 9.24],
+    }
 }
 
 /// Our value, with the paper's in parentheses where it has one.

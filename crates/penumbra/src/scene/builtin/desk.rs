@@ -287,48 +287,75 @@ fn lamp_items(parts: &mut Parts, name: &str) {
     }
 }
 
+/// The back of a pedestal's carcass (z).
+const PEDESTAL_BACK: f64 = -0.30;
+/// The front of a pedestal's carcass (z), where closed drawers sit.
+const PEDESTAL_FRONT: f64 = 0.35;
+/// The thickness of a pedestal's side boards.
+const PEDESTAL_BOARD: f64 = 0.018;
+/// The height of a pedestal's plinth, under its bottom panel.
+const PEDESTAL_PLINTH: f64 = 0.05;
+/// The height of a pedestal's inner ceiling, 2 cm under the slab.
+const PEDESTAL_CEILING: f64 = UNDER_Y - 0.02;
+
 impl Pedestal {
     /// Carcass (12 polygons) and four drawers of 15 polygons: 72 polygons.
     fn build(&self, parts: &mut Parts, name: &str) {
-        const BACK: f64 = -0.30;
-        const FRONT: f64 = 0.35;
-        const BOARD: f64 = 0.018;
-        const PLINTH: f64 = 0.05;
-        const CEILING: f64 = UNDER_Y - 0.02;
         let [x0, x1] = self.x;
         debug_assert!(x0.abs().max(x1.abs()) < HALF_WIDTH - LEG_INSET - LEG);
-        // Side boards from the floor to the slab's underside: 4 faces each.
-        for (side, bx) in [("left", [x0, x0 + BOARD]), ("right", [x1 - BOARD, x1])] {
+        self.carcass(parts, name);
+        // Four drawer slots between the plinth and the ceiling.
+        let slot = (PEDESTAL_CEILING - PEDESTAL_PLINTH) / 4.0;
+        for (k, &pulled) in self.extensions.iter().enumerate() {
+            debug_assert!((0.0..=0.45).contains(&pulled));
+            let y0 = PEDESTAL_PLINTH + k as f64 * slot;
+            self.drawer(parts, &format!("{name} drawer {}", k + 1), y0, slot, pulled);
+        }
+    }
+
+    /// The inner x range, between the side boards.
+    fn inner(&self) -> [f64; 2] {
+        let [x0, x1] = self.x;
+        [x0 + PEDESTAL_BOARD, x1 - PEDESTAL_BOARD]
+    }
+
+    /// Side boards (4 faces each) and four thin panels: 12 polygons.
+    fn carcass(&self, parts: &mut Parts, name: &str) {
+        let [x0, x1] = self.x;
+        let board = PEDESTAL_BOARD;
+        // Side boards from the floor to the slab's underside.
+        for (side, bx) in [("left", [x0, x0 + board]), ("right", [x1 - board, x1])] {
             parts.cuboid(
                 &format!("{name} pedestal {side} side"),
-                DVec3::new(bx[0], 0.0, BACK),
-                DVec3::new(bx[1], UNDER_Y, FRONT),
+                DVec3::new(bx[0], 0.0, PEDESTAL_BACK),
+                DVec3::new(bx[1], UNDER_Y, PEDESTAL_FRONT),
                 &Face::SIDES,
                 DRAWER_WOOD,
             );
         }
-        // Thin panels between the side boards: back, carcass top (2 cm under the
-        // slab), bottom (on the plinth) and the recessed kick plate.
-        let (ix0, ix1) = (x0 + BOARD, x1 - BOARD);
-        let back = BACK + 0.01;
+        // Thin panels between the side boards: back, carcass top, bottom (on
+        // the plinth) and the recessed kick plate.
+        let [ix0, ix1] = self.inner();
+        let (back, front) = (PEDESTAL_BACK + 0.01, PEDESTAL_FRONT);
+        let (ceiling, plinth) = (PEDESTAL_CEILING, PEDESTAL_PLINTH);
         let panels = [
-            ("back", [ix0, 0.0, back], [ix1, CEILING, back], Face::Back),
+            ("back", [ix0, 0.0, back], [ix1, ceiling, back], Face::Back),
             (
                 "top",
-                [ix0, CEILING, back],
-                [ix1, CEILING, FRONT],
+                [ix0, ceiling, back],
+                [ix1, ceiling, front],
                 Face::Top,
             ),
             (
                 "bottom",
-                [ix0, PLINTH, back],
-                [ix1, PLINTH, FRONT],
+                [ix0, plinth, back],
+                [ix1, plinth, front],
                 Face::Bottom,
             ),
             (
                 "kick plate",
-                [ix0, 0.0, FRONT - 0.02],
-                [ix1, PLINTH, FRONT - 0.02],
+                [ix0, 0.0, front - 0.02],
+                [ix1, plinth, front - 0.02],
                 Face::Front,
             ),
         ];
@@ -342,45 +369,44 @@ impl Pedestal {
                 DRAWER_WOOD,
             );
         }
-        // Drawers: a front board (closed box), an open-top box of four thin
-        // quads behind it and a handle in front of it.
-        let slot = (CEILING - PLINTH) / 4.0;
+    }
+
+    /// One drawer in the slot from `y0`, `slot` high, pulled out by
+    /// `pulled`: a front board (closed box), an open-top box of four thin
+    /// quads behind it and a handle in front of it (15 polygons).
+    fn drawer(&self, parts: &mut Parts, drawer: &str, y0: f64, slot: f64, pulled: f64) {
+        let [ix0, ix1] = self.inner();
         let gap = 0.003;
         let xm = 0.5 * (ix0 + ix1);
-        for (k, &pulled) in self.extensions.iter().enumerate() {
-            debug_assert!((0.0..=0.45).contains(&pulled));
-            let drawer = format!("{name} drawer {}", k + 1);
-            let y0 = PLINTH + k as f64 * slot;
-            let face_z = FRONT + pulled;
-            parts.cuboid(
-                &format!("{drawer} panel"),
-                DVec3::new(ix0 + gap, y0 + gap, face_z),
-                DVec3::new(ix1 - gap, y0 + slot - gap, face_z + 0.02),
-                &Face::ALL,
-                DRAWER_WOOD,
-            );
-            parts.cuboid(
-                &format!("{drawer} box"),
-                DVec3::new(ix0 + 0.012, y0 + 0.015, face_z - 0.55),
-                DVec3::new(ix1 - 0.012, y0 + 0.13, face_z),
-                &[Face::Left, Face::Right, Face::Bottom, Face::Back],
-                DRAWER_WOOD,
-            );
-            let ym = y0 + 0.5 * slot;
-            parts.cuboid(
-                &format!("{drawer} handle"),
-                DVec3::new(xm - 0.06, ym - 0.01, face_z + 0.02),
-                DVec3::new(xm + 0.06, ym + 0.01, face_z + 0.045),
-                &[
-                    Face::Left,
-                    Face::Right,
-                    Face::Bottom,
-                    Face::Top,
-                    Face::Front,
-                ],
-                HANDLE,
-            );
-        }
+        let face_z = PEDESTAL_FRONT + pulled;
+        parts.cuboid(
+            &format!("{drawer} panel"),
+            DVec3::new(ix0 + gap, y0 + gap, face_z),
+            DVec3::new(ix1 - gap, y0 + slot - gap, face_z + 0.02),
+            &Face::ALL,
+            DRAWER_WOOD,
+        );
+        parts.cuboid(
+            &format!("{drawer} box"),
+            DVec3::new(ix0 + 0.012, y0 + 0.015, face_z - 0.55),
+            DVec3::new(ix1 - 0.012, y0 + 0.13, face_z),
+            &[Face::Left, Face::Right, Face::Bottom, Face::Back],
+            DRAWER_WOOD,
+        );
+        let ym = y0 + 0.5 * slot;
+        parts.cuboid(
+            &format!("{drawer} handle"),
+            DVec3::new(xm - 0.06, ym - 0.01, face_z + 0.02),
+            DVec3::new(xm + 0.06, ym + 0.01, face_z + 0.045),
+            &[
+                Face::Left,
+                Face::Right,
+                Face::Bottom,
+                Face::Top,
+                Face::Front,
+            ],
+            HANDLE,
+        );
     }
 }
 
