@@ -361,12 +361,14 @@ pub struct InterpolateArgs {
     pub output: PathBuf,
 }
 
+/// The scenes of `study` and `evaluate`: the paper's suite or one scene.
 #[derive(Args, Debug)]
-pub struct EvaluateArgs {
-    /// Run the paper's protocol on the built-in scenes (Table III).
+pub struct SuiteArgs {
+    /// Run the paper's protocol on the built-in scenes, at the paper's light
+    /// positions (study: Tables I and II; evaluate: Tables III-VIII).
     #[arg(long, value_parser = ["paper"], conflicts_with = "scene")]
     pub suite: Option<String>,
-    /// A scene to evaluate instead (built-in name or file).
+    /// One scene instead (built-in name or file).
     #[arg(long)]
     pub scene: Option<String>,
     /// Light position index (built-in) or vertices (files).
@@ -375,6 +377,12 @@ pub struct EvaluateArgs {
     /// Radiance of a light given with --light on a file scene.
     #[arg(long)]
     pub radiance: Option<f64>,
+}
+
+#[derive(Args, Debug)]
+pub struct EvaluateArgs {
+    #[command(flatten)]
+    pub runs: SuiteArgs,
     #[command(flatten)]
     pub interpolant: InterpolantArgs,
     /// Width of the images in pixels.
@@ -438,18 +446,8 @@ pub struct TradeoffArgs {
 
 #[derive(Args, Debug)]
 pub struct StudyArgs {
-    /// Run the paper's protocol on the built-in scenes (Tables I and II).
-    #[arg(long, value_parser = ["paper"], conflicts_with = "scene")]
-    pub suite: Option<String>,
-    /// A scene to study instead (built-in name or file).
-    #[arg(long)]
-    pub scene: Option<String>,
-    /// Light position index (built-in) or vertices (files).
-    #[arg(long, allow_hyphen_values = true)]
-    pub light: Option<String>,
-    /// Radiance of a light given with --light on a file scene.
-    #[arg(long)]
-    pub radiance: Option<f64>,
+    #[command(flatten)]
+    pub runs: SuiteArgs,
     /// Directory for table1.md, table1.csv, table2.md, table2.csv.
     #[arg(short, long)]
     pub output: PathBuf,

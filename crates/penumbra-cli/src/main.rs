@@ -8,6 +8,7 @@ mod meshing;
 mod output;
 mod progress;
 mod scene_arg;
+mod suite;
 mod view;
 
 use clap::Parser;

@@ -205,6 +205,13 @@ impl Bvh {
         Some(mid)
     }
 
+    /// The primitives of leaf `node`.
+    #[inline]
+    fn leaf(&self, node: &Node) -> &[u32] {
+        let start = node.start_or_right as usize;
+        &self.order[start..start + node.count as usize]
+    }
+
     /// Visit every primitive in a leaf whose box passes `overlaps`; inner boxes
     /// failing `overlaps` prune their subtree.
     #[inline]
@@ -226,10 +233,7 @@ impl Bvh {
                 continue;
             }
             if node.count > 0 {
-                let s = node.start_or_right as usize;
-                for &prim in &self.order[s..s + node.count as usize] {
-                    visit(prim);
-                }
+                self.leaf(node).iter().for_each(|&prim| visit(prim));
             } else {
                 stack[top] = node.start_or_right;
                 stack[top + 1] = idx as u32 + 1;
@@ -263,8 +267,7 @@ impl Bvh {
                 continue;
             }
             if node.count > 0 {
-                let s = node.start_or_right as usize;
-                for &prim in &self.order[s..s + node.count as usize] {
+                for &prim in self.leaf(node) {
                     if let Some(t) = hit(prim, t_max) {
                         if t > t_min && t < t_max {
                             t_max = t;

@@ -7,11 +7,12 @@ use penumbra::evaluation::runs::{self, RowRuns, RunEvaluation, Settings, Variant
 use penumbra::evaluation::{self, ErrorRow};
 use penumbra::interpolation::Options;
 use penumbra::scene::Scene;
-use penumbra::study::paper::{suite, Group};
+use penumbra::study::paper::Group;
 
-use crate::args::{EvaluateArgs, SceneArgs};
+use crate::args::EvaluateArgs;
 use crate::output::AtomicDir;
-use crate::{interpolating, meshing, output, progress, scene_arg};
+use crate::suite::{self, Runs};
+use crate::{interpolating, meshing, output};
 
 /// Gain of the difference images (the paper's Fig. 18a).
 const DIFFERENCE_GAIN: f64 = 20.0;
@@ -111,9 +112,7 @@ fn record(run: &RunEvaluation) -> serde_json::Value {
 
 /// Refuse argument combinations `evaluate` cannot run.
 fn check_args(args: &EvaluateArgs) -> Result<()> {
-    if args.suite.is_some() && (args.light.is_some() || args.radiance.is_some()) {
-        bail!("--light and --radiance apply with --scene, not with --suite paper (which uses the paper's light positions)");
-    }
+    args.runs.check()?;
     if args.width == 0 || args.height == 0 || args.width > 16384 || args.height > 16384 {
         bail!("--width and --height must be between 1 and 16384");
     }
@@ -132,42 +131,26 @@ type Evaluated<'a> = (String, Vec<RunEvaluation>, Option<&'a Group>);
 /// Evaluate the paper's suite (`--suite paper`, every group's runs, with a
 /// progress bar) or one scene (`--scene`, its images kept).
 fn evaluate_all<'a>(
-    args: &EvaluateArgs,
-    groups: &'a [Group],
+    runs: &'a Runs,
     options: &Options,
     settings: &mut Settings,
     out: &AtomicDir,
 ) -> Result<Vec<Evaluated<'a>>> {
-    let mut evaluated: Vec<Evaluated<'a>> = Vec::new();
-    match (&args.suite, &args.scene) {
-        (Some(_), _) => {
-            let bar = progress::bar(groups.iter().map(|g| g.runs.len() as u64).sum(), "evaluate");
-            for g in groups {
-                let mut runs = Vec::new();
-                for (name, k) in &g.runs {
-                    let scene = penumbra::scene::builtin::load(name, *k)?;
-                    runs.push(evaluate(&scene, options, settings, out)?);
-                    bar.inc(1);
-                }
-                evaluated.push((g.label.to_string(), runs, Some(g)));
-            }
-            bar.finish_and_clear();
-        }
-        (None, Some(name)) => {
-            let scene = scene_arg::load(&SceneArgs {
-                scene: name.clone(),
-                light: args.light.clone().into_iter().collect(),
-                radiance: args.radiance.into_iter().collect(),
-                strict: false,
+    Ok(match runs {
+        Runs::Paper(groups) => {
+            let evaluated = suite::each_run(groups, "evaluate", |scene| {
+                evaluate(scene, options, settings, out)
             })?;
-            crate::meshing::single_light(&scene, "evaluate")?;
-            settings.keep_images = true;
-            let run = evaluate(&scene, options, settings, out)?;
-            evaluated.push((scene.name().to_string(), vec![run], None));
+            (groups.iter().zip(evaluated))
+                .map(|(g, runs)| (g.label.to_string(), runs, Some(g)))
+                .collect()
         }
-        (None, None) => bail!("give --suite paper or --scene NAME"),
-    }
-    Ok(evaluated)
+        Runs::One(scene) => {
+            settings.keep_images = true;
+            let run = evaluate(scene, options, settings, out)?;
+            vec![(scene.name().to_string(), vec![run], None)]
+        }
+    })
 }
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
@@ -180,8 +163,8 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         keep_images: args.images,
         ..Settings::default()
     };
-    let groups = suite();
-    let evaluated = evaluate_all(args, &groups, &options, &mut settings, &out)?;
+    let runs = args.runs.runs("evaluate")?;
+    let evaluated = evaluate_all(&runs, &options, &mut settings, &out)?;
     let rows: Vec<ErrorRow> = evaluated
         .iter()
         .map(|(label, runs, g)| row(label, runs, g.map(|g| g.paper_errors)))

@@ -272,6 +272,14 @@ fn duplicate_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -
     ))
 }
 
+/// Project `vertices` along the unit normal `n` onto the plane through `c`
+/// moved by `offset` along `n`.
+fn flatten(vertices: &mut [DVec3], c: DVec3, n: DVec3, offset: f64) {
+    for v in vertices {
+        *v -= n * ((*v - c).dot(n) - offset);
+    }
+}
+
 /// `coplanar-polygon`: One polygon projected into the plane of another.
 fn coplanar_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) -> Option<String> {
     // Polygon b projected onto polygon a's plane.
@@ -279,9 +287,7 @@ fn coplanar_polygon(desc: &mut SceneDescription, r: &mut impl Rng, np: usize) ->
     let va = desc.polygons[a].vertices.clone();
     let n = newell(&va).normalize_or_zero();
     let c = centroid(&va);
-    for v in &mut desc.polygons[b].vertices {
-        *v -= n * (*v - c).dot(n);
-    }
+    flatten(&mut desc.polygons[b].vertices, c, n, 0.0);
     Some(format!("polygon {b} into the plane of {a}"))
 }
 
@@ -341,9 +347,7 @@ fn into_light_plane(
             .get(r.random_range(0..desc.lights.len().max(1)))?,
     );
     let off = [0.0, 1e-16, 1e-13, 1e-10][r.random_range(0..4)] * size;
-    for v in &mut desc.polygons[p].vertices {
-        *v -= n * ((*v - c).dot(n) - off);
-    }
+    flatten(&mut desc.polygons[p].vertices, c, n, off);
     Some(format!(
         "polygon {p} into the light's plane (offset {off:.0e})"
     ))

@@ -60,6 +60,49 @@ impl Real for f64 {
     }
 }
 
+/// The vector-space operations of a jet (a value with its derivatives):
+/// `+`, `-`, negation and scaling by an `f64` act on the value and on every
+/// derivative alike; adding an `f64` moves the value only.
+macro_rules! jet_linear_ops {
+    ($jet:ident { $($part:ident),+ }) => {
+        impl Add for $jet {
+            type Output = Self;
+            #[inline]
+            fn add(self, o: Self) -> Self {
+                $jet { $($part: self.$part + o.$part),+ }
+            }
+        }
+        impl Sub for $jet {
+            type Output = Self;
+            #[inline]
+            fn sub(self, o: Self) -> Self {
+                $jet { $($part: self.$part - o.$part),+ }
+            }
+        }
+        impl Neg for $jet {
+            type Output = Self;
+            #[inline]
+            fn neg(self) -> Self {
+                $jet { $($part: -self.$part),+ }
+            }
+        }
+        impl Mul<f64> for $jet {
+            type Output = Self;
+            #[inline]
+            fn mul(self, o: f64) -> Self {
+                $jet { $($part: self.$part * o),+ }
+            }
+        }
+        impl Add<f64> for $jet {
+            type Output = Self;
+            #[inline]
+            fn add(self, o: f64) -> Self {
+                $jet { v: self.v + o, ..self }
+            }
+        }
+    };
+}
+
 /// A value with its gradient with respect to a 3D point: `(v, dv/dx, dv/dy, dv/dz)`.
 ///
 /// ```
@@ -87,26 +130,8 @@ impl Dual3 {
     }
 }
 
-impl Add for Dual3 {
-    type Output = Self;
-    #[inline]
-    fn add(self, o: Self) -> Self {
-        Dual3 {
-            v: self.v + o.v,
-            d: self.d + o.d,
-        }
-    }
-}
-impl Sub for Dual3 {
-    type Output = Self;
-    #[inline]
-    fn sub(self, o: Self) -> Self {
-        Dual3 {
-            v: self.v - o.v,
-            d: self.d - o.d,
-        }
-    }
-}
+jet_linear_ops!(Dual3 { v, d });
+
 impl Mul for Dual3 {
     type Output = Self;
     #[inline]
@@ -125,36 +150,6 @@ impl Div for Dual3 {
         Dual3 {
             v: self.v * inv,
             d: (self.d - o.d * (self.v * inv)) * inv,
-        }
-    }
-}
-impl Neg for Dual3 {
-    type Output = Self;
-    #[inline]
-    fn neg(self) -> Self {
-        Dual3 {
-            v: -self.v,
-            d: -self.d,
-        }
-    }
-}
-impl Add<f64> for Dual3 {
-    type Output = Self;
-    #[inline]
-    fn add(self, o: f64) -> Self {
-        Dual3 {
-            v: self.v + o,
-            d: self.d,
-        }
-    }
-}
-impl Mul<f64> for Dual3 {
-    type Output = Self;
-    #[inline]
-    fn mul(self, o: f64) -> Self {
-        Dual3 {
-            v: self.v * o,
-            d: self.d * o,
         }
     }
 }
@@ -373,28 +368,8 @@ impl Hyper3 {
     }
 }
 
-impl Add for Hyper3 {
-    type Output = Self;
-    #[inline]
-    fn add(self, o: Self) -> Self {
-        Hyper3 {
-            v: self.v + o.v,
-            d: self.d + o.d,
-            h: self.h + o.h,
-        }
-    }
-}
-impl Sub for Hyper3 {
-    type Output = Self;
-    #[inline]
-    fn sub(self, o: Self) -> Self {
-        Hyper3 {
-            v: self.v - o.v,
-            d: self.d - o.d,
-            h: self.h - o.h,
-        }
-    }
-}
+jet_linear_ops!(Hyper3 { v, d, h });
+
 impl Mul for Hyper3 {
     type Output = Self;
     #[inline]
@@ -413,38 +388,6 @@ impl Div for Hyper3 {
         // a / b = a * (1 / b), with (1/x)' = -1/x^2 and (1/x)'' = 2/x^3.
         let inv = 1.0 / o.v;
         self * o.chain(inv, -inv * inv, 2.0 * inv * inv * inv)
-    }
-}
-impl Neg for Hyper3 {
-    type Output = Self;
-    #[inline]
-    fn neg(self) -> Self {
-        Hyper3 {
-            v: -self.v,
-            d: -self.d,
-            h: -self.h,
-        }
-    }
-}
-impl Add<f64> for Hyper3 {
-    type Output = Self;
-    #[inline]
-    fn add(self, o: f64) -> Self {
-        Hyper3 {
-            v: self.v + o,
-            ..self
-        }
-    }
-}
-impl Mul<f64> for Hyper3 {
-    type Output = Self;
-    #[inline]
-    fn mul(self, o: f64) -> Self {
-        Hyper3 {
-            v: self.v * o,
-            d: self.d * o,
-            h: self.h * o,
-        }
     }
 }
 
