@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{penumbra, temp_dir};
+use common::{channel_difference, penumbra, temp_dir};
 
 fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
@@ -129,17 +129,9 @@ fn render_through_the_mesh_equals_exact() {
         ]);
         assert_eq!(code, 0, "{err}");
     }
-    let (a, b) = (
-        image::open(&exact).unwrap().to_rgb8(),
-        image::open(&mesh).unwrap().to_rgb8(),
-    );
-    let worst = a
-        .pixels()
-        .zip(b.pixels())
-        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] as i32 - q[c] as i32).abs()))
-        .max();
-    assert!(worst.unwrap() <= 1, "largest channel difference {worst:?}");
-    assert!(a.pixels().any(|p| p[0] > 50), "the image is not black");
+    let (worst, lit) = channel_difference(&exact, &mesh, 50);
+    assert!(worst <= 1, "largest channel difference {worst}");
+    assert!(lit, "the image is not black");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{penumbra, temp_dir};
+use common::{assert_each_refused, penumbra, temp_dir};
 
 fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
@@ -197,7 +197,7 @@ fn bench_interpolate_reports_every_stage() {
 
 #[test]
 fn bad_interpolant_arguments_name_the_parameter() {
-    for (args, needle) in [
+    let cases = [
         (vec!["--eps", "-1"], "--eps"),
         (vec!["--eps", "nan"], "--eps"),
         (vec!["--max-passes", "99"], "--max-passes"),
@@ -210,24 +210,8 @@ fn bad_interpolant_arguments_name_the_parameter() {
             "--linear-tol",
         ),
         (vec!["--ss-tol", "2"], "--ss-tol"),
-    ] {
-        let dir = temp_dir("interpolate-bad");
-        let mut all = vec![
-            "interpolate",
-            "--scene",
-            "cornell-box",
-            "-o",
-            dir.to_str().unwrap(),
-        ];
-        all.extend(&args);
-        let (code, _, err) = penumbra(&all);
-        assert_ne!(code, 0, "{args:?}");
-        assert!(
-            err.contains(needle) && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
-        assert!(!dir.join("stats.json").exists(), "{args:?} wrote output");
-    }
+    ];
+    assert_each_refused("interpolate", "cornell-box", &cases, "stats.json");
 }
 
 #[test]

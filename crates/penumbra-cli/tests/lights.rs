@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{penumbra, temp_dir};
+use common::{channel_difference, penumbra, temp_dir};
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (code, stdout, stderr) = penumbra(args);
@@ -129,18 +129,9 @@ fn render_through_the_meshes_matches_exact() {
         ]);
         assert_eq!(code, 0, "{stderr}");
     }
-    let (a, b) = (
-        image::open(&exact).unwrap().to_rgb8(),
-        image::open(&mesh).unwrap().to_rgb8(),
-    );
-    let worst = a
-        .pixels()
-        .zip(b.pixels())
-        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] as i32 - q[c] as i32).abs()))
-        .max()
-        .unwrap();
+    let (worst, lit) = channel_difference(&exact, &mesh, 20);
     assert!(worst <= 1, "pixels differ by {worst}");
-    assert!(a.pixels().any(|p| p[0] > 20), "the image is lit");
+    assert!(lit, "the image is lit");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{penumbra, temp_dir};
+use common::{assert_each_refused, penumbra, temp_dir};
 
 #[test]
 fn tradeoff_writes_its_files() {
@@ -47,7 +47,7 @@ fn tradeoff_writes_its_files() {
 
 #[test]
 fn bad_tradeoff_arguments_name_the_parameter() {
-    for (args, needle) in [
+    let cases = [
         (vec!["--area-tols", "0.01,1.5"], "--area-tols"),
         (vec!["--area-tols", "x"], "--area-tols"),
         (vec!["--linear-tols", "-1"], "--linear-tols"),
@@ -55,24 +55,8 @@ fn bad_tradeoff_arguments_name_the_parameter() {
         (vec!["--combined", "0.01:inf"], "--combined"),
         (vec!["--width", "0"], "--width"),
         (vec!["--points", "0"], "--points"),
-    ] {
-        let dir = temp_dir("tradeoff-bad");
-        let mut all = vec![
-            "tradeoff",
-            "--scene",
-            "cornell-box",
-            "-o",
-            dir.to_str().unwrap(),
-        ];
-        all.extend(&args);
-        let (code, _, err) = penumbra(&all);
-        assert_ne!(code, 0, "{args:?}");
-        assert!(
-            err.contains(needle) && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
-        assert!(!dir.join("tradeoff.json").exists(), "{args:?} wrote output");
-    }
+    ];
+    assert_each_refused("tradeoff", "cornell-box", &cases, "tradeoff.json");
 }
 
 #[test]

@@ -342,10 +342,7 @@ fn into_light_plane(
     np: usize,
 ) -> Option<String> {
     let p = r.random_range(0..np);
-    let (c, n) = light_plane(
-        desc.lights
-            .get(r.random_range(0..desc.lights.len().max(1)))?,
-    );
+    let (c, n) = random_light_plane(desc, r)?;
     let off = [0.0, 1e-16, 1e-13, 1e-10][r.random_range(0..4)] * size;
     flatten(&mut desc.polygons[p].vertices, c, n, off);
     Some(format!(
@@ -361,10 +358,7 @@ fn vertex_in_light_plane(
     np: usize,
 ) -> Option<String> {
     let p = r.random_range(0..np);
-    let (c, n) = light_plane(
-        desc.lights
-            .get(r.random_range(0..desc.lights.len().max(1)))?,
-    );
+    let (c, n) = random_light_plane(desc, r)?;
     let vs = &desc.polygons[p].vertices;
     if vs.is_empty() {
         return None;
@@ -429,6 +423,14 @@ fn light_plane(light: &Light) -> (DVec3, DVec3) {
         centroid(&light.vertices),
         newell(&light.vertices).normalize_or(DVec3::Y),
     )
+}
+
+/// The plane of a light picked at random, if the scene has one.
+fn random_light_plane(desc: &SceneDescription, r: &mut impl Rng) -> Option<(DVec3, DVec3)> {
+    let light = desc
+        .lights
+        .get(r.random_range(0..desc.lights.len().max(1)))?;
+    Some(light_plane(light))
 }
 
 /// Byte ranges of the number tokens in JSON text.
