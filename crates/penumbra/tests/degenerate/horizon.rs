@@ -46,15 +46,7 @@ fn wall_receiver_next_to_a_ceiling_light() {
 #[test]
 fn horizon_through_light_vertices() {
     // A diamond light; the wall x = 0 (facing +x) passes through two of its vertices.
-    let diamond = Light::new(
-        vec![
-            v(0.5, 1.0, 0.0),
-            v(0.0, 1.0, 0.5),
-            v(-0.5, 1.0, 0.0),
-            v(0.0, 1.0, -0.5),
-        ],
-        1.0,
-    );
+    let diamond = diamond_light();
     let wall = poly(&[
         v(0.0, 1.0, -1.0),
         v(0.0, 1.0, 1.0),

@@ -28,19 +28,7 @@ fn non_convex_occluders() {
     );
     // A U whose prongs reach far beyond the pyramid: clipping them bridges the
     // prongs along a pyramid side (outside the light).
-    let u_bridged = hpoly(
-        &[
-            (-0.2, -0.1),
-            (0.2, -0.1),
-            (0.2, 1.0),
-            (0.1, 1.0),
-            (0.1, 0.0),
-            (-0.1, 0.0),
-            (-0.1, 1.0),
-            (-0.2, 1.0),
-        ],
-        0.5,
-    );
+    let u_bridged = long_u(0.5);
     let cases = [
         ("L inside", l_inside, 2, BackprojectionType::SimpleConcave),
         (

@@ -28,28 +28,8 @@ fn scale_cases() -> Vec<ScaleCase> {
         v(0.1, 1.5, 0.2),
         v(0.1, 1.5, -0.2),
     ]);
-    let u = poly(&hpoly(
-        &[
-            (-0.2, -0.1),
-            (0.2, -0.1),
-            (0.2, 1.0),
-            (0.1, 1.0),
-            (0.1, 0.0),
-            (-0.1, 0.0),
-            (-0.1, 1.0),
-            (-0.2, 1.0),
-        ],
-        0.5,
-    ));
-    let diamond = Light::new(
-        vec![
-            v(0.5, 1.0, 0.0),
-            v(0.0, 1.0, 0.5),
-            v(-0.5, 1.0, 0.0),
-            v(0.0, 1.0, -0.5),
-        ],
-        1.0,
-    );
+    let u = poly(&long_u(0.5));
+    let diamond = diamond_light();
     let case = |what, polygons, light, point, receiver| ScaleCase {
         what,
         polygons,

@@ -73,6 +73,38 @@ pub fn square_light() -> Light {
     rect_light(-0.5, 0.5, -0.5, 0.5, 1.0)
 }
 
+/// The unit square light turned by 45 degrees about the vertical: vertices
+/// on the x and z axes at distance 0.5, height 1, emitting downwards.
+pub fn diamond_light() -> Light {
+    Light::new(
+        vec![
+            v(0.5, 1.0, 0.0),
+            v(0.0, 1.0, 0.5),
+            v(-0.5, 1.0, 0.0),
+            v(0.0, 1.0, -0.5),
+        ],
+        1.0,
+    )
+}
+
+/// A U at height `y`: a bar `|x| <= 0.2`, `-0.1 <= z <= 0`, with two prongs
+/// `0.1 <= |x| <= 0.2` reaching to `z = 1`.
+pub fn long_u(y: f64) -> Vec<DVec3> {
+    hpoly(
+        &[
+            (-0.2, -0.1),
+            (0.2, -0.1),
+            (0.2, 1.0),
+            (0.1, 1.0),
+            (0.1, 0.0),
+            (-0.1, 0.0),
+            (-0.1, 1.0),
+            (-0.2, 1.0),
+        ],
+        y,
+    )
+}
+
 /// A regular `n`-gon of circumradius `r` at height `h`, first vertex at angle
 /// `phase` from +x towards +z, emitting downwards.
 pub fn ngon_light(n: usize, r: f64, h: f64, phase: f64) -> Light {
