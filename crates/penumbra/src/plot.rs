@@ -175,6 +175,35 @@ pub fn segment_receiver(scene: &Scene, from: DVec3, to: DVec3) -> Result<Polygon
     Ok(a)
 }
 
+/// The smallest and largest of the finite `values`, if there are any.
+fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.filter(|v| v.is_finite()).fold(None, |b, v| match b {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((v.min(lo), v.max(hi))),
+    })
+}
+
+/// The smallest and largest of the positive, finite `values` (the ones a
+/// log axis can show), if there are any.
+fn log_bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    bounds(values.filter(|v| *v > 0.0))
+}
+
+/// The chart builder of a log-log panel: its caption, margins and label
+/// areas, shared by the scaling and trade-off plots.
+fn log_log_builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .caption(caption, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(70);
+    builder
+}
+
 /// Register the bundled DejaVu Sans as `sans-serif` for plotters (once).
 pub(crate) fn register_font() {
     static FONT: std::sync::Once = std::sync::Once::new();
@@ -244,11 +273,7 @@ where
         .flat_map(|p| p.samples.iter().map(get))
         .filter(|v| v.is_finite())
         .collect();
-    let (mut lo, mut hi) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
+    let (mut lo, mut hi) = bounds(values.iter().copied()).unwrap_or((0.0, 0.0));
     if !(hi > lo) {
         (lo, hi) = (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
     }

@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{bitmap_png, register_font, COLOURS};
+use super::{bitmap_png, log_bounds, log_log_builder, register_font, COLOURS};
 
 /// One measured scene size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,14 +22,9 @@ pub struct ScalingPoint {
 /// are none. (The axis' key points start at a power of ten: a range starting
 /// between two would leave its first values unlabelled.)
 fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-    if !(hi >= lo) {
+    let Some((lo, hi)) = log_bounds(values) else {
         return 1.0..10.0;
-    }
+    };
     let pad = 10f64.powf(1.0 / 12.0);
     let decade = |v: f64, round: fn(f64) -> f64| 10f64.powf(round(v.log10()));
     // A hair wider: the axis finds its first power of ten by rounding a
@@ -75,11 +70,7 @@ where
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
     let xs = log_range(points.iter().map(|p| p.0));
     let ys = log_range(points.iter().map(|p| p.1));
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 16))
-        .margin(10)
-        .x_label_area_size(36)
-        .y_label_area_size(70)
+    let mut chart = log_log_builder(area, caption)
         .build_cartesian_2d(xs.log_scale(), ys.log_scale())
         .map_err(|e| e.to_string())?;
     // Many key points (1, 2, ..., 9 per decade while they fit), labelled only

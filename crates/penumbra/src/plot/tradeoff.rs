@@ -8,7 +8,7 @@ use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{bitmap_png, register_font, COLOURS};
+use super::{bitmap_png, log_bounds, log_log_builder, register_font, COLOURS};
 use crate::evaluation::tradeoff::{Row, Series, Tradeoff};
 
 /// The series drawn, with their colours and legends.
@@ -36,14 +36,9 @@ fn label(r: &Row) -> String {
 /// each side (in ratio), and `head` of its span (in decades) more above;
 /// `1..10` if there are none.
 fn tight_range(values: impl Iterator<Item = f64>, head: f64) -> std::ops::Range<f64> {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-    if !(hi >= lo) {
+    let Some((lo, hi)) = log_bounds(values) else {
         return 1.0..10.0;
-    }
+    };
     let span = (hi / lo).max(1.5);
     (lo / 1.1)..(hi * 1.1 * span.powf(head))
 }
@@ -175,11 +170,7 @@ where
     let rows = || data.t.rows.iter().filter(|r| data.drawable(r));
     let xs = tight_range(rows().map(|r| r.nodes as f64), 0.0);
     let ys = tight_range(rows().map(data.y), 0.8);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 16))
-        .margin(10)
-        .x_label_area_size(36)
-        .y_label_area_size(70)
+    let mut chart = log_log_builder(area, caption)
         .build_cartesian_2d(
             xs.clone().log_scale().with_key_points(key_points(&xs)),
             ys.clone().log_scale().with_key_points(key_points(&ys)),
