@@ -3,6 +3,8 @@
 //! drawings of reduction and degree selection (Figs. 13-15) parse, count
 //! what they show, and their PNGs decode at the drawing's size.
 
+mod common;
+
 use penumbra::export::{self, drawing::Drawing, interpolant, View};
 use penumbra::interpolation::{DegreeSelection, Options, ReceiverInterpolant};
 use penumbra::{mesh, reduction, scene::builtin};
@@ -55,15 +57,7 @@ fn glb_reads_back_and_covers_every_receiver() {
     let scene = builtin::load("desk-drawers", 2).unwrap();
     let m = mesh::mesh_scene(&scene);
     let glb = export::scene_glb(&scene, &m);
-    let gltf = gltf::Gltf::from_slice(&glb).expect("a valid GLB");
-    let blob = gltf.blob.as_deref().expect("binary chunk");
-    let prim = gltf.meshes().next().unwrap().primitives().next().unwrap();
-    let reader = prim.reader(|_| Some(blob));
-    let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
-    let colours: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
-    assert_eq!(positions.len(), colours.len());
-    assert_eq!(positions.len() % 3, 0);
-    assert!(colours.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
+    let (positions, colours) = common::glb_triangles(&glb);
     // The triangles cover every receiver exactly once: their areas add up.
     let area: f64 = positions
         .chunks_exact(3)

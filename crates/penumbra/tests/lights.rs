@@ -326,15 +326,7 @@ fn the_overlays_glb_reads_back_and_covers_every_lit_side() {
     let m = mesh::mesh_lights(&scene, &|| {});
     let overlays = m.overlays(&scene);
     let glb = penumbra::export::overlay::overlays_glb(&scene, &m, &overlays);
-    let gltf = gltf::Gltf::from_slice(&glb).expect("a valid GLB");
-    let blob = gltf.blob.as_deref().expect("binary chunk");
-    let prim = gltf.meshes().next().unwrap().primitives().next().unwrap();
-    let reader = prim.reader(|_| Some(blob));
-    let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
-    let colours: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
-    assert_eq!(positions.len(), colours.len());
-    assert_eq!(positions.len() % 3, 0);
-    assert!(colours.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
+    let (positions, colours) = common::glb_triangles(&glb);
     assert!(colours.iter().flatten().any(|&c| c > 0.5), "lit somewhere");
     // The triangles cover every overlay once: their areas add up to the
     // lit sides' areas (single precision positions).

@@ -71,3 +71,19 @@ pub fn penumbra_points(scene: &Scene, count: usize, tries: usize, r: &mut impl R
     }
     out
 }
+
+/// The triangles of a GLB's first primitive, read with the independent
+/// `gltf` reader: positions and vertex colours, one of each per vertex,
+/// three vertices per triangle, every colour channel in `[0, 1]`.
+pub fn glb_triangles(glb: &[u8]) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+    let gltf = gltf::Gltf::from_slice(glb).expect("a valid GLB");
+    let blob = gltf.blob.as_deref().expect("binary chunk");
+    let prim = gltf.meshes().next().unwrap().primitives().next().unwrap();
+    let reader = prim.reader(|_| Some(blob));
+    let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+    let colours: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
+    assert_eq!(positions.len(), colours.len());
+    assert_eq!(positions.len() % 3, 0);
+    assert!(colours.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
+    (positions, colours)
+}
