@@ -1,0 +1,131 @@
+//! Adjacency (`docs/ARCHITECTURE.md`, *Scene and topology*): the edges at
+//! each vertex, objects as connected components of polygons sharing edges,
+//! and the local surface structure the events need: folds (edges of two
+//! consistently oriented polygons) and discs (vertices surrounded by one
+//! closed fan of polygons).
+
+use std::collections::HashMap;
+
+use super::{EdgeId, PolygonId, Topology, VertexId};
+
+/// The root of `i` in a union-find forest `parent`, halving the path on
+/// the way.
+pub(super) fn root(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+impl Topology {
+    /// The edges incident to each vertex, in edge order.
+    pub(super) fn incident_edges(&self) -> Vec<Vec<EdgeId>> {
+        let mut incident = vec![Vec::new(); self.vertices.len()];
+        for (e, [a, b]) in self.edges.iter().enumerate() {
+            incident[*a as usize].push(e as EdgeId);
+            incident[*b as usize].push(e as EdgeId);
+        }
+        incident
+    }
+
+    /// Object ids: explicit ones kept, the others numbered by connected component
+    /// after the largest explicit id.
+    pub(super) fn objects(&self, explicit: &[Option<u32>]) -> Vec<u32> {
+        let n = explicit.len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        for adj in &self.edge_polygons {
+            for w in adj.windows(2) {
+                let (a, b) = (
+                    root(&mut parent, w[0] as usize),
+                    root(&mut parent, w[1] as usize),
+                );
+                parent[a] = b;
+            }
+        }
+        let mut next = explicit.iter().flatten().max().map_or(0, |m| m + 1);
+        let mut component_id: HashMap<usize, u32> = HashMap::new();
+        (0..n)
+            .map(|i| match explicit[i] {
+                Some(id) => id,
+                None => {
+                    let root = root(&mut parent, i);
+                    *component_id.entry(root).or_insert_with(|| {
+                        next += 1;
+                        next - 1
+                    })
+                }
+            })
+            .collect()
+    }
+
+    /// The two polygons of edge `e` if it is a *fold*: an edge of exactly two
+    /// polygons that run along it in opposite directions (consistently
+    /// oriented), so their right-hand normals point to the same side of the
+    /// surface they form. `None` for a boundary, non-manifold or
+    /// inconsistently oriented edge.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    /// let mut tris = [vec![o, y, x], vec![o, x, z]]; // share o-x, opposite ways
+    /// let tol = Tolerance::for_diameter(2.0).unwrap();
+    /// let topo = Topology::weld(tris.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// let shared = topo.polygon_edges(0)[2]; // x back to o
+    /// assert_eq!(topo.fold(shared), Some([0, 1]));
+    /// assert_eq!(topo.fold(topo.polygon_edges(0)[0]), None); // a boundary edge
+    /// ```
+    pub fn fold(&self, e: EdgeId) -> Option<[PolygonId; 2]> {
+        self.folds[e as usize]
+    }
+
+    pub(super) fn find_fold(&self, e: EdgeId) -> Option<[PolygonId; 2]> {
+        let &[p, q] = self.edge_polygons[e as usize].as_slice() else {
+            return None;
+        };
+        let [a, b] = self.edges[e as usize];
+        (self.runs_forward(p, a, b)? != self.runs_forward(q, a, b)?).then_some([p, q])
+    }
+
+    /// Whether polygon `p` runs along its edge from `a` to `b` (`None` if
+    /// `a`-`b` is not one of its edges).
+    fn runs_forward(&self, p: PolygonId, a: VertexId, b: VertexId) -> Option<bool> {
+        let vs = &self.polygon_vertices[p as usize];
+        let n = vs.len();
+        (0..n).find_map(|k| match (vs[k], vs[(k + 1) % n]) {
+            (x, y) if x == a && y == b => Some(true),
+            (x, y) if x == b && y == a => Some(false),
+            _ => None,
+        })
+    }
+
+    /// The polygons around vertex `v` if they form a *disc*: every edge at
+    /// `v` is a [`fold`](Self::fold), and going from polygon to polygon
+    /// across them visits each once and comes back (one closed fan, not two
+    /// cones touching at `v`). `None` otherwise.
+    pub fn disc(&self, v: VertexId) -> Option<Vec<PolygonId>> {
+        let edges = &self.vertex_edges[v as usize];
+        let folds: Vec<[PolygonId; 2]> =
+            edges.iter().map(|&e| self.fold(e)).collect::<Option<_>>()?;
+        if folds.len() < 3 {
+            return None;
+        }
+        let mut fan = vec![folds[0][0]];
+        let (mut at, mut via) = (folds[0][1], 0);
+        while at != fan[0] {
+            if fan.len() > folds.len() {
+                return None;
+            }
+            fan.push(at);
+            // The other fold of polygon `at` at `v`.
+            via = (0..folds.len()).find(|&k| k != via && folds[k].contains(&at))?;
+            at = if folds[via][0] == at {
+                folds[via][1]
+            } else {
+                folds[via][0]
+            };
+        }
+        (fan.len() == folds.len()).then_some(fan)
+    }
+}
