@@ -94,16 +94,26 @@
 //! assert_eq!(scene.to_world(DVec3::new(-1.0, -1.0, 0.0)), far + DVec3::new(-1.0, -1.0, 0.0));
 //! ```
 
+//!
+//! The input data are in `description`; [`Scene::build`] is in `build`,
+//! the local frame's origin in `local_frame`, and the closed solids as the
+//! light sees them in `solids`.
+
+mod build;
 pub mod builtin;
+mod description;
 mod error;
 pub mod json;
 mod light_arg;
+mod local_frame;
 pub mod obj;
 mod ray;
 mod repair;
 mod sample;
+mod solids;
 mod validate;
 
+pub use description::{Light, Polygon, Rgb, SceneDescription, View};
 pub use error::SceneError;
 pub use light_arg::parse_light_arg;
 pub use repair::Repair;
@@ -112,112 +122,10 @@ pub use sample::SurfaceSampler;
 use std::sync::Arc;
 
 use glam::{DVec2, DVec3};
-use serde::{Deserialize, Serialize};
 
 use crate::accel::{Aabb, Bvh};
 use crate::geometry::{Frame, Plane, Tolerance};
 use crate::topology::Topology;
-
-/// Linear RGB reflectance (or colour), each channel in `[0, 1]`.
-pub type Rgb = [f64; 3];
-
-/// One input polygon: planar, simple (convex or not), at least three vertices.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Polygon {
-    /// Vertices in order; the normal follows the right-hand rule (receivers are two-sided).
-    pub vertices: Vec<DVec3>,
-    /// Optional name, used in messages and outputs.
-    pub name: Option<String>,
-    /// Diffuse reflectance (linear RGB).
-    pub reflectance: Rgb,
-    /// Object id; `None` means "the connected component of welded polygons".
-    pub object: Option<u32>,
-    /// The line of the file it was read from, if known (OBJ faces), for messages.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub line: Option<usize>,
-}
-
-impl Polygon {
-    /// A grey (reflectance 0.7) polygon with no name and an automatic object id.
-    pub fn new(vertices: Vec<DVec3>) -> Self {
-        Polygon {
-            vertices,
-            name: None,
-            reflectance: [0.7; 3],
-            object: None,
-            line: None,
-        }
-    }
-
-    /// The same polygon with a name.
-    pub fn named(mut self, name: impl Into<String>) -> Self {
-        self.name = Some(name.into());
-        self
-    }
-
-    /// The same polygon with a reflectance.
-    pub fn with_reflectance(mut self, reflectance: Rgb) -> Self {
-        self.reflectance = reflectance;
-        self
-    }
-}
-
-/// An emitter: one planar simple polygon (convex or not), one-sided Lambertian
-/// with constant radiance, emitting on the side from which its vertices are
-/// counter-clockwise. A non-convex emitter is lit as its convex pieces.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Light {
-    /// Vertices, counter-clockwise seen from the lit side.
-    pub vertices: Vec<DVec3>,
-    /// Radiance `L` (W m^-2 sr^-1, or any consistent unit).
-    pub radiance: f64,
-}
-
-impl Light {
-    /// A light from its vertices and radiance.
-    pub fn new(vertices: Vec<DVec3>, radiance: f64) -> Self {
-        Light { vertices, radiance }
-    }
-}
-
-/// A named pinhole camera for images of a scene (world coordinates in a
-/// [`SceneDescription`], local in a built [`Scene`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct View {
-    /// Name used on the command line (`--view NAME`).
-    pub name: String,
-    /// Eye position.
-    pub eye: DVec3,
-    /// Point looked at.
-    pub target: DVec3,
-    /// Up direction.
-    #[serde(default = "default_up")]
-    pub up: DVec3,
-    /// Vertical field of view in degrees.
-    #[serde(default = "default_fov")]
-    pub fov_y_deg: f64,
-}
-
-fn default_up() -> DVec3 {
-    DVec3::Y
-}
-
-fn default_fov() -> f64 {
-    45.0
-}
-
-/// Unvalidated scene data, as read from a file or generated.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneDescription {
-    /// Scene name.
-    pub name: String,
-    /// All polygons; each is an occluder and a receiver.
-    pub polygons: Vec<Polygon>,
-    /// The emitters (at least one).
-    pub lights: Vec<Light>,
-    /// Named camera views (may be empty: a default view is derived).
-    pub views: Vec<View>,
-}
 
 /// Geometry derived once per polygon: its plane, a 2D frame and the vertices in it.
 #[derive(Clone, Debug)]
@@ -292,112 +200,6 @@ struct Shared {
 }
 
 impl Scene {
-    /// Validate a description (world coordinates) and build the scene in its
-    /// local frame (module documentation). `origin` (a file name or a built-in
-    /// scene name) prefixes every error message. Every invalid polygon is an
-    /// error ([`Repair::Strict`]).
-    pub fn build(desc: SceneDescription, origin: &str) -> Result<Scene, SceneError> {
-        Scene::build_with(desc, origin, Repair::Strict).map(|(scene, _)| scene)
-    }
-
-    /// [`Scene::build`], repairing what `repair` allows instead of refusing
-    /// it, with one warning line per kind of repair made ([`Repair`]).
-    ///
-    /// ```
-    /// use penumbra::scene::{Scene, SceneDescription, Polygon, Light, Repair};
-    /// use glam::DVec3;
-    /// let quad = |z: f64| Polygon::new(vec![
-    ///     DVec3::new(-1.0, -1.0, z), DVec3::new(1.0, -1.0, z),
-    ///     DVec3::new(1.0, 1.0, z), DVec3::new(-1.0, 1.0, z),
-    /// ]);
-    /// let sliver = Polygon::new(vec![DVec3::ZERO, DVec3::X, DVec3::ZERO]);
-    /// let desc = SceneDescription {
-    ///     name: "with a sliver".into(),
-    ///     polygons: vec![quad(0.0), sliver, quad(0.5).with_reflectance([1.5, 0.5, 0.5])],
-    ///     lights: vec![Light::new(vec![
-    ///         DVec3::new(-0.5, -0.5, 1.0), DVec3::new(-0.5, 0.5, 1.0),
-    ///         DVec3::new(0.5, 0.5, 1.0), DVec3::new(0.5, -0.5, 1.0),
-    ///     ], 1.0)],
-    ///     views: vec![],
-    /// };
-    /// assert!(Scene::build(desc.clone(), "example").is_err());
-    /// let (scene, warnings) = Scene::build_with(desc, "example", Repair::Forgive).unwrap();
-    /// assert_eq!(scene.polygons().len(), 2);
-    /// assert_eq!(scene.polygons()[1].reflectance, [1.0, 0.5, 0.5]);
-    /// assert_eq!(warnings.len(), 2);
-    /// ```
-    pub fn build_with(
-        desc: SceneDescription,
-        origin: &str,
-        repair: Repair,
-    ) -> Result<(Scene, Vec<String>), SceneError> {
-        validate::coordinates(&desc, origin)?;
-        let Some((lo, hi)) = validate::bounds(&desc) else {
-            return Err(validate::no_light(origin));
-        };
-        let diameter = (hi - lo).length();
-        let tolerance = Tolerance::for_diameter(diameter)
-            .map_err(|e| SceneError::invalid(origin, e.to_string()))?;
-        let frame_origin = local_origin(lo, hi, diameter);
-        let mut desc = desc;
-        if frame_origin != DVec3::ZERO {
-            let vertices = desc
-                .polygons
-                .iter_mut()
-                .flat_map(|p| p.vertices.iter_mut())
-                .chain(desc.lights.iter_mut().flat_map(|l| l.vertices.iter_mut()));
-            for v in vertices {
-                *v -= frame_origin;
-            }
-            for view in &mut desc.views {
-                view.eye -= frame_origin;
-                view.target -= frame_origin;
-            }
-        }
-        let mut lights = Vec::new();
-        for (index, light) in desc.lights.iter().enumerate() {
-            lights.extend(validate::emitter(
-                light,
-                index,
-                desc.lights.len(),
-                &tolerance,
-                origin,
-            )?);
-        }
-        let (mut polygons, warnings) = repair::polygons(desc.polygons, &tolerance, origin, repair)?;
-        if polygons.is_empty() {
-            return Err(SceneError::invalid(origin, "the scene has no polygons"));
-        }
-        let topology = Topology::weld(
-            polygons
-                .iter_mut()
-                .map(|p| (p.vertices.as_mut_slice(), p.object)),
-            &tolerance,
-        );
-        let geometry: Vec<PolygonGeometry> = polygons.iter().map(polygon_geometry).collect();
-        let bvh = Bvh::build(&geometry.iter().map(|g| g.bounds).collect::<Vec<_>>());
-        let mut views = desc.views;
-        if views.is_empty() {
-            views.push(default_view(&geometry, &lights[0]));
-        }
-        let scene = Scene {
-            shared: Arc::new(Shared {
-                name: desc.name,
-                polygons,
-                geometry,
-                topology,
-                bvh,
-                tolerance,
-                views,
-                origin: frame_origin,
-                emitters: desc.lights.len(),
-            }),
-            lights: lights.into(),
-            active: 0,
-        };
-        Ok((scene, warnings))
-    }
-
     /// The same scene as lit by light `k` of [`Scene::lights`] alone: what
     /// every single-light stage (events, backprojection, mesh, irradiance at
     /// a point) then sees as [`Scene::light`]. Shares the geometry.
@@ -489,53 +291,6 @@ impl Scene {
             .iter()
             .all(|&v| self.light_height(v) == 0.0)
     }
-    /// Whether closed solid `s` ([`Topology::solid`]) lies wholly on the
-    /// lit side of the light's plane, beyond the weld distance: then the
-    /// light is outside it, and every segment from a point inside it to the
-    /// light leaves it through one of its polygons.
-    pub fn solid_before_light(&self, s: u32) -> bool {
-        let [lo, hi] = self.topology().solid_bounds(s);
-        let weld = self.shared.tolerance.weld;
-        (0..8).all(|k| {
-            let corner = DVec3::new(
-                if k & 1 == 0 { lo.x } else { hi.x },
-                if k & 2 == 0 { lo.y } else { hi.y },
-                if k & 4 == 0 { lo.z } else { hi.z },
-            );
-            self.light().plane.signed_distance(corner) > weld
-        })
-    }
-    /// Whether polygon `id` lies strictly inside a convex closed solid in
-    /// front of the light ([`Topology::buried_in`],
-    /// [`Self::solid_before_light`]): it receives no light on either side,
-    /// hides nothing that solid does not, and every event of its edges and
-    /// vertices is hidden by that solid.
-    pub fn buried(&self, id: u32) -> bool {
-        self.topology()
-            .buried_in(id)
-            .is_some_and(|s| self.solid_before_light(s))
-    }
-    /// Whether the side of polygon `id` whose normal is `normal` lies inside
-    /// a closed solid in front of the light ([`Self::solid_before_light`]):
-    /// the side faces into its own solid, or the polygon is
-    /// [buried](Self::buried) in another; no light reaches it.
-    pub fn sealed_side(&self, id: u32, normal: DVec3) -> bool {
-        if self.buried(id) {
-            return true;
-        }
-        let Some((s, sign)) = self.solid_side(id) else {
-            return false;
-        };
-        let outward = self.geometry(id as usize).plane.normal * sign;
-        normal.dot(outward) < 0.0 && self.solid_before_light(s)
-    }
-    /// The closed solid of polygon `id` and the sign that turns the
-    /// polygon's right-hand normal outward ([`Topology::solid_faces_out`]).
-    pub fn solid_side(&self, id: u32) -> Option<(u32, f64)> {
-        let topo = self.topology();
-        let s = topo.solid(id)?;
-        Some((s, if topo.solid_faces_out(s) { 1.0 } else { -1.0 }))
-    }
     /// Welded vertices, edges and adjacency.
     pub fn topology(&self) -> &Topology {
         &self.shared.topology
@@ -574,65 +329,5 @@ impl Scene {
             Some(n) => format!("polygon {i} (\"{n}\")"),
             None => format!("polygon {i}"),
         }
-    }
-}
-
-/// The origin of the local frame of a scene with bounding box `lo..hi` and
-/// diameter `d` (module documentation, "World and local coordinates").
-fn local_origin(lo: DVec3, hi: DVec3, d: f64) -> DVec3 {
-    // The smallest power of two at or above 2 d (d is a normal number).
-    let mut g = (2.0 * d).log2().ceil().exp2();
-    while g < 2.0 * d {
-        g *= 2.0;
-    }
-    while g * 0.5 >= 2.0 * d {
-        g *= 0.5;
-    }
-    let centre = lo * 0.5 + hi * 0.5;
-    DVec3::from_array(centre.to_array().map(|c| {
-        if c.abs() <= g {
-            0.0
-        } else {
-            (c / g).round_ties_even() * g
-        }
-    }))
-}
-
-fn polygon_geometry(polygon: &Polygon) -> PolygonGeometry {
-    let vs = &polygon.vertices;
-    let newell = crate::geometry::newell_normal(vs);
-    let centroid = crate::geometry::vertex_centroid(vs);
-    let plane = Plane::from_point_normal(centroid, newell);
-    let frame = Frame::new(centroid, plane.normal, vs[1] - vs[0]);
-    let local = vs.iter().map(|&p| frame.to_local(p)).collect();
-    PolygonGeometry {
-        plane,
-        frame,
-        local,
-        area: 0.5 * newell.length(),
-        bounds: Aabb::from_points(vs),
-    }
-}
-
-/// A view from the light's side of the scene looking at the scene's centre.
-fn default_view(geometry: &[PolygonGeometry], light: &LightGeometry) -> View {
-    let mut bounds = Aabb::EMPTY;
-    for g in geometry {
-        bounds = bounds.union(&g.bounds);
-    }
-    let centre = bounds.centre();
-    let radius = 0.5 * bounds.diagonal().length();
-    let mut dir = (light.centroid - centre).normalize_or(DVec3::Y);
-    dir = (dir + DVec3::new(0.3, 0.0, 0.4)).normalize();
-    View {
-        name: "default".into(),
-        eye: centre + dir * radius * 2.2,
-        target: centre,
-        up: if dir.y.abs() > 0.95 {
-            DVec3::Z
-        } else {
-            DVec3::Y
-        },
-        fov_y_deg: 45.0,
     }
 }
