@@ -49,7 +49,7 @@
 //!
 //! **D0 edges** (where objects touch): irradiance jumps across them, and
 //! the elements on either side use their own face's values there
-//! ([`super::NodeValues`]); each element is checked against its own face,
+//! ([`super::node_values::NodeValues`]); each element is checked against its own face,
 //! so the bound holds on both sides up to the edge.
 //!
 //! **What is bounded.** The check samples; it does not prove. Between
@@ -79,10 +79,12 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use serde::Serialize;
 
 use super::domain::Domain;
+use super::receiver::SideDegrees;
+use super::singular::Apex;
+use super::stages::{staged, structured_sampling, subdivided_domain};
 use super::triangulation::{self, Triangle};
 use super::{
-    grid, structured, structured_sampling, subdivided_domain, Apex, DegreeSelection, Interpolant,
-    Options, ReceiverInterpolant, SideDegrees, Timings,
+    grid, structured, DegreeSelection, Interpolant, Options, ReceiverInterpolant, Timings,
 };
 use crate::backprojection::FaceClass;
 use crate::mesh::{ReceiverMesh, SceneMesh};
@@ -287,7 +289,7 @@ pub fn build_refined(
         "max_error must be positive and finite, got {max_error}"
     );
     let all = Instant::now();
-    let (built, timings) = super::staged(
+    let (built, timings) = staged(
         scene,
         mesh,
         options,

@@ -26,7 +26,8 @@
 use glam::DVec2;
 use rustc_hash::FxHashMap;
 
-use super::{basis, Apex, CellElement, Element, NodeValues};
+use super::node_values::NodeValues;
+use super::{basis, CellElement, Element};
 use crate::backprojection::FaceClass;
 use crate::irradiance;
 
@@ -82,6 +83,17 @@ struct AtVertex {
     corners: [usize; 3],
     nodes: [u32; 3],
     class: FaceClass,
+}
+
+/// The values of the singular elements at their vertex (Sec. VI-C).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Apex<'a> {
+    /// The paper's approximation, Eq. 5, at the map's singular vertices.
+    Eq5,
+    /// The limits of the exact irradiance along the element's sides and
+    /// its middle direction ([`bounded`](super::bounded)), at the map's
+    /// singular vertices and these further vertices (where objects touch).
+    Limits(&'a [u32]),
 }
 
 /// The vertices singular elements are built at: the map's singular
