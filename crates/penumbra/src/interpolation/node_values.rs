@@ -19,7 +19,7 @@ pub(super) struct NodeValues<'a> {
     pub(super) mesh: &'a ReceiverMesh,
     pub(super) domain: &'a Domain,
     /// Map edges by the sorted end nodes of their sides in the domain.
-    pub(super) edge_of: FxHashMap<[u32; 2], u32>,
+    edge_of: FxHashMap<[u32; 2], u32>,
     /// Map edges at each node of the map.
     node_edges: Vec<Vec<u32>>,
     /// Values at (node, representative face of its side).
@@ -59,6 +59,11 @@ impl<'a> NodeValues<'a> {
     /// Whether map edge `k` is a D0 edge (irradiance jumps across it).
     pub(super) fn is_d0(&self, k: u32) -> bool {
         self.mesh.edges[k as usize].order == Some(0)
+    }
+
+    /// Whether the domain side with sorted ends `ends` lies on a D0 edge.
+    pub(super) fn on_d0(&self, ends: [u32; 2]) -> bool {
+        self.edge_of.get(&ends).is_some_and(|&e| self.is_d0(e))
     }
 
     /// The face whose backprojection gives node `n`'s value for face `f`.
@@ -119,8 +124,7 @@ impl<'a> NodeValues<'a> {
 
     pub(super) fn midpoint(&mut self, a: u32, b: u32, f: u32) -> f64 {
         let ends = [a.min(b), a.max(b)];
-        let d0 = self.edge_of.get(&ends).is_some_and(|&e| self.is_d0(e));
-        let key = (ends, if d0 { f } else { u32::MAX });
+        let key = (ends, if self.on_d0(ends) { f } else { u32::MAX });
         if let Some(&v) = self.at_midpoint.get(&key) {
             return v;
         }
