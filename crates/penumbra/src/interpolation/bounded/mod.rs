@@ -61,6 +61,10 @@
 //! across a shared side (within rounding of it), both elements are bounded
 //! there.
 //!
+//! The check of an element is `check`'s ([`check_element`]), the
+//! refinement of a receiver `refinement`'s; this module chooses the
+//! tolerances, runs both over the receivers and reports.
+//!
 //! ```
 //! use penumbra::interpolation::{self, structured, Options};
 //! use penumbra::{mesh, scene::builtin};
@@ -72,23 +76,19 @@
 //! assert!(report.worst <= e && report.nodes == i.degree_stats().node_values);
 //! ```
 
+mod check;
+mod refinement;
+
 use std::time::Instant;
 
-use rayon::prelude::*;
-use rustc_hash::{FxHashMap, FxHashSet};
 use serde::Serialize;
 
-use super::domain::Domain;
-use super::receiver::SideDegrees;
-use super::singular::Apex;
 use super::stages::{staged, structured_sampling, subdivided_domain};
-use super::triangulation::{self, Triangle};
-use super::{
-    grid, structured, DegreeSelection, Interpolant, Options, ReceiverInterpolant, Timings,
-};
-use crate::backprojection::FaceClass;
+use super::{DegreeSelection, Interpolant, Options, ReceiverInterpolant, Timings};
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
+pub use check::check_element;
+use refinement::refine;
 
 /// An element passes its check when its largest sampled error is at most
 /// this share of the bound: the rest is the margin for the error between
@@ -339,371 +339,11 @@ fn base_report(options: &Options, max_error: f64) -> BoundReport {
     }
 }
 
-/// What an element's check found.
-#[derive(Clone, Copy, Debug)]
-struct Check {
-    error: f64,
-    /// Barycentric coordinates of the worst sample.
-    worst: [f64; 3],
-    points: usize,
-    nonfinite: usize,
-    /// On a singular element: the largest error next to the vertex (from
-    /// the interpolation of its limits in `t`), and along its sides from
-    /// the vertex (from the interpolation in `r`).
-    apex: f64,
-    radial: f64,
-}
-
-/// The largest difference between element `e` of `i` and the exact
-/// irradiance of its face over its check samples, the barycentric
-/// coordinates of the worst sample, the number of samples, and of those
-/// whose exact value is not finite (left out). The samples: the lattice of
-/// [`CHECK_LATTICE`] pulled towards the centroid by a millionth (so that a
-/// corner sample is the limit from inside the element where irradiance is
-/// multi-valued); on a singular element (Sec. VI-C) the grid of `t = k /
-/// 8` by `r` in `{10^-6, 1/16, 1/8, 2/8, .., 1}`.
-///
-/// ```
-/// use penumbra::interpolation::{bounded, Options, ReceiverInterpolant};
-/// use penumbra::{mesh, scene::builtin};
-/// let scene = builtin::load("cornell-box", 0).unwrap();
-/// let m = mesh::mesh_receiver(&scene, 0);
-/// let i = ReceiverInterpolant::with_options(&scene, &m, &Options::default());
-/// let (error, points) = bounded::check_element(&scene, &m, &i, 0);
-/// assert!(error >= 0.0 && points == 45);
-/// ```
-pub fn check_element(
-    scene: &Scene,
-    mesh: &ReceiverMesh,
-    i: &ReceiverInterpolant,
-    e: usize,
-) -> (f64, usize) {
-    let c = check(scene, mesh, i, e);
-    (c.error, c.points)
-}
-
-fn check(scene: &Scene, mesh: &ReceiverMesh, i: &ReceiverInterpolant, e: usize) -> Check {
-    let el = &i.elements[e];
-    let f = el.triangle.face as usize;
-    let corners = i.corners(e);
-    let at_vertex = el
-        .singular
-        .map(|k| i.singular[k as usize].corners.map(usize::from));
-    let samples = match at_vertex {
-        Some(corners) => singular_samples(corners),
-        None => lattice(),
-    };
-    let mut c = Check {
-        error: 0.0,
-        worst: [1.0 / 3.0; 3],
-        points: 0,
-        nonfinite: 0,
-        apex: 0.0,
-        radial: 0.0,
-    };
-    for l in samples {
-        let p = corners[0] * l[0] + corners[1] * l[1] + corners[2] * l[2];
-        let exact: f64 = mesh.face_irradiance(scene, f, p);
-        c.points += 1;
-        if !exact.is_finite() {
-            c.nonfinite += 1;
-            continue;
-        }
-        let d = (i.element_value_at(e, l) - exact).abs();
-        // A NaN interpolated value fails.
-        let d = if d.is_nan() { f64::INFINITY } else { d };
-        if d > c.error {
-            c.error = d;
-            c.worst = l;
-        }
-        if let Some([ks, ka, kb]) = at_vertex {
-            // The row next to the vertex (r = 10^-6), and the sides s-a, s-b.
-            if l[ks] >= 1.0 - 2e-6 {
-                c.apex = c.apex.max(d);
-            }
-            if l[ka] == 0.0 || l[kb] == 0.0 {
-                c.radial = c.radial.max(d);
-            }
-        }
-    }
-    c
-}
-
-/// The check lattice, pulled towards the centroid by a millionth.
-fn lattice() -> Vec<[f64; 3]> {
-    let n = CHECK_LATTICE;
-    let pull = 1e-6;
-    let mut out = Vec::with_capacity((n + 1) * (n + 2) / 2);
-    for a in 0..=n {
-        for b in 0..=n - a {
-            let l = [a, b, n - a - b].map(|k| k as f64 / n as f64);
-            out.push(l.map(|x| x * (1.0 - pull) + pull / 3.0));
-        }
-    }
-    out
-}
-
-/// The samples of a singular element with its corners `s`, `a`, `b` at
-/// positions `corners` of the triangle: barycentric coordinates of the
-/// points `(r, t)`.
-fn singular_samples(corners: [usize; 3]) -> Vec<[f64; 3]> {
-    let n = CHECK_LATTICE;
-    let mut rs = vec![1e-6, 0.5 / n as f64];
-    rs.extend((1..=n).map(|k| k as f64 / n as f64));
-    let mut out = Vec::with_capacity(rs.len() * (n + 1));
-    for &r in &rs {
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let mut l = [0.0; 3];
-            l[corners[0]] = 1.0 - r;
-            l[corners[1]] = r * (1.0 - t);
-            l[corners[2]] = r * t;
-            out.push(l);
-        }
-    }
-    out
-}
-
-/// An element as checked: face, corners, kind and the bits of the values it
-/// evaluates from. An element of the same key evaluates identically.
-type Key = (u32, [u32; 3], u8, [u64; 9]);
-
-fn key(i: &ReceiverInterpolant, e: usize) -> Key {
-    let el = &i.elements[e];
-    let mut values = [0u64; 9];
-    let tag = match (el.cell, el.singular) {
-        (Some(c), _) => {
-            values = i.cells[c as usize].values.map(f64::to_bits);
-            8
-        }
-        (None, Some(s)) => {
-            values = i.singular[s as usize].values.map(f64::to_bits);
-            16
-        }
-        (None, None) => {
-            for (v, x) in values.iter_mut().zip(&el.values) {
-                *v = x.to_bits();
-            }
-            el.quadratic_sides
-                .iter()
-                .enumerate()
-                .map(|(k, &q)| (q as u8) << k)
-                .sum()
-        }
-    };
-    (el.triangle.face, el.triangle.nodes, tag, values)
-}
-
-/// The side of failing element `e` to split: the longest side; on a
-/// singular element (Sec. VI-C) the side opposite the vertex (refining the
-/// fan in angle, which keeps the elements next to the vertex singular)
-/// unless the error along the sides from the vertex, which only refining
-/// in `r` reduces, is the larger. `None` if no side is longer than
-/// `min_side`.
-fn side_to_split(i: &ReceiverInterpolant, e: usize, c: &Check, min_side: f64) -> Option<[u32; 2]> {
-    let el = &i.elements[e];
-    let n = el.triangle.nodes;
-    let p = |k: u32| i.domain.nodes[k as usize];
-    let length = |s: [u32; 2]| p(s[0]).distance(p(s[1]));
-    let longest = |sides: &[[u32; 2]]| {
-        sides
-            .iter()
-            .copied()
-            .filter(|&s| length(s) > min_side)
-            .max_by(|&x, &y| length(x).total_cmp(&length(y)))
-    };
-    if let Some(k) = el.singular {
-        let [ks, ka, kb] = i.singular[k as usize].corners.map(usize::from);
-        let opposite = [n[ka], n[kb]];
-        let radial = [[n[ks], n[ka]], [n[ks], n[kb]]];
-        let first = if c.radial > c.apex {
-            longest(&radial)
-        } else {
-            longest(&[opposite])
-        };
-        if first.is_some() {
-            return first;
-        }
-    }
-    longest(&[[n[0], n[1]], [n[1], n[2]], [n[2], n[0]]])
-}
-
-/// Whether element `e` has no area to rounding (three nodes collinear to
-/// rounding where the triangulation kept them: no point is inside it).
-fn degenerate(i: &ReceiverInterpolant, e: usize) -> bool {
-    let [a, b, c] = i.corners(e);
-    let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
-    (b - a).perp_dot(c - a).abs() <= DEGENERATE * longest * longest
-}
-
-/// A sample is at a corner when its barycentric coordinate there exceeds this.
-const CORNER: f64 = 0.9999;
-
-/// An element is degenerate, and not checked, when twice its area is at
-/// most this share of its longest side squared.
-const DEGENERATE: f64 = 1e-10;
-
-/// Build, check and refine one receiver's interpolant until its elements
-/// pass (module documentation).
-fn refine(
-    scene: &Scene,
-    mesh: &ReceiverMesh,
-    sampling: Option<structured::StructuredSampling>,
-    (mut domain, mut triangles, grid): (Domain, Vec<Vec<Triangle>>, Option<grid::Grid>),
-    options: &Options,
-    max_error: f64,
-) -> (ReceiverInterpolant, BoundReport) {
-    let tol = CHECK_SHARE * max_error;
-    let min_side = MIN_SIDE * scene.tolerance().diameter;
-    let contacts: FxHashSet<u32> = mesh
-        .edges
-        .iter()
-        .filter(|e| e.order == Some(0))
-        .flat_map(|e| e.nodes)
-        .collect();
-    // Vertices on D0 edges treated as singular (beyond the map's singular
-    // vertices): those where an element failed nearest to them.
-    let mut touching: Vec<u32> = Vec::new();
-    let singular_vertices: FxHashSet<u32> = mesh.singular_vertices().into_iter().collect();
-    let singular_elements = options.singular && options.degree == super::Degree::Quadratic;
-    let mut passed: FxHashMap<Key, f64> = FxHashMap::default();
-    let mut report = BoundReport::default();
-    let mut pass = 0;
-    loop {
-        let cells = grid
-            .as_ref()
-            .map_or_else(Vec::new, |g| grid::cells(mesh, &domain, g, &triangles));
-        let i = ReceiverInterpolant::from_domain(
-            scene,
-            mesh,
-            (domain.clone(), triangles.clone(), cells),
-            sampling.clone(),
-            options,
-            SideDegrees::Options,
-            Apex::Limits(&touching),
-        );
-        let keys: Vec<Key> = (0..i.elements.len()).map(|e| key(&i, e)).collect();
-        let todo: Vec<usize> = (0..i.elements.len())
-            .filter(|&e| {
-                mesh.faces[i.elements[e].triangle.face as usize].class != FaceClass::Umbra
-                    && !passed.contains_key(&keys[e])
-                    && !degenerate(&i, e)
-            })
-            .collect();
-        let checks: Vec<Check> = todo
-            .par_iter()
-            .map(|&e| check(scene, mesh, &i, e))
-            .collect();
-        let mut failed: Vec<(usize, Check)> = Vec::new();
-        for (&e, c) in todo.iter().zip(checks) {
-            report.checks += 1;
-            report.points += c.points;
-            report.nonfinite += c.nonfinite;
-            if c.error <= tol {
-                passed.insert(keys[e], c.error);
-            } else {
-                failed.push((e, c));
-            }
-        }
-        let mut dirty: Vec<usize> = Vec::new();
-        let mut added = false;
-        if !failed.is_empty() && pass < MAX_REFINEMENTS {
-            let edge_sides = domain.edge_sides(mesh);
-            let mut decided: FxHashSet<[u32; 2]> = FxHashSet::default();
-            for (e, c) in &failed {
-                let el = &i.elements[*e];
-                // Worst next to a corner where objects touch, not yet singular:
-                // irradiance may be multi-valued there (Sec. III).
-                let near = (0..3)
-                    .find(|&k| c.worst[k] > 0.5)
-                    .map(|k| el.triangle.nodes[k]);
-                if let Some(v) = near.filter(|v| {
-                    singular_elements
-                        && el.singular.is_none()
-                        && contacts.contains(v)
-                        && !singular_vertices.contains(v)
-                        && !touching.contains(v)
-                }) {
-                    touching.push(v);
-                    added = true;
-                    continue;
-                }
-                // Worst at a corner: the node's value (shared with the faces
-                // around it) is not this face's there, and no split moves
-                // the node.
-                if el.singular.is_none() && c.worst.iter().any(|&x| x > CORNER) {
-                    continue;
-                }
-                let Some([a, b]) = side_to_split(&i, *e, c, min_side) else {
-                    continue;
-                };
-                if !decided.insert([a.min(b), a.max(b)]) {
-                    continue;
-                }
-                report.split_sides += 1;
-                match edge_sides.get(&[a.min(b), a.max(b)]) {
-                    Some(&k) => {
-                        domain.split_side(mesh, k as usize, a, b);
-                        let faces = mesh.edges[k as usize].faces;
-                        dirty.extend(faces.into_iter().flatten().map(|g| g as usize));
-                    }
-                    None => {
-                        let f = i.elements[*e].triangle.face as usize;
-                        domain.split_inner_side(f, a, b);
-                        dirty.push(f);
-                    }
-                }
-            }
-        }
-        if dirty.is_empty() && !added {
-            report.passes = pass;
-            report.worst = (0..i.elements.len())
-                .filter_map(|e| passed.get(&keys[e]).copied())
-                .chain(failed.iter().map(|(_, c)| c.error))
-                .fold(0.0, f64::max);
-            report.unresolved = failed.len();
-            for (e, c) in &failed {
-                let el = &i.elements[*e];
-                if el.singular.is_none() && c.worst.iter().any(|&x| x > CORNER) {
-                    report.mismatched += 1;
-                }
-                if el.triangle.nodes.iter().any(|n| contacts.contains(n)) {
-                    report.unresolved_at_contacts += 1;
-                }
-                report.unresolved_area += triangulation::area(&i.domain.nodes, &el.triangle).abs();
-            }
-            report.degenerate = (0..i.elements.len()).filter(|&e| degenerate(&i, e)).count();
-            report.nodes = i.degree_stats().node_values;
-            report.elements = i.elements.len();
-            return (i, report);
-        }
-        dirty.sort_unstable();
-        dirty.dedup();
-        for f in dirty {
-            triangles[f] = triangulation::triangulate_face(mesh, &domain, f).0;
-        }
-        pass += 1;
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use super::check::check;
     use super::*;
-
-    #[test]
-    fn the_lattice_covers_the_triangle_and_the_singular_grid_reaches_the_vertex() {
-        let l = lattice();
-        assert_eq!(l.len(), 45);
-        assert!(l
-            .iter()
-            .all(|b| (b.iter().sum::<f64>() - 1.0).abs() < 1e-12));
-        assert!(l.iter().any(|b| b[0] > 0.999_99));
-        let s = singular_samples([1, 2, 0]);
-        assert!(s.iter().any(|b| b[1] > 1.0 - 2e-6));
-        assert!(s
-            .iter()
-            .all(|b| b.iter().all(|&x| (0.0..=1.0).contains(&x))));
-    }
+    use crate::interpolation::structured;
 
     #[test]
     fn a_bounded_receiver_passes_its_own_check() {
