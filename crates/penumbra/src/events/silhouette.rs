@@ -378,7 +378,7 @@ fn crossing_inside(
 /// the crossing: the side of a point every such line passes through decides.
 /// For EV(`v`, `e`) that is `v`; for EEE of a source edge and two scene
 /// edges, the line's point on the source edge, so the hidden part of the
-/// source edge is found exactly ([`one_side_of_all`]) and the event is
+/// source edge is found exactly (`one_side_of_all`) and the event is
 /// hidden if those parts cover it; for EEE of three scene edges, a point of
 /// the effective source, which is hidden if it lies wholly on one side of a
 /// fold's two planes. Events whose edges share a vertex are never dropped

@@ -49,7 +49,7 @@
 //!
 //! **D0 edges** (where objects touch): irradiance jumps across them, and
 //! the elements on either side use their own face's values there
-//! ([`super::node_values::NodeValues`]); each element is checked against its own face,
+//! (`NodeValues`); each element is checked against its own face,
 //! so the bound holds on both sides up to the edge.
 //!
 //! **What is bounded.** The check samples; it does not prove. Between
