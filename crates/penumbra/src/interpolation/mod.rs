@@ -49,7 +49,7 @@ pub mod structured;
 pub mod subdivision;
 pub mod triangulation;
 
-use crate::mesh::SceneMesh;
+use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
 pub use bounded::{build_bounded, BoundReport};
 pub use degree::{ClassifiedSide, DegreeSelection, DegreeStats, SideClass};
@@ -59,9 +59,48 @@ pub use receiver::ReceiverInterpolant;
 use receiver::SideDegrees;
 use singular::Apex;
 pub use stages::Timings;
-use stages::{build_domain, staged};
+use stages::{build_domain, staged, structured_sampling};
 pub use subdivision::Subdivision;
 pub use triangulation::Triangle;
+
+/// The constructors that choose the build: the bounded one of Sec. VI-D
+/// when `options.max_error` is set, else the plain one. They live here,
+/// above both builds, so that `receiver` and `bounded` import only downwards.
+impl ReceiverInterpolant {
+    /// Triangulate every face of `mesh` and give each triangle an element of
+    /// `degree` with exact node values.
+    pub fn new(scene: &Scene, mesh: &ReceiverMesh, degree: Degree) -> ReceiverInterpolant {
+        let options = Options {
+            degree,
+            ..Options::default()
+        };
+        ReceiverInterpolant::with_options(scene, mesh, &options)
+    }
+
+    /// Build the domain of `mesh` as `options` ask (Sec. IV-A), triangulate
+    /// every face of it (Sec. V-A) and give each triangle an element with
+    /// exact node values (Sec. VI-B).
+    pub fn with_options(
+        scene: &Scene,
+        mesh: &ReceiverMesh,
+        options: &Options,
+    ) -> ReceiverInterpolant {
+        if let Some(max_error) = options.max_error {
+            return bounded::receiver(scene, mesh, options, max_error).0;
+        }
+        let sampling = structured_sampling(scene, mesh, options);
+        let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
+        ReceiverInterpolant::from_domain(
+            scene,
+            mesh,
+            (domain, triangles, cells),
+            sampling,
+            options,
+            SideDegrees::Options,
+            Apex::Eq5,
+        )
+    }
+}
 
 /// The interpolant of every receiver of a scene.
 #[derive(Clone, Debug)]

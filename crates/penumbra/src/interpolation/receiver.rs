@@ -10,7 +10,7 @@ use super::locate::TriangleLocator;
 use super::node_values::NodeValues;
 use super::singular::{self, Apex};
 use super::stages::{build_domain, structured_sampling};
-use super::{basis, bounded, degree, grid, structured};
+use super::{basis, degree, grid, structured};
 use super::{
     CellElement, ClassifiedSide, Degree, DegreeStats, Element, Options, SideClass, Triangle,
 };
@@ -57,40 +57,6 @@ pub(super) enum SideDegrees<'a> {
 }
 
 impl ReceiverInterpolant {
-    /// Triangulate every face of `mesh` and give each triangle an element of
-    /// `degree` with exact node values.
-    pub fn new(scene: &Scene, mesh: &ReceiverMesh, degree: Degree) -> ReceiverInterpolant {
-        let options = Options {
-            degree,
-            ..Options::default()
-        };
-        ReceiverInterpolant::with_options(scene, mesh, &options)
-    }
-
-    /// Build the domain of `mesh` as `options` ask (Sec. IV-A), triangulate
-    /// every face of it (Sec. V-A) and give each triangle an element with
-    /// exact node values (Sec. VI-B).
-    pub fn with_options(
-        scene: &Scene,
-        mesh: &ReceiverMesh,
-        options: &Options,
-    ) -> ReceiverInterpolant {
-        if let Some(max_error) = options.max_error {
-            return bounded::receiver(scene, mesh, options, max_error).0;
-        }
-        let sampling = structured_sampling(scene, mesh, options);
-        let (domain, triangles, cells) = build_domain(scene, mesh, sampling.as_ref(), options);
-        ReceiverInterpolant::from_domain(
-            scene,
-            mesh,
-            (domain, triangles, cells),
-            sampling,
-            options,
-            SideDegrees::Options,
-            Apex::Eq5,
-        )
-    }
-
     /// As [`ReceiverInterpolant::with_options`], with the degree of every
     /// side given by `side_degree` (of the side's sorted domain node ids)
     /// instead of `options.degree` (Sec. VI-A: the degree selection decides
