@@ -12,7 +12,7 @@ use glam::{DQuat, DVec3};
 use rand::{Rng, RngExt};
 use serde_json::{json, Value};
 
-use crate::scene::{Light, SceneDescription};
+use crate::scene::SceneDescription;
 
 /// The JSON text of a scene description, one polygon per line. Numbers are
 /// written so that they read back bitwise (non-finite ones become `null`,
@@ -417,20 +417,16 @@ fn delete_vertex(desc: &mut SceneDescription, r: &mut impl Rng) -> Option<String
     Some(format!("polygon {p} vertex {v} deleted"))
 }
 
-/// A point of the light's plane and its unit normal.
-fn light_plane(light: &Light) -> (DVec3, DVec3) {
-    (
-        centroid(&light.vertices),
-        newell(&light.vertices).normalize_or(DVec3::Y),
-    )
-}
-
-/// The plane of a light picked at random, if the scene has one.
+/// A point of the plane of a light picked at random, and the plane's unit
+/// normal (`y` for a degenerate light), if the scene has a light.
 fn random_light_plane(desc: &SceneDescription, r: &mut impl Rng) -> Option<(DVec3, DVec3)> {
     let light = desc
         .lights
         .get(r.random_range(0..desc.lights.len().max(1)))?;
-    Some(light_plane(light))
+    Some((
+        centroid(&light.vertices),
+        newell(&light.vertices).normalize_or(DVec3::Y),
+    ))
 }
 
 /// Byte ranges of the number tokens in JSON text.
