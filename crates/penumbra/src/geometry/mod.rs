@@ -22,19 +22,28 @@ pub use tolerance::{DiameterError, Tolerance, MAX_COORDINATE, MAX_DIAMETER, MIN_
 ///
 /// Its direction is the polygon's normal by the right-hand rule over the vertex
 /// order, its length twice the area; it is robust for nearly-degenerate input.
+/// The sum runs over positions relative to the first vertex (the same sum in
+/// exact arithmetic): far from the origin the absolute cross products are
+/// `|p|^2` large and their rounding, not the polygon, would set the area.
 ///
 /// ```
 /// use glam::DVec3;
 /// let square = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
 /// assert_eq!(penumbra::geometry::newell_normal(&square), DVec3::new(0.0, 0.0, 2.0));
+/// // The same right triangle of legs 0.8 far from the origin keeps its area
+/// // (the absolute cross products would leave it only 1e-4 accurate).
+/// let o = DVec3::new(1203102.564260061, -541716.1187335751, -857680.0221918166);
+/// let far = [o, o + DVec3::new(0.8, 0.0, 0.0), o + DVec3::new(0.8, 0.0, -0.8)];
+/// assert!((penumbra::geometry::newell_normal(&far).length() - 0.64).abs() < 1e-9);
 /// ```
 pub fn newell_normal(vertices: &[glam::DVec3]) -> glam::DVec3 {
+    let Some(&origin) = vertices.first() else {
+        return glam::DVec3::ZERO;
+    };
     let n = vertices.len();
     let mut normal = glam::DVec3::ZERO;
-    for i in 0..n {
-        let a = vertices[i];
-        let b = vertices[(i + 1) % n];
-        normal += a.cross(b);
+    for i in 1..n.saturating_sub(1) {
+        normal += (vertices[i] - origin).cross(vertices[i + 1] - origin);
     }
     normal
 }
