@@ -13,7 +13,7 @@ use glam::DVec3;
 use super::{plane_line_in_box, receiver_box, receiver_plane_point, trace_pieces};
 use super::{Event, EventCounts, Receiver, Trace};
 use crate::backprojection::{EffectiveSource, SourceVertex};
-use crate::geometry::plane::polygon_plane_section;
+use crate::geometry::plane::{polygon_plane_section, section_by_heights};
 use crate::geometry::predicates::snap_to_plane;
 use crate::geometry::tolerance::STRICT_MARGIN;
 use crate::geometry::Plane;
@@ -586,11 +586,20 @@ fn clip_segment(a: DVec3, b: DVec3, f: impl Fn(DVec3) -> f64) -> Option<(DVec3, 
 
 /// Segments where polygon `p` cuts through `plane` (vertices strictly on both
 /// sides beyond `tol`); touching polygons are handled as contact edges.
+///
+/// Heights within `tol` are snapped to the plane (the rule of [`Shaft::h`]):
+/// a vertex that close lies in it, so the section of a polygon standing on
+/// the receiver with one foot just above it and the other just below runs
+/// from foot to foot. Crossing at the unsnapped heights, it would stop short
+/// of the foot above and leave a gap in the shadow's closed boundary.
 fn plane_section(scene: &Scene, p: PolygonId, plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
     let vs = &scene.polygons()[p as usize].vertices;
-    let ds: Vec<f64> = vs.iter().map(|&v| plane.signed_distance(v)).collect();
-    if !(ds.iter().any(|&x| x > tol) && ds.iter().any(|&x| x < -tol)) {
+    let ds: Vec<f64> = vs
+        .iter()
+        .map(|&v| snap_to_plane(plane.signed_distance(v), tol))
+        .collect();
+    if !(ds.iter().any(|&x| x > 0.0) && ds.iter().any(|&x| x < 0.0)) {
         return Vec::new();
     }
-    polygon_plane_section(vs, plane, tol)
+    section_by_heights(vs, &ds, plane.normal)
 }
