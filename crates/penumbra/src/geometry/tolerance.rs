@@ -99,12 +99,21 @@ pub const FRAME_HINT_SINE2: f64 = 1e-20;
 
 // --- Per backprojection (relative to the source's diameter or area) ---------
 
-/// Offset of the side test points from a boundary piece.
-pub const SIDE_OFFSET: f64 = 1e-9;
+/// Offset of the side test points from a boundary piece (below
+/// [`NODE_MERGE`], so that a side test never reaches past a neighbouring piece).
+pub const SIDE_OFFSET: f64 = 1e-12;
 /// Turns of the backprojection boundary smaller than this (sine) are straight: no vertex.
 pub const STRAIGHT: f64 = 1e-9;
 /// Split points of the backprojection boundary closer than this are one node.
-pub const NODE_MERGE: f64 = 4e-9;
+///
+/// It must lie far below what scene features that were not welded (further
+/// apart than the weld distance, `1e-9 D`) project to on the source: a
+/// merge of the same order (it was `4e-9`) collapses the short step between
+/// two nearly coincident edges at some points and not at others, so the
+/// structure read at a point flips over wide regions with no event to bound
+/// them (39 of 90 open fuzz cases broke purity that way). At `4e-12` it stays
+/// some 10^4 roundings above the noise of projected positions.
+pub const NODE_MERGE: f64 = 4e-12;
 /// Occluder pieces nearer the point than this (relative to its height above
 /// the light) are clipped away from the pyramid.
 pub const PYRAMID_DEPTH: f64 = 1e-12;
