@@ -107,6 +107,21 @@ pub fn is_convex(points: &[DVec2]) -> bool {
     sign != 0.0 && is_simple(points)
 }
 
+/// Whether segments `ab` and `cd` cross at a point inside both, exactly:
+/// touching and collinear overlap do not count (see [`segments_intersect`]).
+///
+/// ```
+/// use glam::DVec2;
+/// use penumbra::geometry::polygon2d::segments_cross;
+/// let (o, x, y) = (DVec2::ZERO, DVec2::X, DVec2::Y);
+/// assert!(segments_cross(o, x + y, x, y));
+/// assert!(!segments_cross(o, x, x, x + y)); // touching at an end
+/// assert!(!segments_cross(o, 2.0 * x, x, 3.0 * x)); // collinear overlap
+/// ```
+pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    orient(a, b, c) * orient(a, b, d) < 0.0 && orient(c, d, a) * orient(c, d, b) < 0.0
+}
+
 /// Whether closed segments `ab` and `cd` intersect (touching counts), exactly.
 pub fn segments_intersect(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
     let o1 = orient(a, b, c);

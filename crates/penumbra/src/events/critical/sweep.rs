@@ -8,7 +8,7 @@ use glam::{DVec2, DVec3};
 
 use super::line::{meet, transversal, Critical};
 use crate::events::{Event, Trace};
-use crate::geometry::polygon2d::winding_number;
+use crate::geometry::polygon2d::{segments_cross, winding_number};
 
 /// Uniform samples of the generator parameter before refinement.
 const SAMPLES: usize = 96;
@@ -256,21 +256,27 @@ impl Critical<'_> {
 
     /// Parameters between samples `ts` where the EEE's critical lines may
     /// cross the source unseen: where the light-plane points of two
-    /// consecutive samples, both outside the source, span a chord that meets
-    /// it (a run far shorter than a sampling step when the source is small
-    /// beside the edges). Each such step is sampled finer, recursively.
+    /// consecutive samples, both outside the source, span a chord through
+    /// its interior (a run far shorter than a sampling step when the source
+    /// is small beside the edges). Each such step is sampled finer,
+    /// recursively.
+    ///
+    /// A chord only touching the source, or running along one of its edges,
+    /// passes no interior: when the critical surface contains a source edge
+    /// every light-plane point lies on that edge, and counting the touch as
+    /// a crossing split every step 16 times over (5 million samples for one
+    /// event of a 33-polygon scene, a minute of meshing).
     fn source_crossings(&self, event: &Event, ts: &[f64]) -> Vec<f64> {
         let mut out = Vec::new();
         let inside = |w: DVec2| winding_number(&self.source_local, w) != 0;
+        let n = self.source_local.len();
         let meets = |a: DVec2, b: DVec2| {
             inside(a)
                 || inside(b)
-                || (0..self.source_local.len()).any(|k| {
-                    let (p, q) = (
-                        self.source_local[k],
-                        self.source_local[(k + 1) % self.source_local.len()],
-                    );
-                    crate::geometry::polygon2d::segments_intersect(a, b, p, q)
+                || inside(0.5 * (a + b))
+                || (0..n).any(|k| {
+                    let (p, q) = (self.source_local[k], self.source_local[(k + 1) % n]);
+                    segments_cross(a, b, p, q)
                 })
         };
         let mut stack: Vec<(f64, f64, u32)> = ts.windows(2).map(|w| (w[0], w[1], 0)).collect();
