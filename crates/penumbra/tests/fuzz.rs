@@ -119,10 +119,12 @@ const BOUNDED_CASES: u64 = 450;
 
 /// Largest share of the bounded run's cases that may still break a mesh
 /// invariant (percent), while the open regressions (`tests/regressions/open/`)
-/// are not all fixed; measured: 3 of 450 (0.7%; it was 7 before the fixes of
-/// the light's plane, open surfaces and horizon slivers). Panics, hangs and
-/// unclear errors are never allowed.
-const OPEN_INVARIANT_PERCENT: u64 = 2;
+/// are not all fixed; measured: 1 of 450 (0.2%; it was 3 before the polygon
+/// area far from the origin, the section of a polygon standing on the
+/// receiver and the backprojection's node merge were fixed, and 7 before the
+/// fixes of the light's plane, open surfaces and horizon slivers). Panics,
+/// hangs and unclear errors are never allowed.
+const OPEN_INVARIANT_PERCENT: u64 = 1;
 
 #[test]
 fn a_bounded_run_finds_no_panic_no_hang_and_few_broken_invariants() {

@@ -282,11 +282,21 @@ fn clip_and_project(
     let mut carriers = Vec::with_capacity(poly.len());
     let mut keys = Vec::with_capacity(poly.len());
     for cv in poly.iter() {
-        let depth = h - light.plane.signed_distance(cv.pos);
-        if !(depth > h * PYRAMID_DEPTH) {
-            continue; // the vertex is at the receiver point itself
-        }
-        let projected = q.point + (cv.pos - q.point) * (h / depth);
+        let above_light = light.plane.signed_distance(cv.pos);
+        let projected = if above_light.abs() <= in_light_plane {
+            // In the light's plane by the rule above, the vertex is a fixed
+            // point on it, as event tracing takes it: its projection must not
+            // move with the query point (by up to the weld distance, far
+            // above the boundary's node merge, which made the labels around
+            // it flicker from point to point).
+            cv.pos - light.plane.normal * above_light
+        } else {
+            let depth = h - above_light;
+            if !(depth > h * PYRAMID_DEPTH) {
+                continue; // the vertex is at the receiver point itself
+            }
+            q.point + (cv.pos - q.point) * (h / depth)
+        };
         points.push(light.frame.to_local(projected));
         carriers.push(cv.next);
         keys.push(cv.key);
