@@ -6,7 +6,7 @@ use glam::{DVec2, DVec3};
 use super::{EffectiveSource, Query};
 use crate::geometry::predicates::snap_to_plane;
 use crate::geometry::tolerance::{PYRAMID_DEPTH, SLIVER_AREA};
-use crate::scene::Scene;
+use crate::scene::{LightGeometry, Scene};
 use crate::topology::{EdgeId, PolygonId, VertexId};
 
 /// The line an edge of a projected occluder lies on.
@@ -282,20 +282,8 @@ fn clip_and_project(
     let mut carriers = Vec::with_capacity(poly.len());
     let mut keys = Vec::with_capacity(poly.len());
     for cv in poly.iter() {
-        let above_light = light.plane.signed_distance(cv.pos);
-        let projected = if above_light.abs() <= in_light_plane {
-            // In the light's plane by the rule above, the vertex is a fixed
-            // point on it, as event tracing takes it: its projection must not
-            // move with the query point (by up to the weld distance, far
-            // above the boundary's node merge, which made the labels around
-            // it flicker from point to point).
-            cv.pos - light.plane.normal * above_light
-        } else {
-            let depth = h - above_light;
-            if !(depth > h * PYRAMID_DEPTH) {
-                continue; // the vertex is at the receiver point itself
-            }
-            q.point + (cv.pos - q.point) * (h / depth)
+        let Some(projected) = project_on_light(light, q.point, h, in_light_plane, cv.pos) else {
+            continue; // the vertex is at the receiver point itself
         };
         points.push(light.frame.to_local(projected));
         carriers.push(cv.next);
@@ -320,6 +308,29 @@ fn clip_and_project(
         lo,
         hi,
     })
+}
+
+/// Scene point `x` projected from the query point `q` (at height `h` above
+/// the light's plane) onto that plane; `None` at the query point itself.
+///
+/// A point within `in_plane` of the plane lies in it (the rule of
+/// [`clip_and_project`]) and is a fixed point on it, as event tracing takes
+/// it: its projection must not move with the query point (by up to the weld
+/// distance, far above the boundary's node merge, which made the labels
+/// around it flicker from point to point).
+fn project_on_light(
+    light: &LightGeometry,
+    q: DVec3,
+    h: f64,
+    in_plane: f64,
+    x: DVec3,
+) -> Option<DVec3> {
+    let above = light.plane.signed_distance(x);
+    if above.abs() <= in_plane {
+        return Some(x - light.plane.normal * above);
+    }
+    let depth = h - above;
+    (depth > h * PYRAMID_DEPTH).then(|| q + (x - q) * (h / depth))
 }
 
 /// Sutherland-Hodgman against one half-space `distance >= 0`, tracking the

@@ -13,10 +13,9 @@ use glam::DVec3;
 use super::{plane_line_in_box, receiver_box, receiver_plane_point, trace_pieces};
 use super::{Event, EventCounts, Receiver, Trace};
 use crate::backprojection::{EffectiveSource, SourceVertex};
-use crate::geometry::plane::{polygon_plane_section, section_by_heights};
+use crate::geometry::plane::{polygon_plane_section, snapped_plane_section};
 use crate::geometry::predicates::snap_to_plane;
 use crate::geometry::tolerance::STRICT_MARGIN;
-use crate::geometry::Plane;
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId, VertexId};
 
@@ -536,7 +535,8 @@ impl<'a> Shaft<'a> {
                 }
                 None => out.counts.of("EV(face plane)").culled += 1,
             }
-            for (a, b) in plane_section(self.scene, p, &self.r.plane, weld) {
+            let vs = &self.scene.polygons()[p as usize].vertices;
+            for (a, b) in snapped_plane_section(vs, &self.r.plane, weld) {
                 out.push(
                     Event::Intersection { polygon: p },
                     self.local(a),
@@ -582,24 +582,4 @@ fn clip_segment(a: DVec3, b: DVec3, f: impl Fn(DVec3) -> f64) -> Option<(DVec3, 
         (true, false) => Some((a, a + (b - a) * (fa / (fa - fb)))),
         (false, true) => Some((a + (b - a) * (fa / (fa - fb)), b)),
     }
-}
-
-/// Segments where polygon `p` cuts through `plane` (vertices strictly on both
-/// sides beyond `tol`); touching polygons are handled as contact edges.
-///
-/// Heights within `tol` are snapped to the plane (the rule of [`Shaft::h`]):
-/// a vertex that close lies in it, so the section of a polygon standing on
-/// the receiver with one foot just above it and the other just below runs
-/// from foot to foot. Crossing at the unsnapped heights, it would stop short
-/// of the foot above and leave a gap in the shadow's closed boundary.
-fn plane_section(scene: &Scene, p: PolygonId, plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
-    let vs = &scene.polygons()[p as usize].vertices;
-    let ds: Vec<f64> = vs
-        .iter()
-        .map(|&v| snap_to_plane(plane.signed_distance(v), tol))
-        .collect();
-    if !(ds.iter().any(|&x| x > 0.0) && ds.iter().any(|&x| x < 0.0)) {
-        return Vec::new();
-    }
-    section_by_heights(vs, &ds, plane.normal)
 }

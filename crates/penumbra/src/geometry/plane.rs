@@ -104,6 +104,38 @@ pub fn polygon_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec
     pair_crossings(pts, vs, plane.normal)
 }
 
+/// Segments where polygon `vs` cuts through `plane` (vertices strictly on
+/// both sides beyond `tol`; a polygon only touching it has none), with
+/// heights within `tol` snapped to the plane.
+///
+/// A vertex that close lies in the plane, so the section of a polygon
+/// standing on it with one foot just above and the other just below runs
+/// from foot to foot; crossing at the unsnapped heights it would stop short
+/// of the foot above.
+///
+/// ```
+/// use glam::DVec3;
+/// use penumbra::geometry::{plane::snapped_plane_section, Plane};
+/// let floor = Plane::from_point_normal(DVec3::ZERO, DVec3::Y);
+/// // A wall with its feet 1e-12 above and 1e-9 below the floor.
+/// let wall = [DVec3::new(0.0, 1e-12, 0.0), DVec3::new(1.0, -1e-9, 0.0),
+///             DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+/// let section = snapped_plane_section(&wall, &floor, 1e-10);
+/// assert_eq!(section.len(), 1);
+/// let (a, b) = section[0];
+/// assert!((a - b).length() > 1.0 - 1e-9); // from foot to foot
+/// ```
+pub fn snapped_plane_section(vs: &[DVec3], plane: &Plane, tol: f64) -> Vec<(DVec3, DVec3)> {
+    let ds: Vec<f64> = vs
+        .iter()
+        .map(|&v| super::predicates::snap_to_plane(plane.signed_distance(v), tol))
+        .collect();
+    if !(ds.iter().any(|&x| x > 0.0) && ds.iter().any(|&x| x < 0.0)) {
+        return Vec::new();
+    }
+    section_by_heights(vs, &ds, plane.normal)
+}
+
 /// The segments of the plane with normal `normal` inside the polygon `vs`,
 /// given its vertices' (snapped) heights `ds` above the plane: a height of
 /// zero lies in the plane, on its positive side (as a vertex kept by the
