@@ -41,13 +41,13 @@ pub struct Builder<T> {
     segments: Vec<Segment<T>>,
     ends: Vec<[u32; 2]>,
     boxes: Vec<(DVec2, DVec2)>,
-    /// Crossings of each segment (parameter along it, node).
-    splits: Vec<Vec<(f64, u32)>>,
-    /// Endpoints of other segments touching each segment.
-    touches: Vec<Vec<u32>>,
+    /// The nodes each segment passes besides its ends: its crossings with
+    /// other segments and the endpoints of others touching it. Their order
+    /// along the chain is read off their positions, so no parameter is kept.
+    inner: Vec<Vec<u32>>,
     nodes: Vec<DVec2>,
     /// Endpoints by cell of side `4 merge`, for snapping new endpoints.
-    endpoints: HashMap<(i64, i64), Vec<u32>>,
+    endpoints: HashMap<(i64, i64), super::CellNodes>,
     clusters: Clusters,
     /// The node each node is merged into (the smallest of its cluster).
     rep: Vec<u32>,
@@ -70,8 +70,7 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
             segments: Vec::new(),
             ends: Vec::new(),
             boxes: Vec::new(),
-            splits: Vec::new(),
-            touches: Vec::new(),
+            inner: Vec::new(),
             nodes: Vec::new(),
             endpoints: HashMap::default(),
             clusters: Clusters::new(merge),
@@ -98,6 +97,16 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
         if first_segment + batch.len() > 4 * self.sized_for {
             self.regrid(first_segment + batch.len());
         }
+        // Exact reservations: on a large receiver these arrays hold millions
+        // of entries, and doubling would leave up to half of them unused
+        // (and hold the old and the new buffer at once while growing).
+        let n = batch.len();
+        self.segments.reserve_exact(n);
+        self.ends.reserve_exact(n);
+        self.boxes.reserve_exact(n);
+        self.inner.reserve_exact(n);
+        self.chains.reserve_exact(n);
+        self.nodes.reserve_exact(2 * n);
         for s in batch
             .into_iter()
             .filter(|s| s.a.is_finite() && s.b.is_finite())
@@ -190,8 +199,7 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
         self.segments.push(Segment { a, b, tag: s.tag });
         self.ends.push(e);
         self.boxes.push((a.min(b) - pad, a.max(b) + pad));
-        self.splits.push(Vec::new());
-        self.touches.push(Vec::new());
+        self.inner.push(Vec::new());
     }
 
     /// Test every new segment against the segments sharing a cell with it
@@ -221,19 +229,24 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
             .into_par_iter()
             .filter_map(|(i, j)| intersect(&ab, &self.ends, (i as usize, j as usize), self.merge))
             .collect();
+        let crossings = hits
+            .iter()
+            .filter(|h| matches!(h, Hit::Cross { .. }))
+            .count();
+        self.nodes.reserve_exact(crossings);
         for hit in hits {
             match hit {
                 Hit::Touches(list) => {
                     for (seg, node) in list.into_iter().flatten() {
-                        self.touches[seg as usize].push(node);
+                        self.inner[seg as usize].push(node);
                         dirty[seg as usize] = true;
                     }
                 }
-                Hit::Cross { i, j, ti, tj, at } => {
+                Hit::Cross { i, j, at } => {
                     self.nodes.push(at);
                     let node = self.nodes.len() as u32 - 1;
-                    self.splits[i as usize].push((ti, node));
-                    self.splits[j as usize].push((tj, node));
+                    self.inner[i as usize].push(node);
+                    self.inner[j as usize].push(node);
                     dirty[i as usize] = true;
                     dirty[j as usize] = true;
                 }
@@ -247,7 +260,7 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
     /// it wrongly: near an end it is clamped).
     fn rebuild_chains(&mut self, dirty: &[bool]) {
         let (rep, nodes, segments) = (&self.rep, &self.nodes, &self.segments);
-        let (splits, touches, ends) = (&self.splits, &self.touches, &self.ends);
+        let (inner, ends) = (&self.inner, &self.ends);
         self.chains
             .par_iter_mut()
             .enumerate()
@@ -257,15 +270,11 @@ impl<T: Clone + PartialEq + Send + Sync> Builder<T> {
                 // nodes along the segment, not of their computed parameters:
                 // at shallow angles those err by more than the nodes are
                 // apart, and a chain that doubles back runs over its own nodes.
-                let inner = splits[k]
-                    .iter()
-                    .map(|c| rep[c.1 as usize])
-                    .chain(touches[k].iter().map(|&n| rep[n as usize]));
                 *chain = ordered_chain(
                     segments[k].a,
                     segments[k].b,
                     ends[k].map(|e| rep[e as usize]),
-                    inner,
+                    inner[k].iter().map(|&n| rep[n as usize]),
                     nodes,
                 );
             });
@@ -387,13 +396,15 @@ fn unique_edges<T: Clone + PartialEq + Send + Sync>(
     chains: &[Vec<u32>],
 ) -> Vec<Edge<T>> {
     // Every piece with its segment and its position in chain order.
+    // Positions are u32 (fewer than 2^32 pieces): on a large receiver this
+    // list of every piece is the largest temporary of the arrangement.
     let mut start = Vec::with_capacity(chains.len());
-    let mut total = 0usize;
+    let mut total = 0u32;
     for c in chains {
         start.push(total);
-        total += c.len().saturating_sub(1);
+        total += c.len().saturating_sub(1) as u32;
     }
-    let mut pieces: Vec<([u32; 2], u32, usize)> = chains
+    let mut pieces: Vec<([u32; 2], u32, u32)> = chains
         .par_iter()
         .enumerate()
         .flat_map_iter(|(k, chain)| {
@@ -402,31 +413,32 @@ fn unique_edges<T: Clone + PartialEq + Send + Sync>(
                 .windows(2)
                 .enumerate()
                 .filter(|(_, w)| w[0] != w[1])
-                .map(move |(i, w)| ([w[0].min(w[1]), w[0].max(w[1])], k as u32, at + i))
+                .map(move |(i, w)| ([w[0].min(w[1]), w[0].max(w[1])], k as u32, at + i as u32))
         })
         .collect();
     pieces.par_sort_unstable_by_key(|p| (p.0, p.2));
-    let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut groups: Vec<std::ops::Range<u32>> = Vec::new();
     for (i, piece) in pieces.iter().enumerate() {
+        let i = i as u32;
         match groups.last_mut() {
-            Some(run) if pieces[run.start].0 == piece.0 => run.end = i + 1,
+            Some(run) if pieces[run.start as usize].0 == piece.0 => run.end = i + 1,
             _ => groups.push(i..i + 1),
         }
     }
     // Number edges by their first piece in chain order.
-    groups.par_sort_unstable_by_key(|run| pieces[run.start].2);
+    groups.par_sort_unstable_by_key(|run| pieces[run.start as usize].2);
     groups
         .into_iter()
         .map(|run| {
-            let mut tags: Vec<T> = Vec::new();
-            for &(_, k, _) in &pieces[run.clone()] {
+            let mut tags = super::Tags::<T>::new();
+            for &(_, k, _) in &pieces[run.start as usize..run.end as usize] {
                 let tag = &segments[k as usize].tag;
                 if !tags.contains(tag) {
                     tags.push(tag.clone());
                 }
             }
             Edge {
-                nodes: pieces[run.start].0,
+                nodes: pieces[run.start as usize].0,
                 tags,
                 faces: [None, None],
             }
@@ -459,17 +471,11 @@ fn ordered_chain(
 }
 
 /// What two segments have in common: endpoints of one touching the other
-/// (segment, touching node; up to four), or a proper crossing at `at`, at
-/// parameters `ti`, `tj` along `i` and `j`.
+/// (segment, touching node; up to four), or a proper crossing of `i` and
+/// `j` at `at`.
 enum Hit {
     Touches([Option<(u32, u32)>; 4]),
-    Cross {
-        i: u32,
-        j: u32,
-        ti: f64,
-        tj: f64,
-        at: DVec2,
-    },
+    Cross { i: u32, j: u32, at: DVec2 },
 }
 
 /// Where segments `i` and `j` cross, or which endpoints of one touch the
@@ -517,18 +523,12 @@ fn intersect(
     let (di, dj) = (ib - ia, jb - ja);
     let denom = di.perp_dot(dj);
     let ti = ((ja - ia).perp_dot(dj) / denom).clamp(0.0, 1.0);
-    let tj = ((ja - ia).perp_dot(di) / denom).clamp(0.0, 1.0);
     // From the nearer endpoint: less cancellation on long segments.
     let at = if ti <= 0.5 {
         ia + di * ti
     } else {
         ib - di * (1.0 - ti)
     };
-    Some(Hit::Cross {
-        i: i as u32,
-        j: j as u32,
-        ti,
-        tj,
-        at,
-    })
+    let (i, j) = (i as u32, j as u32);
+    Some(Hit::Cross { i, j, at })
 }

@@ -19,7 +19,7 @@ use crate::geometry::tolerance::TINY;
 pub(super) struct Clusters {
     merge: f64,
     side: f64,
-    cells: HashMap<(i64, i64), Vec<u32>>,
+    cells: HashMap<(i64, i64), super::CellNodes>,
     uf: UnionFind,
 }
 

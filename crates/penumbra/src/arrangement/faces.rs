@@ -12,21 +12,24 @@ use crate::geometry::predicates::angular_cmp;
 use crate::geometry::tolerance::HOLE_PROBE;
 
 /// Half-edge `h` of edge `h / 2` runs from `nodes[h % 2]` to `nodes[1 - h % 2]`.
-fn origin<T>(h: usize, edges: &[Edge<T>]) -> u32 {
-    edges[h / 2].nodes[h % 2]
+/// Half-edges and positions are `u32` (an arrangement has fewer than 2^31
+/// edges): a large receiver's arrangement has millions of half-edges, and
+/// these arrays are its largest temporaries.
+fn origin<T>(h: u32, edges: &[Edge<T>]) -> u32 {
+    edges[h as usize / 2].nodes[h as usize % 2]
 }
 
-fn destination<T>(h: usize, edges: &[Edge<T>]) -> u32 {
-    edges[h / 2].nodes[1 - h % 2]
+fn destination<T>(h: u32, edges: &[Edge<T>]) -> u32 {
+    edges[h as usize / 2].nodes[1 - h as usize % 2]
 }
 
 /// The outgoing half-edges around every node, counter-clockwise by angle, in
 /// one array (node `v`'s from `start[v]` to `start[v + 1]`).
 pub(super) struct Rotation {
-    start: Vec<usize>,
-    around: Vec<usize>,
+    start: Vec<u32>,
+    around: Vec<u32>,
     /// Where each half-edge is in `around`.
-    position: Vec<usize>,
+    position: Vec<u32>,
     /// Each half-edge's origin.
     origins: Vec<u32>,
 }
@@ -34,7 +37,7 @@ pub(super) struct Rotation {
 impl Rotation {
     pub(super) fn new<T: Sync>(nodes: &[DVec2], edges: &[Edge<T>]) -> Rotation {
         let n_half = edges.len() * 2;
-        let mut start = vec![0usize; nodes.len() + 1];
+        let mut start = vec![0u32; nodes.len() + 1];
         for e in edges {
             start[e.nodes[0] as usize + 1] += 1;
             start[e.nodes[1] as usize + 1] += 1;
@@ -42,27 +45,33 @@ impl Rotation {
         for v in 0..nodes.len() {
             start[v + 1] += start[v];
         }
-        let origins: Vec<u32> = (0..n_half).map(|h| origin(h, edges)).collect();
-        let mut around = vec![0usize; n_half];
+        let origins: Vec<u32> = (0..n_half as u32).map(|h| origin(h, edges)).collect();
+        let mut around = vec![0u32; n_half];
         let mut fill = start.clone();
         for (h, &v) in origins.iter().enumerate() {
-            around[fill[v as usize]] = h;
+            around[fill[v as usize] as usize] = h as u32;
             fill[v as usize] += 1;
         }
-        let mut lists: Vec<(usize, &mut [usize])> = Vec::with_capacity(nodes.len());
-        let mut rest: &mut [usize] = &mut around;
+        drop(fill);
+        // Only nodes with edges: most nodes of a large arrangement are
+        // merged into others and have none.
+        let mut lists: Vec<(usize, &mut [u32])> = Vec::new();
+        let mut rest: &mut [u32] = &mut around;
         for v in 0..nodes.len() {
-            let (list, tail) = rest.split_at_mut(start[v + 1] - start[v]);
-            lists.push((v, list));
+            let (list, tail) = rest.split_at_mut((start[v + 1] - start[v]) as usize);
+            if list.len() > 1 {
+                lists.push((v, list));
+            }
             rest = tail;
         }
         lists.par_iter_mut().for_each(|(v, list)| {
-            let head = |h: usize| nodes[destination(h, edges) as usize];
+            let head = |h: u32| nodes[destination(h, edges) as usize];
             list.sort_by(|&a, &b| angular_cmp(nodes[*v], head(a), head(b)));
         });
-        let mut position = vec![0usize; n_half];
+        drop(lists);
+        let mut position = vec![0u32; n_half];
         for (k, &h) in around.iter().enumerate() {
-            position[h] = k;
+            position[h as usize] = k as u32;
         }
         Rotation {
             start,
@@ -73,34 +82,35 @@ impl Rotation {
     }
 
     /// At `h`'s destination, the outgoing half-edge just clockwise of twin(h).
-    fn next(&self, h: usize) -> usize {
-        let twin = h ^ 1;
+    fn next(&self, h: u32) -> u32 {
+        let twin = (h ^ 1) as usize;
         let v = self.origins[twin] as usize;
         let k = self.position[twin];
         if k == self.start[v] {
-            self.around[self.start[v + 1] - 1]
+            self.around[self.start[v + 1] as usize - 1]
         } else {
-            self.around[k - 1]
+            self.around[k as usize - 1]
         }
     }
 
     /// The boundary cycles of half-edges, and the cycle of each half-edge.
-    pub(super) fn cycles(&self) -> (Vec<Vec<usize>>, Vec<usize>) {
+    pub(super) fn cycles(&self) -> (Vec<Vec<u32>>, Vec<u32>) {
         let n_half = self.origins.len();
-        let mut cycle_of = vec![usize::MAX; n_half];
-        let mut cycles: Vec<Vec<usize>> = Vec::new();
-        for first in 0..n_half {
-            if cycle_of[first] != usize::MAX {
+        let mut cycle_of = vec![u32::MAX; n_half];
+        let mut cycles: Vec<Vec<u32>> = Vec::new();
+        for first in 0..n_half as u32 {
+            if cycle_of[first as usize] != u32::MAX {
                 continue;
             }
-            let id = cycles.len();
+            let id = cycles.len() as u32;
             let mut cycle = Vec::new();
             let mut h = first;
-            while cycle_of[h] == usize::MAX {
-                cycle_of[h] = id;
+            while cycle_of[h as usize] == u32::MAX {
+                cycle_of[h as usize] = id;
                 cycle.push(h);
                 h = self.next(h);
             }
+            cycle.shrink_to_fit();
             cycles.push(cycle);
         }
         (cycles, cycle_of)
@@ -113,10 +123,10 @@ impl Rotation {
 pub(super) fn faces_of_cycles<T: Sync>(
     nodes: &[DVec2],
     edges: &[Edge<T>],
-    cycles: &[Vec<usize>],
+    cycles: &[Vec<u32>],
 ) -> (Vec<Face>, Vec<Option<u32>>) {
-    let ids = |c: &[usize]| -> Vec<u32> { c.iter().map(|&h| origin(h, edges)).collect() };
-    let poly = |c: &[usize]| -> Vec<DVec2> {
+    let ids = |c: &[u32]| -> Vec<u32> { c.iter().map(|&h| origin(h, edges)).collect() };
+    let poly = |c: &[u32]| -> Vec<DVec2> {
         c.iter()
             .map(|&h| nodes[origin(h, edges) as usize])
             .collect()
@@ -150,21 +160,25 @@ pub(super) fn faces_of_cycles<T: Sync>(
 /// For every hole cycle, the smallest positive cycle containing a point just
 /// left of its first edge (`None`: the unbounded face).
 fn hole_containers(
-    cycles: &[Vec<usize>],
+    cycles: &[Vec<u32>],
     areas: &[f64],
     holes: &[usize],
-    poly: &(impl Fn(&[usize]) -> Vec<DVec2> + Sync),
+    poly: &(impl Fn(&[u32]) -> Vec<DVec2> + Sync),
 ) -> Vec<Option<usize>> {
-    let outers: Vec<(usize, Vec<DVec2>, DVec2, DVec2)> = (0..cycles.len())
+    if holes.is_empty() {
+        return Vec::new();
+    }
+    // Boxes only: the few candidates of a hole get their polygons on demand
+    // (a copy of every face's polygon would double the arrangement's size).
+    let outers: Vec<(usize, DVec2, DVec2)> = (0..cycles.len())
         .into_par_iter()
         .filter(|&c| areas[c] > 0.0)
         .map(|c| {
-            let p = poly(&cycles[c]);
-            let (lo, hi) = bounding_box(p.iter().copied());
-            (c, p, lo, hi)
+            let (lo, hi) = bounding_box(poly(&cycles[c]));
+            (c, lo, hi)
         })
         .collect();
-    let index = BoxIndex::new(&outers.iter().map(|o| (o.2, o.3)).collect::<Vec<_>>());
+    let index = BoxIndex::new(&outers.iter().map(|o| (o.1, o.2)).collect::<Vec<_>>());
     holes
         .par_iter()
         .map(|&c| {
@@ -173,11 +187,11 @@ fn hole_containers(
                 .candidates(probe)
                 .iter()
                 .map(|&o| &outers[o as usize])
-                .filter(|(oc, p, lo, hi)| {
+                .filter(|(oc, lo, hi)| {
                     *oc != c
                         && probe.cmpge(*lo).all()
                         && probe.cmple(*hi).all()
-                        && winding_number(p, probe) != 0
+                        && winding_number(&poly(&cycles[*oc]), probe) != 0
                 })
                 .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]).then(a.0.cmp(&b.0)))
                 .map(|(oc, ..)| *oc)

@@ -48,13 +48,21 @@ pub struct Segment<T> {
     pub tag: T,
 }
 
+/// The tags of one edge.
+pub type Tags<T> = smallvec::SmallVec<[T; 2]>;
+
+/// The nodes of one cell of a spatial hash (most cells hold one or two:
+/// inline, so a million cells make no million allocations).
+type CellNodes = smallvec::SmallVec<[u32; 2]>;
+
 /// An edge of the arrangement between two distinct nodes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Edge<T> {
     /// End nodes, smaller id first.
     pub nodes: [u32; 2],
-    /// Tags of every input segment covering this edge.
-    pub tags: Vec<T>,
+    /// Tags of every input segment covering this edge (inline up to two:
+    /// an arrangement holds millions of edges, most with one or two tags).
+    pub tags: Tags<T>,
     /// Face on the left of `nodes[0] -> nodes[1]` and on its right
     /// (`None`: the unbounded face).
     pub faces: [Option<u32>; 2],
@@ -118,7 +126,7 @@ impl<T: Clone + PartialEq + Send + Sync> Arrangement<T> {
         let (cycles, cycle_of) = rotation.cycles();
         let (faces, face_of_cycle) = faces::faces_of_cycles(&self.nodes, &self.edges, &cycles);
         for (h, &c) in cycle_of.iter().enumerate() {
-            self.edges[h / 2].faces[h % 2] = face_of_cycle[c];
+            self.edges[h / 2].faces[h % 2] = face_of_cycle[c as usize];
         }
         self.faces = faces;
     }

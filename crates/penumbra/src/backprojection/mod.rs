@@ -100,6 +100,30 @@ impl Instance {
         self.loops.iter().map(|l| l.labels.clone()).collect()
     }
 
+    /// Whether `self` and `other` have the same structure: the comparison
+    /// of [`Instance::structure`]s without building them (the mesh compares
+    /// the faces on both sides of every arrangement edge).
+    ///
+    /// ```
+    /// use penumbra::backprojection::{from_point, Query};
+    /// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
+    /// let at = |x: f64, y: f64| {
+    ///     let q = Query::new(glam::DVec3::new(x, y, 0.0), glam::DVec3::Z, None).unwrap();
+    ///     from_point(&scene, &q)
+    /// };
+    /// let (a, b, c) = (at(0.1, 0.2), at(0.1, 0.2), at(1.5, 0.9));
+    /// assert!(a.same_structure(&b));
+    /// assert_eq!(a.same_structure(&c), a.structure() == c.structure());
+    /// ```
+    pub fn same_structure(&self, other: &Instance) -> bool {
+        self.loops.len() == other.loops.len()
+            && self
+                .loops
+                .iter()
+                .zip(&other.loops)
+                .all(|(a, b)| a.labels == b.labels)
+    }
+
     /// Simple convex / simple concave / disconnected, for penumbral instances.
     pub fn backprojection_type(&self, scene: &Scene) -> Option<BackprojectionType> {
         if self.class != FaceClass::Penumbra {

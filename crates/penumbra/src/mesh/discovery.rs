@@ -9,7 +9,6 @@ use glam::DVec2;
 use rayon::prelude::*;
 use rustc_hash::FxHashSet as HashSet;
 
-use super::map::FaceIndex;
 use super::{injected_fault, MeshFailure};
 use crate::arrangement::{Arrangement, Builder, Segment};
 use crate::backprojection::{from_point, Instance, Structure};
@@ -356,8 +355,7 @@ fn pass_instances(
             if winding_number(&receiver.local, p) == 0 {
                 return None;
             }
-            let reused = prev.and_then(|prev| prev.instance_at(p));
-            Some(reused.unwrap_or_else(|| from_point(scene, &receiver.query(p))))
+            Some(from_point(scene, &receiver.query(p)))
         })
         .collect()
 }
@@ -442,12 +440,12 @@ fn receiver_segments(traces: &[events::Trace], local: &[DVec2]) -> Vec<Segment<E
         .collect()
 }
 
-/// One discovery pass's faces with their backprojections and an index to
-/// find the face containing a point.
+/// One discovery pass's faces: their backprojections, and the faces on
+/// either side of every edge. (Nothing else of the pass is kept: the next
+/// pass's arrangement is built while this is held, and on a large receiver
+/// each is hundreds of megabytes.)
 struct PassFaces {
-    arr: Arrangement<Event>,
     instances: Vec<Option<Instance>>,
-    index: FaceIndex,
     /// The faces left and right of every edge, by its nodes (node ids stay
     /// from pass to pass: the arrangement only grows).
     sides: rustc_hash::FxHashMap<[u32; 2], [Option<u32>; 2]>,
@@ -455,13 +453,8 @@ struct PassFaces {
 
 impl PassFaces {
     fn new(arr: Arrangement<Event>, instances: Vec<Option<Instance>>) -> PassFaces {
-        let boxes: Vec<(DVec2, DVec2)> = (0..arr.faces.len())
-            .map(|f| bounding_box(arr.faces[f].outer.iter().map(|&n| arr.nodes[n as usize])))
-            .collect();
         PassFaces {
-            index: FaceIndex::from_boxes(&boxes),
             sides: arr.edges.iter().map(|e| (e.nodes, e.faces)).collect(),
-            arr,
             instances,
         }
     }
@@ -475,17 +468,6 @@ impl PassFaces {
         let sides = self.sides.get(&[u.min(v), u.max(v)])?;
         let old = sides[usize::from(u > v)]?;
         Some(self.instances[old as usize].clone())
-    }
-
-    /// The backprojection of the face containing `p`, if it has one.
-    fn instance_at(&self, p: DVec2) -> Option<Instance> {
-        let f = self
-            .index
-            .candidates(p)
-            .iter()
-            .map(|&f| f as usize)
-            .find(|&f| self.arr.face_contains(f, p))?;
-        self.instances[f].clone()
     }
 }
 
@@ -520,9 +502,10 @@ fn edge_probes(
 ) -> Vec<Instance> {
     let (lo, hi) = bounding_box(receiver.local.iter().copied());
     let reach = PROBE_OFFSET * (hi - lo).length();
-    let structure = |f: Option<u32>| {
-        f.and_then(|f| instances[f as usize].as_ref())
-            .map(Instance::structure)
+    let instance = |f: Option<u32>| f.and_then(|f| instances[f as usize].as_ref());
+    let same = |f: [Option<u32>; 2]| match (instance(f[0]), instance(f[1])) {
+        (Some(a), Some(b)) => a.same_structure(b),
+        (a, b) => a.is_none() && b.is_none(),
     };
     // One probed edge, the longest, between two neighbouring faces along one
     // event: the pieces of one curved trace between two faces show one
@@ -537,7 +520,7 @@ fn edge_probes(
     for (k, e) in arr.edges.iter().enumerate() {
         let len = arr.nodes[e.nodes[0] as usize].distance(arr.nodes[e.nodes[1] as usize]);
         let wanted = e.faces.iter().flatten().any(|&f| which[f as usize]);
-        if !wanted || len == 0.0 || structure(e.faces[0]) == structure(e.faces[1]) {
+        if !wanted || len == 0.0 || same(e.faces) {
             continue;
         }
         let faces = [e.faces[0].min(e.faces[1]), e.faces[0].max(e.faces[1])];
@@ -554,7 +537,7 @@ fn edge_probes(
         .par_iter()
         .flat_map_iter(|&k| {
             let e = &arr.edges[k];
-            let sides = [structure(e.faces[0]), structure(e.faces[1])];
+            let sides = [instance(e.faces[0]), instance(e.faces[1])];
             let (a, b) = (
                 arr.nodes[e.nodes[0] as usize],
                 arr.nodes[e.nodes[1] as usize],
@@ -563,13 +546,13 @@ fn edge_probes(
             let (mid, left) = (0.5 * (a + b), (b - a).perp() / len);
             let off = reach.min(0.25 * len);
             (0..2).filter_map(move |k| {
-                let own = sides[k].as_ref()?;
+                let own = sides[k]?;
                 let p = mid + left * if k == 0 { off } else { -off };
                 if winding_number(&receiver.local, p) == 0 {
                     return None;
                 }
                 let inst = from_point(scene, &receiver.query(p));
-                (inst.structure() != *own).then_some(inst)
+                (!inst.same_structure(own)).then_some(inst)
             })
         })
         .collect()

@@ -43,7 +43,7 @@ pub(crate) use self::map::{closed_cycle, compact_nodes, containment_rings, merge
 pub use self::map::{FacePart, HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, verify_lights, FailureEntry, LightsVerification, Verification};
 use crate::arrangement::Arrangement;
-use crate::backprojection::{Instance, Structure};
+use crate::backprojection::Instance;
 use crate::events::{self, Event, Receiver};
 use crate::geometry::tolerance::COVERAGE_CHECK;
 use crate::irradiance;
@@ -299,13 +299,9 @@ fn merged_map(
     mut arr: Arrangement<Event>,
     instances: &[Option<Instance>],
 ) -> (Vec<DVec2>, Vec<MeshEdge>, Vec<MeshFace>) {
-    let structures: Vec<Option<Structure>> = instances
-        .iter()
-        .map(|i| i.as_ref().map(Instance::structure))
-        .collect();
-    let side = |f: Option<u32>| f.and_then(|f| structures[f as usize].as_ref());
+    let side = |f: Option<u32>| f.and_then(|f| instances[f as usize].as_ref());
     let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
-        (Some(a), Some(b)) => a == b,
+        (Some(a), Some(b)) => a.same_structure(b),
         (None, None) => true,
         _ => false,
     });

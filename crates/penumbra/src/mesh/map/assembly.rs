@@ -44,7 +44,7 @@ pub(in crate::mesh) fn planar_map(
         .map(|e| MeshEdge {
             nodes: e.nodes,
             order: e.tags.iter().filter_map(&order).min(),
-            events: e.tags.clone(),
+            events: e.tags.to_vec(),
             faces: e.faces.map(|f| f.and_then(|f| face_index[f as usize])),
         })
         .collect();
