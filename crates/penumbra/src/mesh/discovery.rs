@@ -73,13 +73,20 @@ pub(super) fn discover(
     let mut traces = d.visible(traces);
     let mut start_arr = start;
     let found = loop {
-        let (arr, instances, dirty) = d.pass(std::mem::take(&mut traces), start_arr);
+        let (arr, mut instances, dirty) = d.pass(std::mem::take(&mut traces), start_arr);
         if let Some(failure) = d.unfit_face(&arr, &instances) {
             d.failures.push(failure);
             break None;
         }
         let mut candidates = proposed_events(scene, receiver, &instances, &dirty, &d.traced);
         candidates.retain(|e| d.traced.insert(*e));
+        // A face's carriers serve only its own proposals, made now (a face
+        // inherited by a later pass is not asked again), and they are most
+        // of an instance's size.
+        instances
+            .iter_mut()
+            .flatten()
+            .for_each(|i| i.carriers = Vec::new());
         if candidates.is_empty() && d.closing_rounds < CLOSING_ROUNDS {
             // Converged on what the faces' sample points show: probe both
             // sides of the edges between different structures (all of them
@@ -242,7 +249,7 @@ impl<'a> Discovery<'a> {
             self.scene,
             self.receiver,
             &arr,
-            self.previous.as_ref(),
+            self.previous.take(),
             &dirty,
         );
         self.t_bp += start_bp.elapsed().as_secs_f64();
@@ -336,28 +343,59 @@ impl<'a> Discovery<'a> {
 
 /// The backprojection of every face of a pass's arrangement inside the
 /// receiver (`None` outside it): inherited where no new event touches the
-/// face, else from the point inside it.
+/// face (moved out of the previous pass, which is used up), else from the
+/// point inside it.
 fn pass_instances(
     scene: &Scene,
     receiver: &Receiver,
     arr: &Arrangement<Event>,
-    previous: Option<&PassFaces>,
+    previous: Option<PassFaces>,
     dirty: &[bool],
 ) -> Vec<Option<Instance>> {
-    (0..arr.faces.len())
-        .into_par_iter()
-        .map(|f| {
-            let prev = previous.filter(|_| !dirty[f]);
-            if let Some(old) = prev.and_then(|prev| prev.inherit(arr, f)) {
-                return old;
+    let heirs: Vec<Option<u32>> = match &previous {
+        Some(prev) => (0..arr.faces.len())
+            .into_par_iter()
+            .map(|f| prev.old_face(arr, f).filter(|_| !dirty[f]))
+            .collect(),
+        None => vec![None; arr.faces.len()],
+    };
+    let mut old = previous.map_or_else(Vec::new, |prev| prev.instances);
+    // Snapping can leave two faces on the sides of one old face's edges:
+    // the first takes the old instance, any other gets a copy.
+    let mut first = vec![u32::MAX; old.len()];
+    for (f, h) in heirs.iter().enumerate() {
+        if let Some(o) = *h {
+            if first[o as usize] == u32::MAX {
+                first[o as usize] = f as u32;
             }
-            let p = arr.interior_point(f);
-            if winding_number(&receiver.local, p) == 0 {
-                return None;
-            }
-            Some(from_point(scene, &receiver.query(p)))
+        }
+    }
+    let mut out: Vec<Option<Instance>> = heirs
+        .iter()
+        .enumerate()
+        .map(|(f, h)| {
+            let o = (*h)? as usize;
+            (first[o] == f as u32).then(|| old[o].take()).flatten()
         })
-        .collect()
+        .collect();
+    for (f, h) in heirs.iter().enumerate() {
+        if let Some(o) = *h {
+            let k = first[o as usize] as usize;
+            if k != f {
+                out[f] = out[k].clone();
+            }
+        }
+    }
+    out.par_iter_mut()
+        .zip(&heirs)
+        .enumerate()
+        .filter(|(_, (_, h))| h.is_none())
+        .for_each(|(f, (slot, _))| {
+            let p = arr.interior_point(f);
+            *slot = (winding_number(&receiver.local, p) != 0)
+                .then(|| from_point(scene, &receiver.query(p)));
+        });
+    out
 }
 
 /// Every event the boundaries of the `dirty` faces can meet, with their own
@@ -459,15 +497,14 @@ impl PassFaces {
         }
     }
 
-    /// What face `f` of `arr`, untouched by new events, was in this pass:
-    /// the face on the same side of its first boundary edge, if that edge
-    /// is still whole (`Some(None)`: it lay outside the receiver).
-    fn inherit(&self, arr: &Arrangement<Event>, f: usize) -> Option<Option<Instance>> {
+    /// Which face of this pass face `f` of `arr` was, if no new event
+    /// touches it: the face on the same side of its first boundary edge, if
+    /// that edge is still whole.
+    fn old_face(&self, arr: &Arrangement<Event>, f: usize) -> Option<u32> {
         let outer = &arr.faces[f].outer;
         let (u, v) = (outer[0], outer[1 % outer.len()]);
         let sides = self.sides.get(&[u.min(v), u.max(v)])?;
-        let old = sides[usize::from(u > v)]?;
-        Some(self.instances[old as usize].clone())
+        sides[usize::from(u > v)]
     }
 }
 
