@@ -19,11 +19,12 @@ use crate::geometry::polygon2d::winding_number;
 use crate::geometry::tolerance::{ARRANGEMENT_MERGE, PROBE_OFFSET};
 use crate::scene::Scene;
 
-/// Whether every source label of a structure indexes a vertex of an effective
+/// Whether every source label of an instance indexes a vertex of an effective
 /// source with `n` vertices (the one per receiver that its faces are evaluated with).
-fn fits_source(structure: &Structure, n: usize) -> bool {
+fn fits_source(instance: &Instance, n: usize) -> bool {
     use crate::backprojection::Label;
-    structure.iter().flatten().all(|l| match *l {
+    let mut labels = instance.loops.iter().flat_map(|l| &l.labels);
+    labels.all(|l| match *l {
         Label::S(i) | Label::SE(i, _) | Label::ST(i, _) => (i as usize) < n,
         _ => true,
     })
@@ -267,7 +268,7 @@ impl<'a> Discovery<'a> {
         let f = (0..arr.faces.len()).find(|&f| {
             instances[f]
                 .as_ref()
-                .is_some_and(|inst| !fits_source(&inst.structure(), source_len))
+                .is_some_and(|inst| !fits_source(inst, source_len))
         })?;
         Some(MeshFailure {
             polygon: self.receiver.polygon,
@@ -361,30 +362,20 @@ fn pass_instances(
     };
     let mut old = previous.map_or_else(Vec::new, |prev| prev.instances);
     // Snapping can leave two faces on the sides of one old face's edges:
-    // the first takes the old instance, any other gets a copy.
-    let mut first = vec![u32::MAX; old.len()];
+    // the first takes the old instance, any later one copies it.
+    let mut taker = vec![u32::MAX; old.len()];
+    let mut out: Vec<Option<Instance>> = vec![None; heirs.len()];
     for (f, h) in heirs.iter().enumerate() {
-        if let Some(o) = *h {
-            if first[o as usize] == u32::MAX {
-                first[o as usize] = f as u32;
+        let Some(o) = h.map(|o| o as usize) else {
+            continue;
+        };
+        out[f] = match taker[o] {
+            u32::MAX => {
+                taker[o] = f as u32;
+                old[o].take()
             }
-        }
-    }
-    let mut out: Vec<Option<Instance>> = heirs
-        .iter()
-        .enumerate()
-        .map(|(f, h)| {
-            let o = (*h)? as usize;
-            (first[o] == f as u32).then(|| old[o].take()).flatten()
-        })
-        .collect();
-    for (f, h) in heirs.iter().enumerate() {
-        if let Some(o) = *h {
-            let k = first[o as usize] as usize;
-            if k != f {
-                out[f] = out[k].clone();
-            }
-        }
+            k => out[k as usize].clone(),
+        };
     }
     out.par_iter_mut()
         .zip(&heirs)
@@ -540,10 +531,7 @@ fn edge_probes(
     let (lo, hi) = bounding_box(receiver.local.iter().copied());
     let reach = PROBE_OFFSET * (hi - lo).length();
     let instance = |f: Option<u32>| f.and_then(|f| instances[f as usize].as_ref());
-    let same = |f: [Option<u32>; 2]| match (instance(f[0]), instance(f[1])) {
-        (Some(a), Some(b)) => a.same_structure(b),
-        (a, b) => a.is_none() && b.is_none(),
-    };
+    let same = |f: [Option<u32>; 2]| super::same_sides(instance(f[0]), instance(f[1]));
     // One probed edge, the longest, between two neighbouring faces along one
     // event: the pieces of one curved trace between two faces show one
     // change. Each side of the receiver's boundary is an event of its own,

@@ -291,6 +291,16 @@ fn mesh_side_timed(scene: &Scene, receiver: Receiver) -> (Timed<ReceiverMesh>, V
     (timed, d.failures)
 }
 
+/// Whether the faces on the two sides of an arrangement edge (their
+/// backprojections; `None` outside the receiver) have the same structure:
+/// an edge between them separates nothing.
+pub(super) fn same_sides(a: Option<&Instance>, b: Option<&Instance>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => a.same_structure(b),
+        (a, b) => a.is_none() && b.is_none(),
+    }
+}
+
 /// The planar map of the final arrangement once edges between equal
 /// structures (and outside the receiver) are removed.
 fn merged_map(
@@ -300,11 +310,7 @@ fn merged_map(
     instances: &[Option<Instance>],
 ) -> (Vec<DVec2>, Vec<MeshEdge>, Vec<MeshFace>) {
     let side = |f: Option<u32>| f.and_then(|f| instances[f as usize].as_ref());
-    let witness = arr.remove_edges(|e| match (side(e.faces[0]), side(e.faces[1])) {
-        (Some(a), Some(b)) => a.same_structure(b),
-        (None, None) => true,
-        _ => false,
-    });
+    let witness = arr.remove_edges(|e| same_sides(side(e.faces[0]), side(e.faces[1])));
     let data: Vec<Option<FaceData>> = witness
         .iter()
         .enumerate()
