@@ -107,13 +107,15 @@ impl Instance {
     /// ```
     /// use penumbra::backprojection::{from_point, Query};
     /// let scene = penumbra::scene::builtin::load("simple-desk", 0).unwrap();
-    /// let at = |x: f64, y: f64| {
-    ///     let q = Query::new(glam::DVec3::new(x, y, 0.0), glam::DVec3::Z, None).unwrap();
+    /// // Points on the floor (y up): under the desk, and in the light.
+    /// let at = |x: f64, z: f64| {
+    ///     let q = Query::new(glam::DVec3::new(x, 0.0, z), glam::DVec3::Y, None).unwrap();
     ///     from_point(&scene, &q)
     /// };
     /// let (a, b, c) = (at(0.1, 0.2), at(0.1, 0.2), at(1.5, 0.9));
     /// assert!(a.same_structure(&b));
-    /// assert_eq!(a.same_structure(&c), a.structure() == c.structure());
+    /// assert!(!a.same_structure(&c));
+    /// assert_ne!(a.structure(), c.structure());
     /// ```
     pub fn same_structure(&self, other: &Instance) -> bool {
         self.loops.len() == other.loops.len()
