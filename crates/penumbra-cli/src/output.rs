@@ -219,15 +219,26 @@ impl AtomicDir {
     /// Write `bytes` to `relative` inside the directory (parents created).
     /// Errors name the file's final path.
     pub fn write(&self, relative: &str, bytes: &[u8]) -> Result<()> {
+        self.write_with(relative, |w| w.write_all(bytes))
+    }
+
+    /// Write `relative` inside the directory (parents created) by streaming
+    /// it through `fill`, buffered: a large document is never held whole.
+    /// Errors name the file's final path.
+    pub fn write_with(
+        &self,
+        relative: &str,
+        fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<()> {
         let path = self.tmp.join(relative);
         let shown = self.target.join(relative);
         let result = (|| -> std::io::Result<()> {
             if let Some(p) = path.parent() {
                 std::fs::create_dir_all(p)?;
             }
-            let mut f = std::fs::File::create(&path)?;
-            f.write_all(bytes)?;
-            f.sync_all()
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
+            fill(&mut w)?;
+            w.into_inner().map_err(|e| e.into_error())?.sync_all()
         })();
         result.with_context(|| format!("{}: cannot write", shown.display()))
     }

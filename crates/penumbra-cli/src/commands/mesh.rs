@@ -92,10 +92,9 @@ pub fn run(args: &MeshArgs) -> Result<()> {
     let (drawings, stats_extra) = drawings(&scene, &m, args, window)?;
     output::write_drawings(&out, &drawings, args.png)?;
     out.write("mesh.glb", &export::scene_glb(&scene, &m))?;
-    out.write(
-        "mesh.json",
-        serde_json::to_string(&export::mesh_json(&scene, &m))?.as_bytes(),
-    )?;
+    out.write_with("mesh.json", |w| {
+        export::write_mesh_json(&scene, &m, w).map_err(std::io::Error::from)
+    })?;
     let stats = export::mesh_stats(&scene, &m);
     let mut value = serde_json::to_value(&stats)?;
     value["t_total_s"] = serde_json::json!(t_total);

@@ -26,8 +26,8 @@ mod view;
 
 pub use glb::scene_glb;
 pub(crate) use glb::shaded_glb;
-pub use json::mesh_json;
 use json::world;
+pub use json::{mesh_json, write_mesh_json};
 pub(crate) use receiver::LEGEND_SIZE;
 pub use receiver::{mesh_drawing, receiver_svg, reduced_drawing};
 use receiver::{receiver_drawing, Overlay, GREEN, RED};
