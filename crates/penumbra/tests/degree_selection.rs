@@ -206,7 +206,15 @@ fn check_receiver(
     // triangles of cells and at singular vertices, else the higher of its
     // triangles' classes, each from the triangle's own face.
     assert_eq!(i.sides.len(), users.len(), "{what}");
-    let singular_vertices: HashSet<u32> = m.singular_vertices().into_iter().collect();
+    // The vertices singular elements are built at: the map's singular
+    // vertices and the further multi-valued ones.
+    let singular_vertices: HashSet<u32> = m
+        .singular_vertices()
+        .into_iter()
+        .chain(penumbra::interpolation::singular::multi_valued_vertices(
+            scene, m,
+        ))
+        .collect();
     for side in &i.sides {
         let (a, b) = (
             i.nodes()[side.nodes[0] as usize],

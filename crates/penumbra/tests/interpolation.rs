@@ -315,16 +315,21 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
                     .filter(|&k| m.edges[k].order == Some(0) || m.edges[k].faces.contains(&None))
                     .flat_map(|k| i.domain.edge_chain(m, k))
                     .collect();
-                assert_eq!(i.elements.len(), plain.elements.len());
                 let scale = i
                     .elements
                     .iter()
                     .flat_map(|e| e.values)
                     .fold(0.0f64, f64::max)
                     .max(1e-12);
-                // Every penumbra triangle at a singular vertex is singular.
+                // Every penumbra triangle at a singular vertex, or at the end
+                // of a contact inside a region, is singular.
+                let built_at: Vec<u32> = singular
+                    .iter()
+                    .copied()
+                    .chain(interpolation::singular::multi_valued_vertices(&scene, m))
+                    .collect();
                 for (e, el) in i.elements.iter().enumerate() {
-                    let at = el.triangle.nodes.iter().any(|n| singular.contains(n));
+                    let at = el.triangle.nodes.iter().any(|n| built_at.contains(n));
                     let pen = m.faces[el.triangle.face as usize].class == FaceClass::Penumbra;
                     assert_eq!(el.singular.is_some(), at && pen, "{what}: element {e}");
                 }
@@ -339,6 +344,11 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
                 for (k, se) in i.singular.iter().enumerate() {
                     let e = se.element as usize;
                     assert_eq!(i.elements[e].singular, Some(k as u32));
+                    // Eq. 5 is at the map's singular vertices (the limits
+                    // elsewhere: `singular_limits_*`).
+                    if !singular.contains(&se.vertex) {
+                        continue;
+                    }
                     let face = i.elements[e].triangle.face as usize;
                     let nodes = se.geometry.nodes();
                     for (n, p) in nodes.iter().enumerate().skip(3) {
@@ -404,7 +414,10 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
                         let p = se.geometry.point([0.25, t]);
                         let exact: f64 = m.face_irradiance(&scene, face, p);
                         err_singular += (i.element_value(e, p) - exact).abs() / scale;
-                        err_plain += (plain.element_value(e, p) - exact).abs() / scale;
+                        // (Located: without singular elements the sides
+                        // between two multi-valued vertices are not split.)
+                        let at = plain.value(p).expect("on the receiver");
+                        err_plain += (at - exact).abs() / scale;
                         points += 1;
                     }
                 }
@@ -418,6 +431,9 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
                         .take_while(|s| s.fan == i.singular[k].fan)
                         .collect();
                     k += fan.len();
+                    if !singular.contains(&fan[0].vertex) {
+                        continue;
+                    }
                     let up = fan[0].apex[0] <= fan[0].apex[1];
                     for w in fan.windows(2) {
                         assert_eq!(w[0].apex[1], w[1].apex[0], "{what}: fan {}", w[0].fan);
@@ -578,4 +594,70 @@ fn per_side_degrees_give_continuous_mixed_elements() {
         }
         assert!(mixed > 100, "{name}: only {mixed} mixed elements");
     }
+}
+
+/// Next to every corner of every element, the interpolant is its face's
+/// exact irradiance there (within 1e-3 of the receiver's scale), but at the
+/// map's singular vertices, where Eq. 5 approximates the limits. At the
+/// further multi-valued vertices (the end of a contact inside a region, a
+/// box's corner with penumbra only around it, a corner of a receiver
+/// another polygon touches) a value shared from one face's backprojection
+/// was wrong for the others: simple-desk light 0 had -3.8e-3 W/m^2 at a
+/// book's corner on the desk, on an umbra triangle and on penumbra ones,
+/// from a tiny face's structure evaluated at the node.
+#[test]
+fn the_interpolant_tends_to_the_exact_irradiance_at_every_corner() {
+    let (mut corners, mut at_contacts) = (0usize, 0usize);
+    for info in builtin::list() {
+        for light in 0..info.light_positions {
+            // Big Scene (ten times the others' time): the positions where
+            // its multi-valued vertices broke this.
+            if info.name == "big-scene" && ![0, 1, 7].contains(&light) {
+                continue;
+            }
+            let scene = builtin::load(info.name, light).unwrap();
+            let sm = mesh::mesh_scene(&scene);
+            for m in &sm.receivers {
+                let what = format!(
+                    "{} light {light} receiver {}",
+                    info.name, m.receiver.polygon
+                );
+                let i = ReceiverInterpolant::with_options(&scene, m, &Default::default());
+                let scale = i
+                    .elements
+                    .iter()
+                    .flat_map(|e| e.values)
+                    .fold(0.0f64, f64::max)
+                    .max(1e-12);
+                let eq5 = m.singular_vertices();
+                let contacts = interpolation::singular::multi_valued_vertices(&scene, m);
+                for (e, el) in i.elements.iter().enumerate() {
+                    let face = el.triangle.face as usize;
+                    let c = i.corners(e);
+                    for k in 0..3 {
+                        let n = el.triangle.nodes[k];
+                        if eq5.contains(&n) {
+                            continue;
+                        }
+                        let mut l = [0.5e-7; 3];
+                        l[k] = 1.0 - 1e-7;
+                        let p = c[0] * l[0] + c[1] * l[1] + c[2] * l[2];
+                        let exact: f64 = m.face_irradiance(&scene, face, p);
+                        let value = i.element_value_at(e, l);
+                        assert!(
+                            (value - exact).abs() <= 1e-3 * scale,
+                            "{what}: element {e} corner {k} (node {n}): {value} vs exact {exact}"
+                        );
+                        corners += 1;
+                        at_contacts += usize::from(contacts.contains(&n));
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{corners} corners, {at_contacts} at multi-valued vertices");
+    assert!(
+        at_contacts > 0,
+        "no multi-valued vertex beyond the singular ones was met"
+    );
 }

@@ -66,6 +66,14 @@ impl<'a> NodeValues<'a> {
         self.edge_of.get(&ends).is_some_and(|&e| self.is_d0(e))
     }
 
+    /// The faces of the map edge the domain side with sorted ends `ends`
+    /// lies on, if it lies on one.
+    pub(super) fn side_faces(&self, ends: [u32; 2]) -> Option<[Option<u32>; 2]> {
+        self.edge_of
+            .get(&ends)
+            .map(|&e| self.mesh.edges[e as usize].faces)
+    }
+
     /// The face whose backprojection gives node `n`'s value for face `f`.
     /// A map node: the least face reachable from `f` around `n` across edges
     /// at `n` that are not D0. A node added on an edge: the edge's least

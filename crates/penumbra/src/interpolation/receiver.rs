@@ -109,7 +109,7 @@ impl ReceiverInterpolant {
             && uniform == Degree::Quadratic
             && matches!(side_degrees, SideDegrees::Options);
         let vertices = if build_singular {
-            singular::vertices(mesh, apex)
+            singular::vertices(scene, mesh, apex)
         } else {
             Vec::new()
         };

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::domain::Domain;
-use super::{grid, structured, subdivision, triangulation, Options, Triangle};
+use super::{grid, singular, structured, subdivision, triangulation, Degree, Options, Triangle};
 use crate::geometry::tolerance::SUBDIVISION_MIN_SIDE;
 use crate::mesh::{ReceiverMesh, SceneMesh};
 use crate::scene::Scene;
@@ -54,6 +54,9 @@ pub(super) fn subdivided_domain(
     let mut triangles: Vec<Vec<Triangle>> = (0..mesh.faces.len())
         .map(|f| triangulation::triangulate_face(mesh, &domain, f).0)
         .collect();
+    if options.singular && options.degree == Degree::Quadratic {
+        separate_multi_valued(scene, mesh, &mut domain, &mut triangles);
+    }
     if let Some(s) = options.subdivision {
         for _ in 0..s.max_passes {
             let dirty = subdivision::split_pass(scene, mesh, &mut domain, &triangles, s.eps);
@@ -66,6 +69,34 @@ pub(super) fn subdivided_domain(
         }
     }
     (domain, triangles, grid)
+}
+
+/// Split the sides joining two multi-valued vertices
+/// ([`singular::multi_valued_vertices`]), such as a contact edge between two
+/// corners of a box, until no triangle has two such corners (a singular
+/// element handles one; a few passes), and triangulate the faces again.
+/// Only where singular elements are built (quadratic elements).
+fn separate_multi_valued(
+    scene: &Scene,
+    mesh: &ReceiverMesh,
+    domain: &mut Domain,
+    triangles: &mut [Vec<Triangle>],
+) {
+    let mut multi_valued = vec![false; mesh.nodes.len()];
+    for v in singular::multi_valued_vertices(scene, mesh) {
+        multi_valued[v as usize] = true;
+    }
+    let is = |n: u32| multi_valued.get(n as usize).copied().unwrap_or(false);
+    for _ in 0..4 {
+        let dirty =
+            subdivision::split_sides(mesh, domain, triangles, |_, [a, b], _| is(a) && is(b));
+        if dirty.is_empty() {
+            break;
+        }
+        for f in dirty {
+            triangles[f] = triangulation::triangulate_face(mesh, domain, f).0;
+        }
+    }
 }
 
 /// Wall-clock seconds of the stages of [`build`](super::build) (Table VIII's columns).

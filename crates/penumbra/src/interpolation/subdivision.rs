@@ -47,23 +47,34 @@ pub fn split_pass(
     triangles: &[Vec<Triangle>],
     eps: f64,
 ) -> Vec<usize> {
-    let edge_sides = domain.edge_sides(mesh);
     let min_side = SUBDIVISION_MIN_SIDE * scene.tolerance().diameter;
+    split_sides(mesh, domain, triangles, |f, _, [pa, pb]| {
+        mesh.faces[f].class != FaceClass::Umbra
+            && pa.distance(pb) > min_side
+            && needs_split(scene, mesh, f, pa, pb, eps)
+    })
+}
+
+/// Split, at its midpoint, every side `a-b` of the faces' triangles that
+/// `wants(face, [a, b], [p_a, p_b])` (each side once, whichever face asks first): on
+/// its map edge if it lies on one, so that both faces get the node, else
+/// inside the face. Returns the faces that got nodes, sorted.
+pub(super) fn split_sides(
+    mesh: &ReceiverMesh,
+    domain: &mut Domain,
+    triangles: &[Vec<Triangle>],
+    mut wants: impl FnMut(usize, [u32; 2], [DVec2; 2]) -> bool,
+) -> Vec<usize> {
+    let edge_sides = domain.edge_sides(mesh);
     let mut decided: FxHashSet<[u32; 2]> = FxHashSet::default();
     let mut dirty: Vec<usize> = Vec::new();
     for (f, face_triangles) in triangles.iter().enumerate() {
-        if mesh.faces[f].class == FaceClass::Umbra {
-            continue;
-        }
         for t in face_triangles {
             for k in 0..3 {
                 let (a, b) = (t.nodes[k], t.nodes[(k + 1) % 3]);
                 let key = [a.min(b), a.max(b)];
                 let (pa, pb) = (domain.nodes[a as usize], domain.nodes[b as usize]);
-                if decided.contains(&key)
-                    || pa.distance(pb) <= min_side
-                    || !needs_split(scene, mesh, f, pa, pb, eps)
-                {
+                if decided.contains(&key) || !wants(f, [a, b], [pa, pb]) {
                     continue;
                 }
                 decided.insert(key);

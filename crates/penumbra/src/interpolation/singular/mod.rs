@@ -31,7 +31,10 @@ use rustc_hash::FxHashMap;
 use super::node_values::NodeValues;
 use super::{basis, CellElement, Element};
 use crate::backprojection::FaceClass;
+use crate::geometry::tolerance;
 use crate::irradiance;
+use crate::mesh::ReceiverMesh;
+use crate::scene::Scene;
 use fan::{AtVertex, Fan};
 
 /// A degenerate tensor-product element on a triangle at a singular vertex
@@ -82,7 +85,8 @@ impl SingularElement {
 /// The values of the singular elements at their vertex (Sec. VI-C).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Apex<'a> {
-    /// The paper's approximation, Eq. 5, at the map's singular vertices.
+    /// The paper's approximation, Eq. 5, at the map's singular vertices
+    /// (the limits at the ends of contacts inside a region).
     Eq5,
     /// The limits of the exact irradiance along the element's sides and
     /// its middle direction ([`bounded`](super::bounded)), at the map's
@@ -91,14 +95,57 @@ pub(super) enum Apex<'a> {
 }
 
 /// The vertices singular elements are built at: the map's singular
-/// vertices, and with [`Apex::Limits`] its further vertices, sorted.
-pub(super) fn vertices(mesh: &crate::mesh::ReceiverMesh, apex: Apex) -> Vec<u32> {
-    let mut v = mesh.singular_vertices();
+/// vertices, the further [multi-valued vertices](multi_valued_vertices),
+/// and with [`Apex::Limits`] its further vertices, sorted.
+pub(super) fn vertices(scene: &Scene, mesh: &ReceiverMesh, apex: Apex) -> Vec<u32> {
+    let mut v = multi_valued_vertices(scene, mesh);
     if let Apex::Limits(more) = apex {
         v.extend(more);
         v.sort_unstable();
         v.dedup();
     }
+    v
+}
+
+/// The nodes at which irradiance is multi-valued (Sec. III: its limit
+/// depends on the direction of approach), sorted: the map's singular
+/// vertices (umbra, penumbra and light meet at a contact), and the further
+/// nodes where two faces of one [region](ReceiverMesh::node_regions), or two
+/// parts of a merged face, have different values
+/// ([`node_values`](ReceiverMesh::node_values): the corner of a contact
+/// with penumbra only around it, the end of a contact inside a region, a
+/// corner of the receiver that another polygon touches, such a node inside
+/// a face merged by reduction). A value shared there by the region's
+/// elements would be wrong for all but one face: their triangles get
+/// singular elements.
+///
+/// ```
+/// use penumbra::{interpolation::singular, mesh, scene::builtin};
+/// let scene = builtin::load("simple-desk", 0).unwrap();
+/// let floor = mesh::mesh_receiver(&scene, 9);
+/// let all = singular::multi_valued_vertices(&scene, &floor);
+/// assert!(floor.singular_vertices().iter().all(|v| all.contains(v)));
+/// assert!(all.len() > floor.singular_vertices().len());
+/// ```
+pub fn multi_valued_vertices(scene: &Scene, mesh: &ReceiverMesh) -> Vec<u32> {
+    let mut v = mesh.singular_vertices();
+    for (n, regions) in mesh.node_regions() {
+        let p = mesh.nodes[n as usize];
+        // Every limit at the node is within [0, the unoccluded value].
+        let scale = irradiance::unoccluded(scene, &mesh.receiver.query(p));
+        let spread = |region: &Vec<u32>| {
+            let values = region
+                .iter()
+                .flat_map(|&f| mesh.node_values(scene, f as usize, p));
+            let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)));
+            hi - lo > tolerance::MULTI_VALUED * scale
+        };
+        if regions.iter().any(spread) {
+            v.push(n);
+        }
+    }
+    v.sort_unstable();
+    v.dedup();
     v
 }
 
@@ -123,6 +170,7 @@ pub(super) fn build(
     }
     let at = fan::triangles_at(vertices, elements, mesh, values.domain);
     let mut built = FanElements {
+        eq5_at: mesh.singular_vertices(),
         values,
         apex_mode,
         side_limits: FxHashMap::default(),
@@ -144,6 +192,10 @@ pub(super) fn build(
 struct FanElements<'v, 'a, 'p> {
     values: &'v mut NodeValues<'a>,
     apex_mode: Apex<'p>,
+    /// The map's singular vertices (sorted), where [`Apex::Eq5`] applies;
+    /// elsewhere (the ends of contacts inside a region) the fan's ends need
+    /// not be umbra and light, and the values at the vertex are the limits.
+    eq5_at: Vec<u32>,
     /// Limits along sides `s-x`, by (sorted ends, face for a D0 side, else
     /// `u32::MAX`).
     side_limits: FxHashMap<([u32; 2], u32), f64>,
@@ -237,7 +289,8 @@ impl FanElements<'_, '_, '_> {
     /// The values at `s` of the element of face `f` with geometry `g` and
     /// corners `a`, `b`: its interval along `s-a`, `s-b` and its `r = 0`
     /// row. Eq. 5's `interval` as it is, or the limits along its sides and
-    /// middle direction ([`Apex::Limits`]).
+    /// middle direction ([`Apex::Limits`], and at vertices that are not
+    /// the map's singular vertices).
     fn apex(
         &mut self,
         s: u32,
@@ -247,8 +300,10 @@ impl FanElements<'_, '_, '_> {
         interval: [f64; 2],
     ) -> ([f64; 2], [f64; 3]) {
         match self.apex_mode {
-            Apex::Eq5 => (interval, basis::apex_values(interval)),
-            Apex::Limits(_) => {
+            Apex::Eq5 if self.eq5_at.binary_search(&s).is_ok() => {
+                (interval, basis::apex_values(interval))
+            }
+            _ => {
                 let (lo, hi) = (self.side_limit(s, a, f), self.side_limit(s, b, f));
                 self.middle_limits += 1;
                 let mid = limit(self.values, f, g.s, 0.5 * (g.a + g.b) - g.s);
@@ -258,14 +313,27 @@ impl FanElements<'_, '_, '_> {
     }
 
     /// The limit at `s` along side `s-x` of face `f`'s irradiance: one per
-    /// side, shared by the triangles on it but across a D0 edge.
+    /// side, shared by the triangles on it but across a D0 edge. Along an
+    /// edge to an umbra or light face, that face's own value at `s` (0, or
+    /// the unoccluded value), which its triangle takes there: irradiance is
+    /// continuous across the edge, and the element meets its neighbour
+    /// exactly (C0).
     fn side_limit(&mut self, s: u32, x: u32, f: u32) -> f64 {
         let ends = [s.min(x), s.max(x)];
-        let key = (ends, if self.values.on_d0(ends) { f } else { u32::MAX });
+        let d0 = self.values.on_d0(ends);
+        let key = (ends, if d0 { f } else { u32::MAX });
         let values = &*self.values;
         *self.side_limits.entry(key).or_insert_with(|| {
             let p = |n: u32| values.domain.nodes[n as usize];
-            limit(values, f, p(s), p(x) - p(s))
+            let plain = |g: &u32| values.mesh.faces[*g as usize].class != FaceClass::Penumbra;
+            let neighbour = values
+                .side_faces(ends)
+                .filter(|_| !d0)
+                .and_then(|faces| faces.into_iter().flatten().find(plain));
+            match neighbour {
+                Some(g) => values.evaluate(g, p(s)),
+                None => limit(values, f, p(s), p(x) - p(s)),
+            }
         })
     }
 }

@@ -45,6 +45,24 @@ impl ReceiverMesh {
         )
     }
 
+    /// The values at node `p` of face `f`: its backprojection's, or for a
+    /// merged face those of each part whose boundary passes through `p`
+    /// (which differ where irradiance is multi-valued there, as where parts
+    /// met at a contact's corner).
+    pub fn node_values(&self, scene: &Scene, f: usize, p: DVec2) -> Vec<f64> {
+        let Some(source) = &self.receiver.source else {
+            return vec![0.0];
+        };
+        let q = self.receiver.query(p);
+        let value = |s: &crate::backprojection::Structure| {
+            irradiance::from_structure(scene, source, s, &f64::point(q.point), q.normal)
+        };
+        match self.parts_through(f, p) {
+            parts if parts.is_empty() => vec![value(self.structure_at(f, p))],
+            parts => parts.iter().map(|part| value(&part.structure)).collect(),
+        }
+    }
+
     /// Irradiance and gradient at local point `p` from the backprojection of its
     /// face alone (no visibility query); `None` off the receiver.
     pub fn irradiance(&self, scene: &Scene, p: DVec2) -> Option<(f64, glam::DVec3)> {
