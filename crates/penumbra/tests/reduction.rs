@@ -575,3 +575,54 @@ fn singular_vertices_survive_reduction() {
     }
     assert!(found > 0);
 }
+
+/// Reduction changes the interpolant only inside the faces it merged: on
+/// every face left whole, at its element's centroids and sample, the
+/// interpolants of the exact and the reduced mesh agree (1e-9 of the
+/// receiver's scale). Fails if the rebuilt map drops a node a face left
+/// whole still has (joining collinear edges where a removed edge met them
+/// moved the light faces' nodes, up to 1.6e-6 W/m^2 on Simple Desk's top).
+/// With light faces kept: a merged light face gets other structured
+/// sampling nodes on its sides.
+#[test]
+fn faces_left_whole_keep_their_interpolant() {
+    use penumbra::interpolation::ReceiverInterpolant;
+    let mut checked = 0usize;
+    for c in cases().iter().take(6) {
+        for x in c.receivers() {
+            if x.record.merges.is_empty() || x.options.light != LightFaces::Keep {
+                continue;
+            }
+            let what = format!(
+                "{} receiver {} at {}",
+                c.name(),
+                x.exact.receiver.polygon,
+                x.options.area_tol
+            );
+            let i0 = ReceiverInterpolant::with_options(&c.scene, x.exact, &Default::default());
+            let i1 = ReceiverInterpolant::with_options(&c.scene, x.reduced, &Default::default());
+            let scale = i0
+                .elements
+                .iter()
+                .flat_map(|e| e.values)
+                .fold(1e-12, f64::max);
+            for (e, el) in i1.elements.iter().enumerate() {
+                if !x.reduced.faces[el.triangle.face as usize].parts.is_empty() {
+                    continue;
+                }
+                let [a, b, d] = i1.corners(e);
+                let p = (a + b + d) / 3.0;
+                let (Some(u), Some(v)) = (i0.value(p), i1.value(p)) else {
+                    continue;
+                };
+                assert!(
+                    (u - v).abs() <= 1e-9 * scale,
+                    "{what}: element {e} at {p}: {u} exact mesh vs {v} reduced"
+                );
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("{checked} points in faces left whole");
+    assert!(checked > 1000);
+}

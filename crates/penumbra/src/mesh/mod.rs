@@ -39,7 +39,7 @@ use serde::Serialize;
 use self::discovery::discover;
 pub use self::lights::{mesh_lights, LightsMesh, Overlay, OverlayEdge, OverlayFace};
 use self::map::FaceData;
-pub(crate) use self::map::{closed_cycle, compact_nodes, containment_rings, merge_collinear_edges};
+pub(crate) use self::map::{compact_nodes, containment_rings};
 pub use self::map::{FacePart, HalfEdge, MeshEdge, MeshFace, ReceiverMesh};
 pub use self::verify::{verify, verify_lights, FailureEntry, LightsVerification, Verification};
 use crate::arrangement::Arrangement;

@@ -1,16 +1,12 @@
 //! The reduced planar map from the groups of a reduction: one face per
-//! group with the exact faces it absorbed as parts, the edges left, nodes
-//! no edge uses dropped and collinear edges joined where nothing tells them
-//! apart.
-
-use glam::DVec2;
+//! group with the exact faces it absorbed as parts, the edges left, and
+//! the nodes no edge uses dropped.
 
 use super::groups::Groups;
 use crate::geometry::box_index::bounding_box;
 use crate::geometry::polygon2d::signed_area;
 use crate::mesh::{
-    closed_cycle, compact_nodes, containment_rings, merge_collinear_edges, FacePart, HalfEdge,
-    MeshEdge, MeshFace, ReceiverMesh,
+    compact_nodes, containment_rings, FacePart, HalfEdge, MeshEdge, MeshFace, ReceiverMesh,
 };
 
 /// The mesh whose faces are the groups of `g`.
@@ -34,7 +30,12 @@ pub(super) fn rebuild(g: &Groups) -> ReceiverMesh {
         });
     }
     let faces: Vec<MeshFace> = roots.iter().map(|&r| face_of(g, r, &new_edge)).collect();
-    let (nodes, edges, faces) = join_collinear(&mesh.nodes, edges, faces);
+    // Collinear edges are not joined where a removed edge met them: along
+    // the kept edge irradiance has a kink at that node (the removed event
+    // crossed it there), and the merged face's interpolant needs the node's
+    // exact value (joining them doubled Table IV's `eps_is` on Simple
+    // Desk, and moved the nodes of the light faces beside the merges).
+    let (nodes, edges) = compact_nodes(&mesh.nodes, edges);
     mesh.with_map(nodes, edges, faces)
 }
 
@@ -105,53 +106,4 @@ fn parts_of(mesh: &ReceiverMesh, f: u32) -> Vec<FacePart> {
         area: face.area,
         sample: face.sample,
     }]
-}
-
-/// Join collinear edges at nodes of degree two (only where their orders
-/// agree too, so that no removable piece joins an unremovable one, and not
-/// along D0 edges, whose nodes may be singular vertices: where penumbra and
-/// light, now merged, met the contact), drop unused nodes, and rewrite the
-/// faces' cycles on the joined edges.
-fn join_collinear(
-    nodes: &[DVec2],
-    edges: Vec<MeshEdge>,
-    faces: Vec<MeshFace>,
-) -> (Vec<DVec2>, Vec<MeshEdge>, Vec<MeshFace>) {
-    let pieces: Vec<DVec2> = edges
-        .iter()
-        .map(|e| nodes[e.nodes[1] as usize] - nodes[e.nodes[0] as usize])
-        .collect();
-    let (joined, became) = merge_collinear_edges(nodes, edges, |a, b| {
-        a.order == b.order && a.order != Some(0)
-    });
-    let along: Vec<DVec2> = joined
-        .iter()
-        .map(|e| nodes[e.nodes[1] as usize] - nodes[e.nodes[0] as usize])
-        .collect();
-    // A piece walks its (straight) joined edge forwards when it points the
-    // same way.
-    let cycle = |c: Vec<HalfEdge>| -> Vec<HalfEdge> {
-        closed_cycle(
-            c.into_iter()
-                .map(|h| {
-                    let edge = became[h.edge as usize];
-                    let same = along[edge as usize].dot(pieces[h.edge as usize]) > 0.0;
-                    HalfEdge {
-                        edge,
-                        forward: h.forward == same,
-                    }
-                })
-                .collect(),
-        )
-    };
-    let faces = faces
-        .into_iter()
-        .map(|f| MeshFace {
-            outer: cycle(f.outer),
-            holes: f.holes.into_iter().map(cycle).collect(),
-            ..f
-        })
-        .collect();
-    let (nodes, joined) = compact_nodes(nodes, joined);
-    (nodes, joined, faces)
 }

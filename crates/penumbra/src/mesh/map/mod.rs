@@ -34,7 +34,7 @@ use crate::backprojection::{BackprojectionType, FaceClass, Structure};
 use crate::events::{Event, EventCounts, Receiver};
 use crate::geometry::polygon2d::{distance_to_boundary, project_on_segment, winding_number};
 
-pub(crate) use assembly::{closed_cycle, compact_nodes, merge_collinear_edges};
+pub(crate) use assembly::compact_nodes;
 pub(super) use assembly::{planar_map, FaceData};
 pub(crate) use location::containment_rings;
 pub(super) use location::{face_index, FaceIndex};
