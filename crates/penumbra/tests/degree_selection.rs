@@ -18,7 +18,7 @@ mod common;
 
 use std::collections::{HashMap, HashSet};
 
-use common::continuity::{d0_sides, shared_sides_agree, sides};
+use common::continuity::{d0_sides, shared_sides_agree, sides, value_scale};
 use glam::{DVec2, DVec3};
 use penumbra::backprojection::FaceClass;
 use penumbra::interpolation::degree::classify_segment;
@@ -195,11 +195,7 @@ fn check_receiver(
         q.singular.len(),
         "{what}: singular elements"
     );
-    let scale = q
-        .elements
-        .iter()
-        .flat_map(|e| e.values)
-        .fold(1e-12, f64::max);
+    let scale = value_scale(q);
     let d0 = d0_sides(m, i);
     let users = sides(i);
     // Every side of every triangle has exactly one class: quadratic on the

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::continuity::{d0_sides, shared_sides_agree, sides};
+use common::continuity::{d0_sides, shared_sides_agree, sides, value_scale};
 use penumbra::interpolation::{self, triangulation, Degree, ReceiverInterpolant};
 use penumbra::irradiance;
 use penumbra::mesh::{self, ReceiverMesh};
@@ -83,12 +83,7 @@ fn check_values(
         chains(|e| e.order == Some(0) || e.faces.contains(&None))
             .flatten()
             .collect();
-    let scale = i
-        .elements
-        .iter()
-        .flat_map(|e| e.values)
-        .fold(0.0f64, f64::max)
-        .max(1e-12);
+    let scale = value_scale(i);
     for (e, el) in i.elements.iter().enumerate() {
         let corners = i.corners(e);
         let nodes = interpolation::basis::quadratic_nodes(corners);
@@ -315,12 +310,7 @@ fn singular_elements_interpolate_their_nodes_and_approach_the_vertex_better() {
                     .filter(|&k| m.edges[k].order == Some(0) || m.edges[k].faces.contains(&None))
                     .flat_map(|k| i.domain.edge_chain(m, k))
                     .collect();
-                let scale = i
-                    .elements
-                    .iter()
-                    .flat_map(|e| e.values)
-                    .fold(0.0f64, f64::max)
-                    .max(1e-12);
+                let scale = value_scale(&i);
                 // Every penumbra triangle at a singular vertex, or at the end
                 // of a contact inside a region, is singular.
                 let built_at: Vec<u32> = singular
@@ -558,11 +548,7 @@ fn per_side_degrees_give_continuous_mixed_elements() {
             let what = format!("{name} light {light} receiver {}", i.polygon);
             check_domain(&scene, m, &i, &what);
             assert!(i.cells.is_empty() && i.singular.is_empty());
-            let scale = i
-                .elements
-                .iter()
-                .flat_map(|e| e.values)
-                .fold(1e-12, f64::max);
+            let scale = value_scale(&i);
             for (e, el) in i.elements.iter().enumerate() {
                 let n = el.triangle.nodes;
                 let sides = el.quadratic_sides;
@@ -623,12 +609,7 @@ fn the_interpolant_tends_to_the_exact_irradiance_at_every_corner() {
                     info.name, m.receiver.polygon
                 );
                 let i = ReceiverInterpolant::with_options(&scene, m, &Default::default());
-                let scale = i
-                    .elements
-                    .iter()
-                    .flat_map(|e| e.values)
-                    .fold(0.0f64, f64::max)
-                    .max(1e-12);
+                let scale = value_scale(&i);
                 let eq5 = m.singular_vertices();
                 let contacts = interpolation::singular::multi_valued_vertices(&scene, m);
                 for (e, el) in i.elements.iter().enumerate() {

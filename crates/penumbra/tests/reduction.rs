@@ -9,6 +9,7 @@ mod common;
 
 use std::sync::OnceLock;
 
+use common::continuity::value_scale;
 use glam::DVec2;
 use penumbra::backprojection::FaceClass;
 use penumbra::irradiance;
@@ -601,11 +602,7 @@ fn faces_left_whole_keep_their_interpolant() {
             );
             let i0 = ReceiverInterpolant::with_options(&c.scene, x.exact, &Default::default());
             let i1 = ReceiverInterpolant::with_options(&c.scene, x.reduced, &Default::default());
-            let scale = i0
-                .elements
-                .iter()
-                .flat_map(|e| e.values)
-                .fold(1e-12, f64::max);
+            let scale = value_scale(&i0);
             for (e, el) in i1.elements.iter().enumerate() {
                 if !x.reduced.faces[el.triangle.face as usize].parts.is_empty() {
                     continue;

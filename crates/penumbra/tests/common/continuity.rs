@@ -7,6 +7,15 @@ use glam::DVec2;
 use penumbra::interpolation::ReceiverInterpolant;
 use penumbra::mesh::ReceiverMesh;
 
+/// The scale of an interpolant's values: its largest node value (at least
+/// 1e-12, for receivers in umbra), which the tests' tolerances are shares of.
+pub fn value_scale(i: &ReceiverInterpolant) -> f64 {
+    i.elements
+        .iter()
+        .flat_map(|e| e.values)
+        .fold(1e-12, f64::max)
+}
+
 /// Every side of the triangulation, as a sorted node pair, with the elements
 /// having it.
 pub fn sides(i: &ReceiverInterpolant) -> HashMap<[u32; 2], Vec<usize>> {
