@@ -48,7 +48,7 @@ pub(in crate::mesh) fn planar_map(
             faces: e.faces.map(|f| f.and_then(|f| face_index[f as usize])),
         })
         .collect();
-    let (edges, became) = merge_collinear_edges(&arr.nodes, edges, |_, _| true);
+    let (edges, became) = merge_collinear_edges(&arr.nodes, edges);
     let old_nodes: Vec<[u32; 2]> = edges.iter().map(|e| e.nodes).collect();
     let (nodes, edges) = compact_nodes(&arr.nodes, edges);
     let edge_of: rustc_hash::FxHashMap<[u32; 2], u32> = arr
@@ -98,7 +98,7 @@ pub(in crate::mesh) fn planar_map(
 
 /// A cycle of half-edges with the repeats of joined edges taken out: pieces
 /// of one edge in a row become that edge once, also across the cycle's start.
-pub(crate) fn closed_cycle(mut cycle: Vec<HalfEdge>) -> Vec<HalfEdge> {
+fn closed_cycle(mut cycle: Vec<HalfEdge>) -> Vec<HalfEdge> {
     cycle.dedup();
     while cycle.len() > 1 && cycle.first() == cycle.last() {
         cycle.pop();
@@ -108,13 +108,9 @@ pub(crate) fn closed_cycle(mut cycle: Vec<HalfEdge>) -> Vec<HalfEdge> {
 
 /// Join edges meeting at a node of degree two when they are collinear and
 /// separate the same faces: split points of traces that were merged away.
-/// `joinable` may refuse a pair besides. Returns the edges left and, for
-/// every input edge, the one it became part of.
-pub(crate) fn merge_collinear_edges(
-    nodes: &[DVec2],
-    mut edges: Vec<MeshEdge>,
-    joinable: impl Fn(&MeshEdge, &MeshEdge) -> bool,
-) -> (Vec<MeshEdge>, Vec<u32>) {
+/// Returns the edges left and, for every input edge, the one it became part
+/// of.
+fn merge_collinear_edges(nodes: &[DVec2], mut edges: Vec<MeshEdge>) -> (Vec<MeshEdge>, Vec<u32>) {
     let mut merged_into: Vec<u32> = (0..edges.len() as u32).collect();
     let mut incident: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
     for (k, e) in edges.iter().enumerate() {
@@ -141,12 +137,7 @@ pub(crate) fn merge_collinear_edges(
         let kinds = |e: &MeshEdge| e.events.iter().any(|ev| ev.kind() == "D0");
         // Keep nodes where the kind of discontinuity changes (a D0 contact
         // ending where an EV trace continues along the same line).
-        if a == b
-            || faces_a != faces_b
-            || !collinear
-            || kinds(&edges[e1]) != kinds(&edges[e2])
-            || !joinable(&edges[e1], &edges[e2])
-        {
+        if a == b || faces_a != faces_b || !collinear || kinds(&edges[e1]) != kinds(&edges[e2]) {
             continue;
         }
         let mut events = edges[e1].events.clone();
