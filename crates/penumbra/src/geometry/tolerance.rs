@@ -138,10 +138,10 @@ pub const PROBE_OFFSET: f64 = 1e-6;
 pub const RELATIVE_EQUAL: f64 = 1e-9;
 /// Two faces of one region at a node whose backprojections give values
 /// there differing by more than this (relative to the unoccluded value at
-/// the node, which bounds every limit there) meet at a multi-valued vertex (Sec. III). Where irradiance
-/// is continuous they agree to rounding, or nearly (a sliver face's
-/// structure, evaluated at its corner, can be off by 1e-4); where it is
-/// multi-valued they differ by a share of the value.
+/// the node, which bounds every limit there) meet at a multi-valued vertex
+/// (Sec. III). Where irradiance is continuous they agree to rounding, or
+/// nearly (a sliver face's structure, evaluated at its corner, can be off
+/// by 1e-4); where it is multi-valued they differ by a share of the value.
 pub const MULTI_VALUED: f64 = 1e-3;
 /// A directional derivative below this (relative to the irradiance scale) is
 /// zero in the monotonicity test (Sec. III-B).

@@ -86,7 +86,7 @@ impl SingularElement {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Apex<'a> {
     /// The paper's approximation, Eq. 5, at the map's singular vertices
-    /// (the limits at the ends of contacts inside a region).
+    /// (the limits at the further multi-valued vertices).
     Eq5,
     /// The limits of the exact irradiance along the element's sides and
     /// its middle direction ([`bounded`](super::bounded)), at the map's
@@ -122,10 +122,10 @@ pub(super) fn vertices(scene: &Scene, mesh: &ReceiverMesh, apex: Apex) -> Vec<u3
 /// ```
 /// use penumbra::{interpolation::singular, mesh, scene::builtin};
 /// let scene = builtin::load("simple-desk", 0).unwrap();
-/// let floor = mesh::mesh_receiver(&scene, 9);
-/// let all = singular::multi_valued_vertices(&scene, &floor);
-/// assert!(floor.singular_vertices().iter().all(|v| all.contains(v)));
-/// assert!(all.len() > floor.singular_vertices().len());
+/// let top = mesh::mesh_receiver(&scene, 9); // the desk's top
+/// let all = singular::multi_valued_vertices(&scene, &top);
+/// assert!(top.singular_vertices().iter().all(|v| all.contains(v)));
+/// assert!(all.len() > top.singular_vertices().len());
 /// ```
 pub fn multi_valued_vertices(scene: &Scene, mesh: &ReceiverMesh) -> Vec<u32> {
     let mut v = mesh.singular_vertices();
@@ -193,8 +193,8 @@ struct FanElements<'v, 'a, 'p> {
     values: &'v mut NodeValues<'a>,
     apex_mode: Apex<'p>,
     /// The map's singular vertices (sorted), where [`Apex::Eq5`] applies;
-    /// elsewhere (the ends of contacts inside a region) the fan's ends need
-    /// not be umbra and light, and the values at the vertex are the limits.
+    /// at the further multi-valued vertices the fan's ends need not be
+    /// umbra and light, and the values at the vertex are the limits.
     eq5_at: Vec<u32>,
     /// Limits along sides `s-x`, by (sorted ends, face for a D0 side, else
     /// `u32::MAX`).

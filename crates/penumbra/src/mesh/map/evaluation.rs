@@ -32,17 +32,22 @@ impl ReceiverMesh {
     /// assert!((e - g.v).abs() <= 1e-12 * e.abs().max(1e-300));
     /// ```
     pub fn face_irradiance<T: Real>(&self, scene: &Scene, f: usize, p: DVec2) -> T {
+        self.structure_irradiance(scene, self.structure_at(f, p), p)
+    }
+
+    /// Irradiance at local point `p` from backprojection structure `s`
+    /// (0 where no light reaches the receiver's side).
+    fn structure_irradiance<T: Real>(
+        &self,
+        scene: &Scene,
+        s: &crate::backprojection::Structure,
+        p: DVec2,
+    ) -> T {
         let Some(source) = &self.receiver.source else {
             return T::constant(0.0);
         };
         let q = self.receiver.query(p);
-        irradiance::from_structure(
-            scene,
-            source,
-            self.structure_at(f, p),
-            &T::point(q.point),
-            q.normal,
-        )
+        irradiance::from_structure(scene, source, s, &T::point(q.point), q.normal)
     }
 
     /// The values at node `p` of face `f`: its backprojection's, or for a
@@ -50,16 +55,12 @@ impl ReceiverMesh {
     /// (which differ where irradiance is multi-valued there, as where parts
     /// met at a contact's corner).
     pub fn node_values(&self, scene: &Scene, f: usize, p: DVec2) -> Vec<f64> {
-        let Some(source) = &self.receiver.source else {
-            return vec![0.0];
-        };
-        let q = self.receiver.query(p);
-        let value = |s: &crate::backprojection::Structure| {
-            irradiance::from_structure(scene, source, s, &f64::point(q.point), q.normal)
-        };
         match self.parts_through(f, p) {
-            parts if parts.is_empty() => vec![value(self.structure_at(f, p))],
-            parts => parts.iter().map(|part| value(&part.structure)).collect(),
+            parts if parts.is_empty() => vec![self.face_irradiance(scene, f, p)],
+            parts => parts
+                .iter()
+                .map(|part| self.structure_irradiance(scene, &part.structure, p))
+                .collect(),
         }
     }
 
