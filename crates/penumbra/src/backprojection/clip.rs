@@ -252,10 +252,25 @@ fn clip_and_project(
     let eids = topo.polygon_edges(id);
     let (poly, scratch) = buffers;
     poly.clear();
-    poly.extend(vids.iter().zip(eids).map(|(&v, &e)| ClipVertex {
-        pos: topo.vertex(v),
-        key: EndKey::Vertex(v),
-        next: Carrier::Edge(e),
+    // Vertices within the weld distance of the receiver's plane lie in it,
+    // as event tracing takes them: an occluder edge shared with the receiver
+    // (a box's top edge seen from its side face) then projects onto the
+    // horizon itself, not a rounding error beside it, where it would leave
+    // (or hide) a sliver of the source whose side flips from point to point
+    // with no event to bound it.
+    let in_receiver_plane = scene.tolerance().weld;
+    poly.extend(vids.iter().zip(eids).map(|(&v, &e)| {
+        let pos = topo.vertex(v);
+        let d = (pos - q.point).dot(q.normal);
+        ClipVertex {
+            pos: if d.abs() <= in_receiver_plane {
+                pos - q.normal * d
+            } else {
+                pos
+            },
+            key: EndKey::Vertex(v),
+            next: Carrier::Edge(e),
+        }
     }));
     let last = planes.len() - 1;
     // Scene points within the weld distance of the light's plane lie in it
