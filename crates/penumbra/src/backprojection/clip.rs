@@ -252,13 +252,18 @@ fn clip_and_project(
     let eids = topo.polygon_edges(id);
     let (poly, scratch) = buffers;
     poly.clear();
-    // Vertices within the weld distance of the receiver's plane lie in it,
-    // as event tracing takes them: an occluder edge shared with the receiver
-    // (a box's top edge seen from its side face) then projects onto the
-    // horizon itself, not a rounding error beside it, where it would leave
-    // (or hide) a sliver of the source whose side flips from point to point
-    // with no event to bound it.
-    let in_receiver_plane = scene.tolerance().weld;
+    // Seen from a receiver polygon, vertices within the weld distance of its
+    // plane lie in it, as event tracing takes them: an occluder edge shared
+    // with the receiver (a box's top edge seen from its side face) then
+    // projects onto the horizon itself, not a rounding error beside it, where
+    // it would leave (or hide) a sliver of the source whose side flips from
+    // point to point with no event to bound it. (A free query point has no
+    // mesh to agree with, and its occluders stay exact.)
+    let in_receiver_plane = if q.receiver.is_some() {
+        scene.tolerance().weld
+    } else {
+        -1.0
+    };
     poly.extend(vids.iter().zip(eids).map(|(&v, &e)| {
         let pos = topo.vertex(v);
         let d = (pos - q.point).dot(q.normal);

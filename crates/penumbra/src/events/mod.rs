@@ -22,6 +22,7 @@ pub use critical::{trace, TraceError, CURVE_TOLERANCE};
 pub use discover::{candidate_events, candidate_events_with_carriers, proposed_events};
 pub use occlusion::visible_parts;
 pub use silhouette::{fold_hidden_from_source, hidden_everywhere};
+use source::segment_through_point;
 pub use source::source_traces;
 
 use glam::{DVec2, DVec3};

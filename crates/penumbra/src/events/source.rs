@@ -419,9 +419,7 @@ impl<'a> Shaft<'a> {
         }
     }
 
-    /// The part of light segment `w0 w1` higher above the receiver than the
-    /// scene point `x` (height `dx`), within the cone from `x` over the
-    /// receiver, projected through `x` onto the receiver.
+    /// [`segment_through_point`] on this shaft's receiver.
     fn segment_through_point(
         &self,
         w0: DVec3,
@@ -429,15 +427,7 @@ impl<'a> Shaft<'a> {
         x: DVec3,
         dx: f64,
     ) -> Option<(DVec3, DVec3)> {
-        let weld = self.scene.tolerance().weld;
-        let (w0, w1) = clip_segment(w0, w1, |w| {
-            self.d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - weld
-        })
-        .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, &self.bbox, true))?;
-        Some((
-            project_from(w0, self.d(w0), x, dx),
-            project_from(w1, self.d(w1), x, dx),
-        ))
+        segment_through_point(self.scene, self.r, &self.bbox, (w0, w1), x, dx)
     }
 
     /// EV events of every source edge (but horizon edges) with every vertex
@@ -545,6 +535,30 @@ impl<'a> Shaft<'a> {
             }
         }
     }
+}
+
+/// The part of light segment `w0 w1` higher above receiver `r` than the
+/// scene point `x` (height `dx`), within the cone from `x` over the
+/// receiver's box `bbox`, projected through `x` onto the receiver: the
+/// trace of the EV event of that segment and point.
+pub(super) fn segment_through_point(
+    scene: &Scene,
+    r: &Receiver,
+    bbox: &[DVec3; 4],
+    (w0, w1): (DVec3, DVec3),
+    x: DVec3,
+    dx: f64,
+) -> Option<(DVec3, DVec3)> {
+    let weld = scene.tolerance().weld;
+    let d = |w: DVec3| r.plane.signed_distance(w);
+    let (w0, w1) = clip_segment(w0, w1, |w| {
+        d(w) - dx.max(0.0) * (1.0 + STRICT_MARGIN) - weld
+    })
+    .and_then(|(w0, w1)| clip_to_cone(w0, w1, x, bbox, true))?;
+    Some((
+        project_from(w0, d(w0), x, dx),
+        project_from(w1, d(w1), x, dx),
+    ))
 }
 
 /// Clip segment `ab` to the cone with apex `c` over the rectangle `corners`

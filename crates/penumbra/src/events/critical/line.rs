@@ -37,7 +37,7 @@ pub(in crate::events) fn transversal(x: DVec3, l1: [DVec3; 2], l2: [DVec3; 2]) -
 /// Where segments `l1` and `l2` cross, when they meet at a point that is an
 /// end of neither (edges of coplanar, overlapping polygons): the midpoint of
 /// their closest points.
-fn crossing_point(l1: [DVec3; 2], l2: [DVec3; 2]) -> Option<DVec3> {
+pub(super) fn crossing_point(l1: [DVec3; 2], l2: [DVec3; 2]) -> Option<DVec3> {
     if l1.iter().any(|p| l2.contains(p)) || !segments_meet(l1[0], l1[1], l2[0], l2[1]) {
         return None;
     }

@@ -23,7 +23,7 @@ use crate::scene::Scene;
 use line::Critical;
 pub(super) use line::{meet, transversal};
 pub(super) use planar::horizon_edge;
-use planar::{horizon_edge_trace, parallel_edges_trace};
+use planar::{crossing_edges_trace, horizon_edge_trace, parallel_edges_trace};
 use sweep::sweep;
 
 /// Largest distance between an EEE trace and its polyline, relative to the receiver's diameter.
@@ -104,7 +104,10 @@ fn trace_pieces_of(scene: &Scene, r: &Receiver, event: &Event, coarsening: f64) 
                 .into_iter()
                 .collect()
         }
-        Event::SourceEdgeEdgeEdge { source_edge, .. } => {
+        Event::SourceEdgeEdgeEdge { source_edge, edges } => {
+            if let Some(trace) = crossing_edges_trace(scene, r, source, source_edge, edges) {
+                return trace.into_iter().collect();
+            }
             let src = &source.vertices;
             let j = source_edge as usize;
             let segment = Some((src[j % src.len()], src[(j + 1) % src.len()]));

@@ -1,15 +1,17 @@
 //! The EEE events whose critical lines fill a plane, traced as one straight
 //! segment or ray without a sweep (`docs/ARCHITECTURE.md`, *Visual events*):
 //! a horizon edge of the effective source with two scene edges (the lines
-//! lie in the receiver's plane), and two parallel or meeting scene edges
-//! (the lines lie in the edges' common plane).
+//! lie in the receiver's plane), two parallel or meeting scene edges (the
+//! lines lie in the edges' common plane), and a source edge with two scene
+//! edges crossing at a point that is no vertex (the other part of that
+//! surface: the plane of the source edge and the crossing).
 
 use glam::DVec3;
 
-use super::line::meet;
+use super::line::{crossing_point, meet};
 use crate::backprojection::SourceVertex;
 use crate::events::{Event, Receiver, Trace};
-use crate::geometry::predicates::collinear;
+use crate::geometry::predicates::{collinear, snap_to_plane};
 use crate::scene::Scene;
 
 /// Whether source edge `j` joins two horizon vertices (it lies in the receiver's plane).
@@ -106,4 +108,42 @@ pub(super) fn parallel_edges_trace(
         a: pa,
         b: pb,
     })
+}
+
+/// EEE of source edge `j` and scene edges `e1`, `e2` that cross at a point
+/// `x` that is a vertex of neither (edges of coplanar, overlapping
+/// polygons): `None` if they do not cross. Their projections then cross at
+/// the projection of the fixed point `x`, which behaves like a scene
+/// vertex: the critical lines through the source edge and `x` fill a plane,
+/// and the trace is the source edge projected through `x` onto the receiver,
+/// as for EV(source edge, vertex) (the surface's other part, the edges'
+/// common plane, is their parallel-edges event). A sweep would follow both
+/// parts at once and lose its way where they cross on the receiver.
+pub(super) fn crossing_edges_trace(
+    scene: &Scene,
+    r: &Receiver,
+    source: &crate::backprojection::EffectiveSource,
+    j: u32,
+    [e1, e2]: [u32; 2],
+) -> Option<Option<Trace>> {
+    let topo = scene.topology();
+    let ends = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
+    let x = crossing_point(ends(e1), ends(e2))?;
+    let dx = snap_to_plane(r.plane.signed_distance(x), scene.tolerance().weld);
+    if !(dx >= 0.0 && scene.light_height(x) >= 0.0) {
+        return Some(None);
+    }
+    let src = &source.vertices;
+    let j = j as usize % src.len();
+    let segment = (src[j], src[(j + 1) % src.len()]);
+    let bbox = crate::events::receiver_box(r);
+    let (a, b) = crate::events::segment_through_point(scene, r, &bbox, segment, x, dx)?;
+    Some(Some(Trace {
+        event: Event::SourceEdgeEdgeEdge {
+            source_edge: j as u32,
+            edges: [e1.min(e2), e1.max(e2)],
+        },
+        a: r.frame.to_local(a),
+        b: r.frame.to_local(b),
+    }))
 }
