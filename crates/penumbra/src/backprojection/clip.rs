@@ -139,10 +139,10 @@ pub(super) fn occluders_in_pyramid(
         |id| {
             // Cheapest first: half of a closed solid's polygons face the
             // point, and a polygon buried in a solid hides nothing more.
-            if Some(id) == q.receiver
-                || faces_point_on_closed_solid(scene, q, id)
-                || scene.buried(id)
-            {
+            let receiver_itself = q
+                .receiver
+                .is_some_and(|r| scene.topology().coincident(r, id));
+            if receiver_itself || faces_point_on_closed_solid(scene, q, id) || scene.buried(id) {
                 return;
             }
             let g = scene.geometry(id as usize);

@@ -165,7 +165,8 @@ fn generators(scene: &Scene, r: &Receiver, event: &Event) -> (Vec<Generator>, Li
 }
 
 /// Whether generator polygons and points are clear of the receiver: none
-/// is the receiver polygon and a point lies off its plane beyond the weld
+/// is the receiver polygon (or [coincident](crate::topology::Topology::coincident)
+/// with it) and a point lies off its plane beyond the weld
 /// distance (a generator on the receiver makes contact events, not hidden ones).
 fn clear_of_receiver(
     scene: &Scene,
@@ -174,7 +175,8 @@ fn clear_of_receiver(
     points: &[DVec3],
 ) -> bool {
     let weld = scene.tolerance().weld;
-    !polygons.contains(&r.polygon)
+    let topo = scene.topology();
+    !polygons.iter().any(|&p| topo.coincident(p, r.polygon))
         && points
             .iter()
             .any(|&x| r.plane.signed_distance(x).abs() > weld)

@@ -161,7 +161,7 @@ fn shaft_polygons(scene: &Scene, r: &Receiver, source: &EffectiveSource) -> Vec<
         },
         |id| {
             let b = &scene.geometry(id as usize).bounds;
-            if id != r.polygon
+            if !scene.topology().coincident(id, r.polygon)
                 && !scene.buried(id)
                 && b.max.cmpge(bounds.min - slack).all()
                 && b.min.cmple(bounds.max + slack).all()

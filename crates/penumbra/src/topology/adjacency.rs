@@ -29,6 +29,21 @@ impl Topology {
         incident
     }
 
+    /// For each polygon, the first polygon with the same set of welded
+    /// vertices ([`Topology::coincident`]).
+    pub(super) fn twins(&self) -> Vec<PolygonId> {
+        let mut first: HashMap<Vec<VertexId>, PolygonId> = HashMap::new();
+        self.polygon_vertices
+            .iter()
+            .enumerate()
+            .map(|(p, ids)| {
+                let mut key = ids.clone();
+                key.sort_unstable();
+                *first.entry(key).or_insert(p as PolygonId)
+            })
+            .collect()
+    }
+
     /// Object ids: explicit ones kept, the others numbered by connected component
     /// after the largest explicit id.
     pub(super) fn objects(&self, explicit: &[Option<u32>]) -> Vec<u32> {

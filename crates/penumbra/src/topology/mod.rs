@@ -40,6 +40,9 @@ pub struct Topology {
     polygon_edges: Vec<Vec<EdgeId>>,
     /// Object id of each polygon.
     polygon_object: Vec<u32>,
+    /// The first polygon with the same welded vertices as each (itself if
+    /// none comes before it): [`Topology::coincident`].
+    polygon_twin: Vec<PolygonId>,
     /// Edges incident to each vertex.
     vertex_edges: Vec<Vec<EdgeId>>,
     /// The two polygons of each edge that is a fold ([`Topology::fold`]).
@@ -95,6 +98,7 @@ impl Topology {
             topo.polygon_edges.push(edges);
         }
         topo.polygon_object = topo.objects(&explicit_objects);
+        topo.polygon_twin = topo.twins();
         topo.vertex_edges = topo.incident_edges();
         topo.folds = (0..topo.edges.len() as EdgeId)
             .map(|e| topo.find_fold(e))
@@ -102,6 +106,29 @@ impl Topology {
         topo.find_solids();
         topo.find_inside(tol.point_on_polygon);
         topo
+    }
+
+    /// Whether polygons `a` and `b` have the same welded vertices (in any
+    /// order or orientation): one polygon given twice, as exported models
+    /// often have it. A polygon is coincident with itself.
+    ///
+    /// Seen from a point of one, the other lies in its plane and hides
+    /// nothing, even where the two are not planar (within the planarity
+    /// tolerance) and the point, on the first's fitted plane, is a hair
+    /// below the other's vertices.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use penumbra::{geometry::Tolerance, topology::Topology};
+    /// let tri = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
+    /// let mut polygons = [tri.clone(), tri.into_iter().rev().collect(), vec![DVec3::X, DVec3::Y, DVec3::Z]];
+    /// let tol = Tolerance::for_diameter(2.0).unwrap();
+    /// let topo = Topology::weld(polygons.iter_mut().map(|p| (p.as_mut_slice(), None)), &tol);
+    /// assert!(topo.coincident(0, 1));
+    /// assert!(!topo.coincident(0, 2));
+    /// ```
+    pub fn coincident(&self, a: PolygonId, b: PolygonId) -> bool {
+        self.polygon_twin[a as usize] == self.polygon_twin[b as usize]
     }
 
     /// Number of welded vertices.

@@ -7,7 +7,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::events::{Event, Receiver};
-use crate::geometry::polygon2d::winding_number;
+use crate::geometry::polygon2d::{distance_to_boundary, winding_number};
 use crate::geometry::predicates::segments_meet;
 use crate::geometry::tolerance::DEGENERATE_SOLVE_SINE2;
 use crate::scene::Scene;
@@ -141,6 +141,17 @@ impl Critical<'_> {
         (winding_number(&self.source_local, light.frame.to_local(w)) != 0).then_some(w)
     }
 
+    /// Scene point `v` lying in the light's plane, moved into it, if it is on
+    /// the closed effective source (within the weld distance of it).
+    fn on_source(&self, v: DVec3) -> Option<DVec3> {
+        let light = self.scene.light();
+        let w = v - light.plane.normal * light.plane.signed_distance(v);
+        let local = light.frame.to_local(w);
+        let inside = winding_number(&self.source_local, local) != 0
+            || distance_to_boundary(&self.source_local, local) <= self.scene.tolerance().weld;
+        inside.then_some(w)
+    }
+
     /// The light segment and the two scene edges of an EEE event whose
     /// critical lines start from a light segment (a source edge, or a
     /// piercing polygon's trace on the light); `None` for another event, or
@@ -181,6 +192,15 @@ impl Critical<'_> {
                 let (v, l) = self.point_and_edge(event)?;
                 let x = l[0] + (l[1] - l[0]) * t;
                 let d = v - x;
+                if self.on_light(v) {
+                    // A vertex lying in the light's plane is a fixed point of
+                    // it: every critical line passes there, and whether it
+                    // is on the source does not depend on `t` (one on the
+                    // source's boundary, as where a polygon hangs from a
+                    // light's edge, would be in and out by rounding).
+                    let w = self.on_source(v)?;
+                    return self.land(w, d, w, &[x]);
+                }
                 let w = self.through_source(x, d)?;
                 self.land(w, d, w, &[x, v])
             }
