@@ -119,11 +119,12 @@ const BOUNDED_CASES: u64 = 450;
 
 /// Largest share of the bounded run's cases that may still break a mesh
 /// invariant (percent), while the open regressions (`tests/regressions/open/`)
-/// are not all fixed; measured: 1 of 450 (0.2%; it was 3 before the polygon
-/// area far from the origin, the section of a polygon standing on the
-/// receiver and the backprojection's node merge were fixed, and 7 before the
-/// fixes of the light's plane, open surfaces and horizon slivers). Panics,
-/// hangs and unclear errors are never allowed.
+/// are not all fixed; measured: 0 of 450 (it was 1 before occluder vertices
+/// at the receiver's plane were moved into it, 3 before the polygon area far
+/// from the origin, the section of a polygon standing on the receiver and the
+/// backprojection's node merge were fixed, and 7 before the fixes of the
+/// light's plane, open surfaces and horizon slivers). Panics, hangs and
+/// unclear errors are never allowed.
 const OPEN_INVARIANT_PERCENT: u64 = 1;
 
 #[test]
