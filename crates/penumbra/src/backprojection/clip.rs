@@ -259,19 +259,14 @@ fn clip_and_project(
     // it would leave (or hide) a sliver of the source whose side flips from
     // point to point with no event to bound it. (A free query point has no
     // mesh to agree with, and its occluders stay exact.)
-    let in_receiver_plane = if q.receiver.is_some() {
-        scene.tolerance().weld
-    } else {
-        -1.0
-    };
+    let in_receiver_plane = q.receiver.map(|_| scene.tolerance().weld);
     poly.extend(vids.iter().zip(eids).map(|(&v, &e)| {
         let pos = topo.vertex(v);
         let d = (pos - q.point).dot(q.normal);
         ClipVertex {
-            pos: if d.abs() <= in_receiver_plane {
-                pos - q.normal * d
-            } else {
-                pos
+            pos: match in_receiver_plane {
+                Some(weld) if d.abs() <= weld => pos - q.normal * d,
+                _ => pos,
             },
             key: EndKey::Vertex(v),
             next: Carrier::Edge(e),

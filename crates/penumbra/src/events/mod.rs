@@ -237,6 +237,16 @@ pub struct Receiver {
 }
 
 impl Receiver {
+    /// Height of scene point `x` above the receiver's plane, zero within the
+    /// weld distance (such a point lies in the plane): the height event
+    /// tracing takes for scene points.
+    pub(crate) fn scene_height(&self, scene: &Scene, x: glam::DVec3) -> f64 {
+        crate::geometry::predicates::snap_to_plane(
+            self.plane.signed_distance(x),
+            scene.tolerance().weld,
+        )
+    }
+
     /// The receiving side of polygon `id` that faces the light's centroid.
     pub fn new(scene: &Scene, id: PolygonId) -> Receiver {
         let g = scene.geometry(id as usize);

@@ -14,7 +14,6 @@ use super::{plane_line_in_box, receiver_box, receiver_plane_point, trace_pieces}
 use super::{Event, EventCounts, Receiver, Trace};
 use crate::backprojection::{EffectiveSource, SourceVertex};
 use crate::geometry::plane::{polygon_plane_section, snapped_plane_section};
-use crate::geometry::predicates::snap_to_plane;
 use crate::geometry::tolerance::STRICT_MARGIN;
 use crate::scene::Scene;
 use crate::topology::{EdgeId, PolygonId, VertexId};
@@ -315,7 +314,7 @@ impl<'a> Shaft<'a> {
     /// the planarity tolerance) casts the events that bound the slivers it
     /// hides from there.
     fn h(&self, x: DVec3) -> f64 {
-        snap_to_plane(self.d(x), self.scene.tolerance().weld)
+        self.r.scene_height(self.scene, x)
     }
 
     fn local(&self, x: DVec3) -> glam::DVec2 {

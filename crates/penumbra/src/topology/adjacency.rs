@@ -10,7 +10,7 @@ use super::{EdgeId, PolygonId, Topology, VertexId};
 
 /// The root of `i` in a union-find forest `parent`, halving the path on
 /// the way.
-pub(super) fn root(parent: &mut [usize], mut i: usize) -> usize {
+pub(crate) fn root(parent: &mut [usize], mut i: usize) -> usize {
     while parent[i] != i {
         parent[i] = parent[parent[i]];
         i = parent[i];

@@ -10,6 +10,7 @@
 //! (`solids`), and what lies buried inside convex solids (`inside`).
 
 mod adjacency;
+pub(crate) use adjacency::root as union_find_root;
 mod inside;
 mod solids;
 mod weld;

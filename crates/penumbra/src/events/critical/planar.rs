@@ -11,7 +11,7 @@ use glam::DVec3;
 use super::line::{crossing_point, meet};
 use crate::backprojection::SourceVertex;
 use crate::events::{Event, Receiver, Trace};
-use crate::geometry::predicates::{collinear, snap_to_plane};
+use crate::geometry::predicates::collinear;
 use crate::scene::Scene;
 
 /// Whether source edge `j` joins two horizon vertices (it lies in the receiver's plane).
@@ -129,7 +129,7 @@ pub(super) fn crossing_edges_trace(
     let topo = scene.topology();
     let ends = |e: u32| topo.edge(e).map(|v| topo.vertex(v));
     let x = crossing_point(ends(e1), ends(e2))?;
-    let dx = snap_to_plane(r.plane.signed_distance(x), scene.tolerance().weld);
+    let dx = r.scene_height(scene, x);
     if !(dx >= 0.0 && scene.light_height(x) >= 0.0) {
         return Some(None);
     }

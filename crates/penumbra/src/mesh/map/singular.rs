@@ -6,6 +6,7 @@ use glam::DVec2;
 use super::{FacePart, ReceiverMesh};
 use crate::backprojection::FaceClass;
 use crate::geometry::predicates::straight_through;
+use crate::topology::union_find_root as root;
 
 impl ReceiverMesh {
     /// Singular vertices (Sec. III, Fig. 4): nodes on a D0 edge (where surfaces
@@ -67,13 +68,6 @@ impl ReceiverMesh {
         faces.sort_unstable();
         faces.dedup();
         let mut parent: Vec<usize> = (0..faces.len()).collect();
-        fn root(parent: &mut [usize], mut i: usize) -> usize {
-            while parent[i] != i {
-                parent[i] = parent[parent[i]];
-                i = parent[i];
-            }
-            i
-        }
         let index = |f: u32| faces.binary_search(&f).expect("a face at the node");
         for &k in edges {
             let e = &self.edges[k as usize];
