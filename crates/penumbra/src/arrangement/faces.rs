@@ -9,7 +9,6 @@ use super::{Edge, Face};
 use crate::geometry::box_index::{bounding_box, BoxIndex};
 use crate::geometry::polygon2d::{orient, signed_area, winding_number};
 use crate::geometry::predicates::angular_cmp;
-use crate::geometry::tolerance::HOLE_PROBE;
 
 /// Half-edge `h` of edge `h / 2` runs from `nodes[h % 2]` to `nodes[1 - h % 2]`.
 /// Half-edges and positions are `u32` (an arrangement has fewer than 2^31
@@ -145,7 +144,7 @@ pub(super) fn faces_of_cycles<T: Sync>(
         }
     }
     let holes: Vec<usize> = (0..cycles.len()).filter(|&c| areas[c] <= 0.0).collect();
-    let containers = hole_containers(cycles, &areas, &holes, &poly);
+    let containers = hole_containers(nodes, edges, cycles, &areas, &holes, &poly);
     for (&c, container) in holes.iter().zip(containers) {
         if let Some(oc) = container {
             let f = face_of_cycle[oc].expect("positive cycle");
@@ -157,9 +156,21 @@ pub(super) fn faces_of_cycles<T: Sync>(
     (faces, face_of_cycle)
 }
 
-/// For every hole cycle, the smallest positive cycle containing a point just
-/// left of its first edge (`None`: the unbounded face).
-fn hole_containers(
+/// For every hole cycle, the smallest positive cycle containing its first
+/// node (`None`: the unbounded face).
+///
+/// The probe is the hole's own node, not a point beside it: a hole can lie
+/// closer to the face around it than any fixed offset (a receiver's
+/// boundary and a contact trace 1e-8 inside it bound a ring thinner than
+/// a millionth of the trace's length), and a probe beyond the ring found
+/// the unbounded face. Snap rounding splits every edge passing within
+/// reach of a node, so the node is well away from the edges of any other
+/// component and its winding number there is certain; the cycles through
+/// the node (the faces of the hole's own component) are left out, since
+/// it lies on them.
+fn hole_containers<T: Sync>(
+    nodes: &[DVec2],
+    edges: &[Edge<T>],
     cycles: &[Vec<u32>],
     areas: &[f64],
     holes: &[usize],
@@ -179,10 +190,12 @@ fn hole_containers(
         })
         .collect();
     let index = BoxIndex::new(&outers.iter().map(|o| (o.1, o.2)).collect::<Vec<_>>());
+    let origin_of = |h: u32| origin(h, edges);
     holes
         .par_iter()
         .map(|&c| {
-            let probe = hole_probe(&poly(&cycles[c]));
+            let node = origin_of(cycles[c][0]);
+            let probe = nodes[node as usize];
             index
                 .candidates(probe)
                 .iter()
@@ -191,6 +204,7 @@ fn hole_containers(
                     *oc != c
                         && probe.cmpge(*lo).all()
                         && probe.cmple(*hi).all()
+                        && cycles[*oc].iter().all(|&h| origin_of(h) != node)
                         && winding_number(&poly(&cycles[*oc]), probe) != 0
                 })
                 .min_by(|a, b| areas[a.0].total_cmp(&areas[b.0]).then(a.0.cmp(&b.0)))
@@ -229,12 +243,4 @@ fn cycle_area(pts: &[DVec2]) -> f64 {
     } else {
         area.abs().copysign(turn)
     }
-}
-
-/// A point on the left of a cycle's first edge, close to its midpoint.
-fn hole_probe(pts: &[DVec2]) -> DVec2 {
-    let (a, b) = (pts[0], pts[1 % pts.len()]);
-    let d = b - a;
-    let mid = 0.5 * (a + b);
-    mid + DVec2::new(-d.y, d.x) * HOLE_PROBE
 }

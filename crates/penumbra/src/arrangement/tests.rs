@@ -57,6 +57,26 @@ fn holes_and_overlaps() {
 }
 
 #[test]
+fn a_hole_closer_to_its_face_than_a_millionth_of_its_edges_is_that_faces() {
+    // A receiver's boundary and a contact trace 2e-8 inside it (fuzz
+    // regression `coverage-thin-ring-*`): the ring between them holds the
+    // inner square as a hole, and the faces tile the square once.
+    let w = 2e-8;
+    let mut s = square(0, 0.0, 1.0);
+    s.extend(square(1, w, 1.0 - w));
+    let arr = Arrangement::build(s, 1e-10);
+    assert_eq!(arr.faces.len(), 2);
+    let ring = arr.faces.iter().find(|f| !f.holes.is_empty()).unwrap();
+    assert!(
+        (ring.area - 4.0 * w * (1.0 - w)).abs() < 1e-12,
+        "{}",
+        ring.area
+    );
+    let total: f64 = arr.faces.iter().map(|f| f.area).sum();
+    assert!((total - 1.0).abs() < 1e-12, "{total}");
+}
+
+#[test]
 fn concurrent_lines_meet_in_one_node() {
     // Many lines through one point, slightly perturbed: one node at the centre.
     let mut s = square(0, -1.0, 1.0);

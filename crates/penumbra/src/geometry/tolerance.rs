@@ -66,9 +66,6 @@ pub const TRACE_BOX_PAD: f64 = 1e-3;
 /// Segments clipped to a box keep what lies within this of it (relative to
 /// the box's larger side).
 pub const CLIP_BOX_PAD: f64 = 1e-6;
-/// A hole's probe point lies this far left of its first edge (relative to
-/// that edge's length).
-pub const HOLE_PROBE: f64 = 1e-6;
 /// A mesh whose faces' areas sum to the receiver's within this (relative) is
 /// complete; the meshing check.
 pub const COVERAGE_CHECK: f64 = 1e-6;
