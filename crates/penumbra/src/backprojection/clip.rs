@@ -277,7 +277,8 @@ fn clip_and_project(
     // (`Scene::light_height`, the rule event tracing uses too): a polygon
     // touching the light from the front (a vertex a rounding error behind its
     // plane) keeps those vertices, and pierces it only with vertices beyond
-    // that behind it.
+    // that behind it. Points the sides made are no scene points: one a
+    // rounding error behind the plane is cut off like any other.
     let in_light_plane = scene.tolerance().weld;
     for (k, plane) in planes.iter().enumerate() {
         let mut plane = *plane;
@@ -297,7 +298,20 @@ fn clip_and_project(
     let mut carriers = Vec::with_capacity(poly.len());
     let mut keys = Vec::with_capacity(poly.len());
     for cv in poly.iter() {
-        let Some(projected) = project_on_light(light, q.point, h, in_light_plane, cv.pos) else {
+        // Only scene points are fixed on the light's plane: a point made by a
+        // pyramid side lies on that side's plane through the query point
+        // and a source edge, and projects onto the edge's line exactly.
+        // Its foot on the plane would be off that line by its height times
+        // the slope of the view, metres for a point seen at a grazing angle
+        // from far away (a blade through the light hid nothing from there).
+        // But from a query point in the light's plane (within the weld
+        // distance) the pyramid is flat and every point of it is within the
+        // weld distance of the plane: all are taken at their feet.
+        let in_plane = match cv.key {
+            EndKey::Unique if h > in_light_plane => 0.0,
+            _ => in_light_plane,
+        };
+        let Some(projected) = project_on_light(light, q.point, h, in_plane, cv.pos) else {
             continue; // the vertex is at the receiver point itself
         };
         points.push(light.frame.to_local(projected));
@@ -350,8 +364,8 @@ fn project_on_light(
 
 /// Sutherland-Hodgman against one half-space `distance >= 0`, tracking the
 /// carrier of every output edge: pieces of input edges keep theirs, the new
-/// edge along the plane gets the plane's. Vertices within `snap` of the plane
-/// lie in it.
+/// edge along the plane gets the plane's. Scene vertices within `snap` of the
+/// plane lie in it; points made by clipping are no scene points and do not.
 /// The polygon is clipped in place, `scratch` holding the output while it is
 /// built: most polygons of a pyramid lie wholly inside most of its planes,
 /// and those pass without an allocation.
@@ -362,7 +376,10 @@ fn clip_by_plane(
     source_plane: bool,
     snap: f64,
 ) {
-    let dist = |v: &ClipVertex| snap_to_plane(plane.distance(v.pos), snap);
+    let dist = |v: &ClipVertex| match v.key {
+        EndKey::Unique => plane.distance(v.pos),
+        _ => snap_to_plane(plane.distance(v.pos), snap),
+    };
     if poly.iter().all(|v| dist(v) >= 0.0) {
         return;
     }

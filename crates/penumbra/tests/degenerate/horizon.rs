@@ -175,3 +175,41 @@ fn points_almost_in_the_light_plane() {
         );
     }
 }
+
+#[test]
+fn a_blade_through_the_light_seen_at_a_grazing_angle_from_afar_hides_the_light_beyond_it() {
+    // A blade in the plane x = 0.1 crosses the light's plane (y = 1) along
+    // the whole light. Points of a floor strip 0.5 below the light, up to
+    // 25 km away: the blade's lower part hides the light beyond its trace.
+    // Seen from that far, the pyramid is thinner than the weld distance
+    // (3e-5 here) where it meets the blade, and the pyramid's clip points
+    // there used to be taken at their feet on the light's plane, metres off
+    // the pyramid's sides: umbra or full light instead of half (fuzz
+    // regressions `pyramid-cut-grazing-purity-*`).
+    let blade = poly(&[
+        v(0.1, 0.8, -0.6),
+        v(0.1, 1.3, -0.6),
+        v(0.1, 1.3, 0.6),
+        v(0.1, 0.8, 0.6),
+    ]);
+    let strip = hplate(-25_000.0, 0.05, -0.5, 0.5, 0.5);
+    let s = build(vec![strip, blade], square_light());
+    assert!(s.tolerance().weld > 2e-5, "{:?}", s.tolerance());
+    let beyond = vec![
+        v(0.1, 1.0, -0.5),
+        v(0.5, 1.0, -0.5),
+        v(0.5, 1.0, 0.5),
+        v(0.1, 1.0, 0.5),
+    ];
+    for x in [-10.0, -1e3, -1e4, -2e4, -2.5e4 + 1.0] {
+        let q = Query::on_polygon(&s, 0, v(x, 0.5, 0.0));
+        let expected = exact_minus_holes(&s, &q, std::slice::from_ref(&beyond));
+        let c = compare_exact(&s, &q, expected, None, "floor strip far from a blade");
+        assert_eq!(c.e.instance.class, FaceClass::Penumbra, "at x = {x}");
+        assert!(
+            (c.area - 0.6).abs() < 1e-9,
+            "at x = {x}: visible area {}",
+            c.area
+        );
+    }
+}
