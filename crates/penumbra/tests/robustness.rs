@@ -73,6 +73,37 @@ fn a_duplicated_occluder_meshes_like_a_single_one() {
 }
 
 #[test]
+fn a_copy_of_a_receiver_with_a_vertex_moved_a_hair_off_it_is_the_receiver_itself() {
+    // A plate given twice, the copy's third vertex 3e-6 towards the light
+    // (beyond the weld distance, 1.4e-8 here, within the planarity tolerance,
+    // 1.4e-5): the copy is a wedge over the plate, 0 thick along two of its
+    // sides. From the plate's points, the wedge used to hide the light where
+    // it was thicker than a rounding error and not where it was thinner, with
+    // no event between (fuzz regressions `near-twin-wedge-*`).
+    let plate = quad(-0.4, 0.4, -0.4, 0.4, 1.0);
+    let mut copy = plate.clone();
+    copy.vertices[2].z += 3e-6;
+    let floor = quad(-5.0, 5.0, -5.0, 5.0, 0.0);
+    let single = scene(vec![floor.clone(), plate.clone()], light(1.0, 2.0));
+    let s = scene(vec![floor, plate, copy], light(1.0, 2.0));
+    let t = s.tolerance();
+    assert!(3e-6 > 100.0 * t.weld && 3e-6 < t.planarity, "{t:?}");
+    assert!(s.topology().coincident(1, 2));
+    let m = mesh::mesh_scene(&s);
+    let reference = mesh::mesh_scene(&single);
+    for (r, id) in [(1, 1), (1, 2)] {
+        let (a, b) = (&reference.receivers[r], &m.receivers[id]);
+        assert_eq!(a.faces.len(), b.faces.len(), "receiver {id}");
+        assert!(b
+            .faces
+            .iter()
+            .all(|f| f.class == penumbra::backprojection::FaceClass::Light));
+    }
+    let v = mesh::verify(&s, &m, 3000, 7).unwrap();
+    assert!(v.passed, "{v:?}");
+}
+
+#[test]
 fn a_flat_seam_between_coplanar_halves_casts_no_event() {
     // Two coplanar halves of the plate on opposite sides of a shared edge: the
     // shared edge is inside their union from every point and casts nothing.

@@ -6,6 +6,8 @@
 
 use std::collections::HashMap;
 
+use glam::{DVec3, I64Vec3};
+
 use super::{EdgeId, PolygonId, Topology, VertexId};
 
 /// The root of `i` in a union-find forest `parent`, halving the path on
@@ -29,19 +31,55 @@ impl Topology {
         incident
     }
 
-    /// For each polygon, the first polygon with the same set of welded
-    /// vertices ([`Topology::coincident`]).
-    pub(super) fn twins(&self) -> Vec<PolygonId> {
-        let mut first: HashMap<Vec<VertexId>, PolygonId> = HashMap::new();
-        self.polygon_vertices
-            .iter()
-            .enumerate()
-            .map(|(p, ids)| {
-                let mut key = ids.clone();
-                key.sort_unstable();
-                *first.entry(key).or_insert(p as PolygonId)
+    /// For each polygon, one polygon of its group of near duplicates
+    /// ([`Topology::coincident`]): polygons with as many vertices, each of
+    /// them within `within` of a vertex of the other (and closer than a
+    /// hundredth of either polygon's shortest edge, so that the small
+    /// neighbours of a fine tessellation stay apart). A duplicate given with
+    /// a vertex moved a rounding error beyond the weld distance, within the
+    /// planarity tolerance, is still the same polygon.
+    pub(super) fn twins(&self, within: f64) -> Vec<PolygonId> {
+        let n = self.polygon_vertices.len();
+        let points = |p: usize| self.polygon_vertices[p].iter().map(|&v| self.vertex(v));
+        let reach: Vec<f64> = (0..n)
+            .map(|p| {
+                let ids = &self.polygon_vertices[p];
+                let shortest = (0..ids.len())
+                    .map(|k| {
+                        self.vertex(ids[k])
+                            .distance(self.vertex(ids[(k + 1) % ids.len()]))
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                within.min(0.01 * shortest)
             })
-            .collect()
+            .collect();
+        let centroid = |p: usize| points(p).sum::<DVec3>() / self.polygon_vertices[p].len() as f64;
+        let cell_size = 2.0 * within;
+        let cell = |x: DVec3| (x / cell_size).floor().as_i64vec3();
+        let mut grid: HashMap<I64Vec3, Vec<usize>> = HashMap::new();
+        for p in 0..n {
+            grid.entry(cell(centroid(p))).or_default().push(p);
+        }
+        let near =
+            |a: usize, b: usize, r: f64| points(a).all(|x| points(b).any(|y| x.distance(y) <= r));
+        let mut parent: Vec<usize> = (0..n).collect();
+        for p in 0..n {
+            let c = cell(centroid(p));
+            for d in (0..27).map(|k| I64Vec3::new(k % 3 - 1, k / 3 % 3 - 1, k / 9 - 1)) {
+                for &o in grid.get(&(c + d)).into_iter().flatten() {
+                    let r = reach[p].min(reach[o]);
+                    if o < p
+                        && self.polygon_vertices[o].len() == self.polygon_vertices[p].len()
+                        && near(p, o, r)
+                        && near(o, p, r)
+                    {
+                        let (a, b) = (root(&mut parent, p), root(&mut parent, o));
+                        parent[a.max(b)] = a.min(b);
+                    }
+                }
+            }
+        }
+        (0..n).map(|p| root(&mut parent, p) as PolygonId).collect()
     }
 
     /// Object ids: explicit ones kept, the others numbered by connected component

@@ -99,7 +99,7 @@ impl Topology {
             topo.polygon_edges.push(edges);
         }
         topo.polygon_object = topo.objects(&explicit_objects);
-        topo.polygon_twin = topo.twins();
+        topo.polygon_twin = topo.twins(tol.planarity);
         topo.vertex_edges = topo.incident_edges();
         topo.folds = (0..topo.edges.len() as EdgeId)
             .map(|e| topo.find_fold(e))
@@ -109,14 +109,19 @@ impl Topology {
         topo
     }
 
-    /// Whether polygons `a` and `b` have the same welded vertices (in any
-    /// order or orientation): one polygon given twice, as exported models
-    /// often have it. A polygon is coincident with itself.
+    /// Whether polygons `a` and `b` are one polygon given twice, as exported
+    /// models often have it: as many vertices, in any order or orientation,
+    /// each within the planarity tolerance of one of the other's (and within
+    /// a hundredth of either's shortest edge). A polygon is coincident with
+    /// itself.
     ///
     /// Seen from a point of one, the other lies in its plane and hides
     /// nothing, even where the two are not planar (within the planarity
     /// tolerance) and the point, on the first's fitted plane, is a hair
-    /// below the other's vertices.
+    /// below the other's vertices, or one of the other's vertices lies a
+    /// hair beyond the weld distance above it: the thin wedge between them
+    /// would hide the light where it is thicker than a rounding error and
+    /// not where it is thinner, with no event between.
     ///
     /// ```
     /// use glam::DVec3;
