@@ -259,15 +259,22 @@ fn clip_and_project(
     // it would leave (or hide) a sliver of the source whose side flips from
     // point to point with no event to bound it. (A free query point has no
     // mesh to agree with, and its occluders stay exact.)
+    // Vertices in the light's plane (`Scene::light_height`) are moved into
+    // it too, so that the points the pyramid's sides cut on their edges lie
+    // in it as well, like their ends.
     let in_receiver_plane = q.receiver.map(|_| scene.tolerance().weld);
+    let light_plane = &scene.light().plane;
     poly.extend(vids.iter().zip(eids).map(|(&v, &e)| {
-        let pos = topo.vertex(v);
+        let mut pos = topo.vertex(v);
         let d = (pos - q.point).dot(q.normal);
+        if in_receiver_plane.is_some_and(|weld| d.abs() <= weld) {
+            pos -= q.normal * d;
+        }
+        if scene.light_height(pos) == 0.0 {
+            pos -= light_plane.normal * light_plane.signed_distance(pos);
+        }
         ClipVertex {
-            pos: match in_receiver_plane {
-                Some(weld) if d.abs() <= weld => pos - q.normal * d,
-                _ => pos,
-            },
+            pos,
             key: EndKey::Vertex(v),
             next: Carrier::Edge(e),
         }
