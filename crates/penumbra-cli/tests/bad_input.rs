@@ -136,6 +136,13 @@ fn invalid_polygons_are_named() {
             "self-intersecting",
         ),
         (
+            // A vertex snapped onto a non-adjacent edge, in a rotated plane
+            // (fuzz regression `touching-itself-refused-*`): rounding in the
+            // polygon's frame moves it off the edge for the exact test.
+            r#"{"vertices": [[0.6391900043147074,-0.8263718547429311,0.4044078338421408],[-0.04368575052101055,-0.640415879188306,-0.9181280176995389],[0.5724623416520823,-0.815523171278499,0.3836780219116996],[0.6164274791535168,-0.8201733222244435,0.36032330545741814]], "name": "thin"}"#,
+            "touches itself",
+        ),
+        (
             r#"{"vertices": [[0,0,1],[1,0,1],[0,1,1e999]], "name": "thin"}"#,
             "invalid scene JSON",
         ),
