@@ -171,7 +171,7 @@ fn check_shape_typed(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3
             "is self-intersecting: edges {i} and {j} cross or overlap"
         )));
     }
-    if let Some((k, j)) = vertex_on_other_edge(vertices, tol.weld) {
+    if let Some((k, j)) = vertex_on_other_edge(&local, tol.weld) {
         return Err(Problem::Other(format!(
             "touches itself: vertex {k} lies on edge {j} (within {:.1e})",
             tol.weld
@@ -181,19 +181,18 @@ fn check_shape_typed(vertices: &mut Vec<DVec3>, tol: &Tolerance) -> Result<DVec3
 }
 
 /// The first vertex lying within `weld` of an edge it does not end, and that
-/// edge. The exact test of [`polygon2d::first_self_intersection`] runs on
-/// coordinates rotated into the polygon's frame, where a vertex snapped onto
-/// another edge lands a rounding error off it; such a polygon is no simple
-/// polygon, and its triangulation covers more than its area.
-fn vertex_on_other_edge(vertices: &[DVec3], weld: f64) -> Option<(usize, usize)> {
-    let n = vertices.len();
+/// edge (in the polygon's frame). The exact test of
+/// [`polygon2d::first_self_intersection`] sees coordinates rotated into that
+/// frame, where a vertex snapped onto another edge lands a rounding error
+/// off it; such a polygon is no simple polygon, and its triangulation covers
+/// more than its area.
+fn vertex_on_other_edge(local: &[DVec2], weld: f64) -> Option<(usize, usize)> {
+    let n = local.len();
     (0..n).find_map(|k| {
         (0..n)
             .filter(|&j| j != k && (j + 1) % n != k)
             .find(|&j| {
-                let (a, b) = (vertices[j], vertices[(j + 1) % n]);
-                let t = ((vertices[k] - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-                vertices[k].distance(a + (b - a) * t) <= weld
+                polygon2d::project_on_segment(local[k], local[j], local[(j + 1) % n]).1 <= weld
             })
             .map(|j| (k, j))
     })

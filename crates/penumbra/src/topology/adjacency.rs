@@ -9,6 +9,7 @@ use std::collections::HashMap;
 use glam::{DVec3, I64Vec3};
 
 use super::{EdgeId, PolygonId, Topology, VertexId};
+use crate::geometry::vertex_centroid;
 
 /// The root of `i` in a union-find forest `parent`, halving the path on
 /// the way.
@@ -39,47 +40,47 @@ impl Topology {
     /// a vertex moved a rounding error beyond the weld distance, within the
     /// planarity tolerance, is still the same polygon.
     pub(super) fn twins(&self, within: f64) -> Vec<PolygonId> {
-        let n = self.polygon_vertices.len();
-        let points = |p: usize| self.polygon_vertices[p].iter().map(|&v| self.vertex(v));
-        let reach: Vec<f64> = (0..n)
-            .map(|p| {
-                let ids = &self.polygon_vertices[p];
-                let shortest = (0..ids.len())
-                    .map(|k| {
-                        self.vertex(ids[k])
-                            .distance(self.vertex(ids[(k + 1) % ids.len()]))
-                    })
+        let points: Vec<Vec<DVec3>> = self
+            .polygon_vertices
+            .iter()
+            .map(|ids| ids.iter().map(|&v| self.vertex(v)).collect())
+            .collect();
+        let reach: Vec<f64> = points
+            .iter()
+            .map(|pts| {
+                let shortest = (0..pts.len())
+                    .map(|k| pts[k].distance(pts[(k + 1) % pts.len()]))
                     .fold(f64::INFINITY, f64::min);
                 within.min(0.01 * shortest)
             })
             .collect();
-        let centroid = |p: usize| points(p).sum::<DVec3>() / self.polygon_vertices[p].len() as f64;
         let cell_size = 2.0 * within;
-        let cell = |x: DVec3| (x / cell_size).floor().as_i64vec3();
+        let cells: Vec<I64Vec3> = points
+            .iter()
+            .map(|pts| (vertex_centroid(pts) / cell_size).floor().as_i64vec3())
+            .collect();
         let mut grid: HashMap<I64Vec3, Vec<usize>> = HashMap::new();
-        for p in 0..n {
-            grid.entry(cell(centroid(p))).or_default().push(p);
+        for (p, &c) in cells.iter().enumerate() {
+            grid.entry(c).or_default().push(p);
         }
-        let near =
-            |a: usize, b: usize, r: f64| points(a).all(|x| points(b).any(|y| x.distance(y) <= r));
-        let mut parent: Vec<usize> = (0..n).collect();
-        for p in 0..n {
-            let c = cell(centroid(p));
+        let near = |a: &[DVec3], b: &[DVec3], r: f64| {
+            a.iter().all(|x| b.iter().any(|y| x.distance(*y) <= r))
+        };
+        let mut parent: Vec<usize> = (0..points.len()).collect();
+        for (p, &c) in cells.iter().enumerate() {
             for d in (0..27).map(|k| I64Vec3::new(k % 3 - 1, k / 3 % 3 - 1, k / 9 - 1)) {
                 for &o in grid.get(&(c + d)).into_iter().flatten() {
-                    let r = reach[p].min(reach[o]);
-                    if o < p
-                        && self.polygon_vertices[o].len() == self.polygon_vertices[p].len()
-                        && near(p, o, r)
-                        && near(o, p, r)
-                    {
+                    let (a, b, r) = (&points[p], &points[o], reach[p].min(reach[o]));
+                    if o < p && a.len() == b.len() && near(a, b, r) && near(b, a, r) {
                         let (a, b) = (root(&mut parent, p), root(&mut parent, o));
                         parent[a.max(b)] = a.min(b);
                     }
                 }
             }
         }
-        (0..n).map(|p| root(&mut parent, p) as PolygonId).collect()
+        (0..points.len())
+            .map(|p| root(&mut parent, p) as PolygonId)
+            .collect()
     }
 
     /// Object ids: explicit ones kept, the others numbered by connected component
